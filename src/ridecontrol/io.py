@@ -2,18 +2,25 @@
 
 Every file ridecontrol writes goes to a temporary file in the target directory
 first and is renamed into place, so an error or an interrupt never leaves a
-half-written result behind.
+half-written result behind. :func:`output_set` extends this to the set of
+files of one run: they are written into a staging folder and moved into place
+together only when the whole run has succeeded.
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
+import shutil
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 import xarray as xr
+
+from .errors import InputError
+
+STAGING_PREFIX = ".ridecontrol-staging-"
 
 
 @contextlib.contextmanager
@@ -117,3 +124,179 @@ def save_figure(fig, path: str | os.PathLike[str], dpi: int = 120) -> Path:
         fig.savefig(tmp, dpi=dpi, format="png", bbox_inches="tight")
     plt.close(fig)
     return target
+
+
+class OutputSet:
+    """The files of one run, staged in a private folder until the run succeeds.
+
+    Obtain one from :func:`output_set`; write each output to
+    ``outputs.path(final_path)`` instead of ``final_path``.
+
+    Parameters
+    ----------
+    root : pathlib.Path
+        Folder that all final paths lie in.
+    staging : pathlib.Path
+        Private staging folder (same file system as ``root``).
+    """
+
+    def __init__(self, root: Path, staging: Path) -> None:
+        self.root = root
+        self.staging = staging
+        self._targets: dict[Path, Path] = {}
+
+    def path(self, final: str | os.PathLike[str]) -> Path:
+        """Staging path to write the output ``final`` to.
+
+        Parameters
+        ----------
+        final : path-like
+            Where the file must appear when the run succeeds; inside ``root``.
+
+        Returns
+        -------
+        pathlib.Path
+            Path inside the staging folder (its parent folder exists).
+        """
+        target = _absolute(final)
+        check_output_target(target, self.root)
+        staged = self.staging / target.relative_to(self.root)
+        staged.parent.mkdir(parents=True, exist_ok=True)
+        self._targets[target] = staged
+        return staged
+
+    def commit(self) -> list[Path]:
+        """Move every staged file into place (each move an atomic rename).
+
+        Returns
+        -------
+        list of pathlib.Path
+            The final paths, in the order they were moved.
+        """
+        moved = []
+        for target, staged in sorted(self._targets.items()):
+            if not staged.exists():
+                continue
+            target.parent.mkdir(parents=True, exist_ok=True)
+            os.replace(staged, target)
+            moved.append(target)
+        return moved
+
+
+@contextlib.contextmanager
+def output_set(root: str | os.PathLike[str], planned: Iterable[str | os.PathLike[str]] = ()) -> Iterator[OutputSet]:
+    """Stage a run's outputs; move them into ``root`` together on success.
+
+    The location is checked before any work starts: ``root`` (or its nearest
+    existing ancestor) must be a writable folder and no planned target may be
+    a folder. Staging folders left by killed runs (their process no longer
+    exists) are removed first. If the block raises (including
+    ``KeyboardInterrupt``), nothing is moved and the staging folder is removed.
+
+    Parameters
+    ----------
+    root : path-like
+        Output folder of the run; created only when the outputs are moved in.
+    planned : iterable of path-like
+        Final paths known in advance, checked now rather than after the work.
+
+    Yields
+    ------
+    OutputSet
+        Where to write each output.
+
+    Raises
+    ------
+    InputError
+        If the output location cannot be written.
+    """
+    root_path = _absolute(root)
+    for target in planned:
+        check_output_target(_absolute(target), root_path)
+    anchor = _existing_ancestor(root_path)
+    remove_stale_staging(anchor)
+    try:
+        staging = Path(tempfile.mkdtemp(prefix=f"{STAGING_PREFIX}{os.getpid()}-", dir=anchor))
+    except OSError as exc:
+        raise InputError("output", f"cannot write in {anchor}: {exc.strerror or exc}") from None
+    try:
+        outputs = OutputSet(root_path, staging)
+        yield outputs
+        outputs.commit()
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+
+
+def check_output_target(target: Path, root: Path) -> None:
+    """Raise :class:`InputError` if ``target`` cannot become an output file under ``root``.
+
+    Parameters
+    ----------
+    target : pathlib.Path
+        Absolute final path of a file.
+    root : pathlib.Path
+        Absolute output folder the file must lie in.
+    """
+    if not target.is_relative_to(root):
+        raise InputError("output", f"{target} lies outside the output folder {root}")
+    if target.is_dir():
+        raise InputError("output", f"{target} is a folder; a file path is needed")
+    for parent in target.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise InputError("output", f"{parent} is a file, not a folder")
+            break
+
+
+def remove_stale_staging(folder: Path) -> list[Path]:
+    """Remove staging folders in ``folder`` whose owning process has ended.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        Folder to clean.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The folders removed.
+    """
+    removed = []
+    for candidate in folder.glob(f"{STAGING_PREFIX}*"):
+        pid = _staging_pid(candidate.name)
+        if candidate.is_dir() and pid is not None and not _process_alive(pid):
+            shutil.rmtree(candidate, ignore_errors=True)
+            removed.append(candidate)
+    return removed
+
+
+def _staging_pid(name: str) -> int | None:
+    """Process id encoded in a staging folder's name, or None."""
+    head = name[len(STAGING_PREFIX):].split("-", 1)[0]
+    return int(head) if head.isdigit() else None
+
+
+def _process_alive(pid: int) -> bool:
+    """Whether a process with this id exists (signal 0 probes without sending)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def _absolute(path: str | os.PathLike[str]) -> Path:
+    """Absolute, normalised path (``..`` resolved lexically, links kept)."""
+    return Path(os.path.abspath(os.fspath(path)))
+
+
+def _existing_ancestor(path: Path) -> Path:
+    """The path itself if it is an existing folder, else its nearest existing ancestor."""
+    for candidate in (path, *path.parents):
+        if candidate.exists():
+            if not candidate.is_dir():
+                raise InputError("output", f"{candidate} is a file, not a folder")
+            return candidate
+    return Path(path.anchor)

@@ -12,6 +12,7 @@ from ..controller import load_controller
 from ..io import save_figure, write_netcdf, write_text
 from ..metrics.tables import to_csv, to_markdown, to_text
 from ..plots.timeseries import ACTUATOR_PANELS, MOTION_PANELS, plot_panels
+from ..report import write_report
 from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario
 from ..study.controllers import DesignPoint, cached_controllers
@@ -77,6 +78,9 @@ def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window) -> 
         click.echo(allocator_summary(result))
     click.echo(f"wrote {out}/paper_case.md, paper_case.csv, fig10_motions.png, fig11_actuators.png, runs/*.nc "
                f"({time.perf_counter() - t0:.0f} s)")
+    report_file, _ = write_report(out, out / "report.html", design_cache=design_cache,
+                                  command=f"ridecontrol demo --outdir {outdir} --duration {duration:g} --seed {seed}")
+    click.echo(f"wrote {report_file} (open it in a browser; `ridecontrol report {out}` writes it again)")
 
 
 def design_summary(metadata: dict) -> str:

@@ -1,0 +1,182 @@
+"""Tolerant reading of a study's output folder.
+
+Every read goes through :class:`StudyFolder`, which records a
+:class:`~ridecontrol.report.model.Problem` for a file that is missing or cannot be
+read and returns None instead of raising, so the report renders the rest. Files
+read successfully are remembered with their SHA-256 for the provenance block.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import xarray as xr
+
+from .model import Problem
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def sha256_of(path: Path) -> str:
+    """SHA-256 hex digest of a file.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The file.
+
+    Returns
+    -------
+    str
+        64 hex digits.
+    """
+    digest = hashlib.sha256()
+    with path.open("rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+@dataclass
+class StudyFolder:
+    """A study's output folder, read file by file with the problems written down.
+
+    Parameters
+    ----------
+    root : pathlib.Path
+        The folder; names passed to the readers are relative to it.
+    problems : list of Problem
+        Filled by the readers.
+    hashes : dict
+        Name → SHA-256 of every file read successfully.
+    """
+
+    root: Path
+    problems: list[Problem] = field(default_factory=list)
+    hashes: dict[str, str] = field(default_factory=dict)
+
+    def name_of(self, path: Path) -> str:
+        """Path shown to the reader: relative to the folder when inside it."""
+        try:
+            return str(path.resolve().relative_to(self.root.resolve()))
+        except ValueError:
+            return str(path)
+
+    def has(self, name: str) -> bool:
+        """True when ``name`` exists in the folder."""
+        return (self.root / name).exists()
+
+    def _locate(self, name: str | Path, required: bool) -> Path | None:
+        path = self.root / name
+        if path.is_file():
+            return path
+        if required:
+            self.problems.append(Problem(self.name_of(path), "missing" if not path.exists() else "not a file"))
+        return None
+
+    def _fail(self, path: Path, reason: str) -> None:
+        self.problems.append(Problem(self.name_of(path), reason))
+
+    def _remember(self, path: Path) -> None:
+        self.hashes[self.name_of(path)] = sha256_of(path)
+
+    def netcdf(self, name: str | Path, required: bool = True) -> xr.Dataset | None:
+        """A NetCDF file loaded into memory, or None (problem recorded when required or corrupt).
+
+        Parameters
+        ----------
+        name : str or path
+            File name relative to the folder (an absolute path is used as is).
+        required : bool
+            Record a problem when the file is missing.
+
+        Returns
+        -------
+        xarray.Dataset or None
+            The data.
+        """
+        path = self._locate(name, required)
+        if path is None:
+            return None
+        try:
+            with xr.open_dataset(path, engine="netcdf4", auto_complex=True) as ds:
+                data = ds.load()
+        except Exception as exc:  # any reader failure means "unreadable"; say which and go on
+            self._fail(path, f"not a readable NetCDF file ({type(exc).__name__}: {exc})")
+            return None
+        self._remember(path)
+        return data
+
+    def csv_table(self, name: str, required: bool = True) -> tuple[list[str], list[list[str]]] | None:
+        """A CSV file as header and rows of strings, or None when missing or malformed.
+
+        Parameters
+        ----------
+        name : str
+            File name relative to the folder.
+        required : bool
+            Record a problem when the file is missing.
+
+        Returns
+        -------
+        (headers, rows) or None
+            Cells exactly as written in the file.
+        """
+        path = self._locate(name, required)
+        if path is None:
+            return None
+        try:
+            records = list(csv.reader(io.StringIO(path.read_text(encoding="utf-8"))))
+        except (UnicodeDecodeError, csv.Error) as exc:
+            self._fail(path, f"not a readable CSV file ({exc})")
+            return None
+        if len(records) < 2:
+            self._fail(path, "no data rows (header only or empty)")
+            return None
+        headers, rows = records[0], records[1:]
+        for number, row in enumerate(rows, start=2):
+            if len(row) != len(headers):
+                self._fail(path, f"line {number} has {len(row)} cells, the header has {len(headers)}")
+                return None
+        self._remember(path)
+        return headers, rows
+
+    def png(self, name: str, required: bool = True) -> bytes | None:
+        """A PNG image's bytes after checking that it decodes, or None.
+
+        Parameters
+        ----------
+        name : str
+            File name relative to the folder.
+        required : bool
+            Record a problem when the file is missing.
+
+        Returns
+        -------
+        bytes or None
+            The file's content.
+        """
+        path = self._locate(name, required)
+        if path is None:
+            return None
+        data = path.read_bytes()
+        if not data.startswith(PNG_SIGNATURE):
+            self._fail(path, "not a PNG image (wrong file signature)")
+            return None
+        try:
+            from PIL import Image
+
+            with Image.open(io.BytesIO(data)) as image:
+                image.load()
+        except Exception as exc:  # truncated or damaged image data
+            self._fail(path, f"damaged PNG image ({type(exc).__name__}: {exc})")
+            return None
+        self._remember(path)
+        return data
+
+
+__all__ = ["PNG_SIGNATURE", "StudyFolder", "sha256_of"]

@@ -1,0 +1,310 @@
+"""Load a study's outputs — ``demo``, ``table4``, ``robustness`` folders or one ``simulate`` file.
+
+The files are read as the commands write them today (docs/studies.md,
+docs/simulation.md). What a folder lacks is recorded as a problem, never raised,
+except when the path holds no study output at all.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import xarray as xr
+
+from ..controller import LinearController, load_controller
+from ..errors import InputError, RideControlError
+from .folder import StudyFolder
+from .model import Problem
+
+DEMO_RUNS: tuple[str, ...] = ("none", "pd", "pd-rms", "mu")
+"""Runs every ``ridecontrol demo`` folder holds (``mu_ga`` only with ``--ga``)."""
+
+MARKERS: dict[str, tuple[str, ...]] = {
+    "demo": ("paper_case.csv", "paper_case_summary.nc", "runs"),
+    "table4": ("table4.csv", "table4.nc", "cases"),
+    "robustness": ("robustness.csv", "robustness.nc"),
+}
+"""Study kind → files (any one suffices) that identify its output folder."""
+
+
+@dataclass(frozen=True)
+class ControllerFile:
+    """A controller file the study used.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        Where it was found.
+    controller : LinearController
+        Its content.
+    sha256 : str
+        Hash of the file.
+    """
+
+    path: Path
+    controller: LinearController
+    sha256: str
+
+
+@dataclass
+class StudyData:
+    """What was read from the study's outputs.
+
+    Parameters
+    ----------
+    folder : StudyFolder
+        The folder, its problems and the hashes of the files read.
+    kinds : list of str
+        Studies found.
+    simulate_stem : str
+        Stem of the ``simulate`` NetCDF when the path is one ("" otherwise).
+    summary : xarray.Dataset or None
+        ``paper_case_summary.nc`` of a demo.
+    runs : dict
+        Run label → time-history Dataset (demo ``runs/*.nc`` or the simulate file).
+    csv_tables : dict
+        File name → (headers, rows) of each CSV table read.
+    grid : xarray.Dataset or None
+        ``table4.nc``.
+    monte_carlo : xarray.Dataset or None
+        ``robustness.nc``.
+    pngs : dict
+        File name → bytes of each figure the study wrote.
+    controllers : dict
+        Controller name → ControllerFile found.
+    """
+
+    folder: StudyFolder
+    kinds: list[str]
+    simulate_stem: str = ""
+    summary: xr.Dataset | None = None
+    runs: dict[str, xr.Dataset] = field(default_factory=dict)
+    csv_tables: dict[str, tuple[list[str], list[list[str]]]] = field(default_factory=dict)
+    grid: xr.Dataset | None = None
+    monte_carlo: xr.Dataset | None = None
+    pngs: dict[str, bytes] = field(default_factory=dict)
+    controllers: dict[str, ControllerFile] = field(default_factory=dict)
+
+    @property
+    def scenario_attrs(self) -> dict:
+        """Sea, speed, record and seed attributes of the first file that has them."""
+        for ds in (self.summary, *self.runs.values(), self.monte_carlo):
+            if ds is not None and "hs" in ds.attrs:
+                return dict(ds.attrs)
+        return {}
+
+
+def detect_kinds(path: Path) -> list[str]:
+    """Studies whose outputs ``path`` holds.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        A folder, or a ``simulate`` NetCDF file.
+
+    Returns
+    -------
+    list of str
+        Kinds found, in :data:`MARKERS` order (``["simulate"]`` for a file).
+
+    Raises
+    ------
+    InputError
+        When the path does not exist or holds no study output.
+    """
+    if path.is_file():
+        if path.suffix != ".nc":
+            raise InputError("path", f"{path} is a file but not a NetCDF (.nc) result of `ridecontrol simulate`")
+        return ["simulate"]
+    if not path.is_dir():
+        raise InputError("path", f"{path} does not exist; give an output folder of demo, table4 or robustness, "
+                                 "or a NetCDF file written by simulate")
+    kinds = [kind for kind, names in MARKERS.items() if any((path / n).exists() for n in names)]
+    if not kinds:
+        expected = ", ".join(n for names in MARKERS.values() for n in names)
+        raise InputError("path", f"{path} holds no study output (looked for {expected})")
+    return kinds
+
+
+def _load_demo(data: StudyData) -> None:
+    folder = data.folder
+    table = folder.csv_table("paper_case.csv")
+    if table is not None:
+        data.csv_tables["paper_case.csv"] = table
+    data.summary = folder.netcdf("paper_case_summary.nc")
+    for label in DEMO_RUNS:
+        _add_run(data, f"runs/{label}.nc", label, required=True)
+    extra = sorted(p for p in (folder.root / "runs").glob("*.nc") if p.stem not in DEMO_RUNS) \
+        if folder.has("runs") else []
+    for path in extra:
+        _add_run(data, f"runs/{path.name}", path.stem.replace("_", "+"), required=False)
+    for name in ("fig10_motions.png", "fig11_actuators.png"):
+        _add_png(data, name, required=True)
+
+
+def _add_run(data: StudyData, name: str, label: str, required: bool) -> None:
+    ds = data.folder.netcdf(name, required=required)
+    if ds is None:
+        return
+    missing = [v for v in ("time", "heave", "pitch") if v not in ds.variables]
+    if missing:
+        data.folder.problems.append(Problem(name, f"not a simulation result: no {', '.join(missing)}"))
+        return
+    data.runs[label] = ds
+
+
+def _add_png(data: StudyData, name: str, required: bool) -> None:
+    image = data.folder.png(name, required=required)
+    if image is not None:
+        data.pngs[name] = image
+
+
+def _load_table4(data: StudyData) -> None:
+    table = data.folder.csv_table("table4.csv")
+    if table is not None:
+        data.csv_tables["table4.csv"] = table
+    data.grid = data.folder.netcdf("table4.nc")
+
+
+def _load_robustness(data: StudyData) -> None:
+    table = data.folder.csv_table("robustness.csv")
+    if table is not None:
+        data.csv_tables["robustness.csv"] = table
+    mc = data.folder.netcdf("robustness.nc")
+    if mc is not None and not {"sample", "run"} <= set(mc.dims):
+        data.folder.problems.append(Problem("robustness.nc", "no sample × run dimensions"))
+        mc = None
+    data.monte_carlo = mc
+
+
+def _load_simulate(data: StudyData) -> None:
+    stem = data.simulate_stem
+    _add_run(data, f"{stem}.nc", "run", required=True)
+    if "run" in data.runs:
+        data.runs = {_run_label(data.runs["run"]): data.runs["run"]}
+    table = data.folder.csv_table(f"{stem}_metrics.csv")
+    if table is not None:
+        data.csv_tables[f"{stem}_metrics.csv"] = table
+    controlled = any(str(ds.attrs.get("controller", "none")) != "none" for ds in data.runs.values())
+    for suffix in ("motions", "rao") + (("actuators",) if controlled else ()):
+        _add_png(data, f"{stem}_{suffix}.png", required=True)
+
+
+def _run_label(ds: xr.Dataset) -> str:
+    kind = str(ds.attrs.get("controller_kind", "none"))
+    return "uncontrolled" if kind == "none" else kind
+
+
+LOADERS = {"demo": _load_demo, "table4": _load_table4, "robustness": _load_robustness,
+           "simulate": _load_simulate}
+"""Study kind → reader of its files."""
+
+
+def controller_names(data: StudyData, vessel) -> list[str]:
+    """Names of the controller files the study used (as ``cached_controllers`` names them).
+
+    Parameters
+    ----------
+    data : StudyData
+        The loaded study.
+    vessel : ridecontrol.vessel.vessel.Vessel or None
+        Vessel of the study; without it only the names the runs record are known.
+
+    Returns
+    -------
+    list of str
+        File stems, without duplicates, in the order found.
+    """
+    from ..constants import KNOT
+    from ..study.controllers import DesignPoint
+    from ..waves.spectra import SeaState, nato_sea_state
+
+    names = [str(ds.attrs["controller"]) for ds in data.runs.values()
+             if str(ds.attrs.get("controller", "none")) != "none"]
+    points = []
+    if data.monte_carlo is not None and {"speed", "hs", "tp"} <= set(data.monte_carlo.attrs):
+        a = data.monte_carlo.attrs
+        points.append(DesignPoint(float(a["speed"]), SeaState(float(a["hs"]), float(a["tp"])),
+                                  float(a.get("uncertainty", 0.2))))
+    if data.grid is not None and "speed_kn" in data.grid.coords:
+        # table4 designs at SSN 5 for each speed of the grid (ridecontrol.cli.study.DESIGN_SEA_STATE).
+        for kn in sorted(set(float(v) for v in data.grid["speed_kn"].values)):
+            points.append(DesignPoint(kn * KNOT, nato_sea_state(5)))
+    if vessel is not None:
+        names += [f"{p.key(vessel)}-{kind}" for p in points for kind in ("pd", "pd-rms", "mu")]
+    return list(dict.fromkeys(names))
+
+
+def find_controllers(data: StudyData, names: list[str], search: list[Path]) -> None:
+    """Load the named controller files from the first folder of ``search`` that has each.
+
+    Parameters
+    ----------
+    data : StudyData
+        Filled in place (``controllers``, and a problem for each one not found or unreadable).
+    names : list of str
+        Controller file stems.
+    search : list of pathlib.Path
+        Folders to look in, in order.
+    """
+    from .folder import sha256_of
+
+    for name in names:
+        path = next((d / f"{name}.nc" for d in search if (d / f"{name}.nc").is_file()), None)
+        if path is None:
+            where = ", ".join(str(d) for d in search)
+            data.folder.problems.append(Problem(f"{name}.nc", f"controller file not found (looked in {where}); "
+                                                "its design figures are left out"))
+            continue
+        try:
+            controller = load_controller(path)
+        except (RideControlError, OSError, ValueError) as exc:
+            data.folder.problems.append(Problem(str(path), f"unreadable controller file ({exc})"))
+            continue
+        data.controllers[name] = ControllerFile(path, controller, sha256_of(path))
+
+
+def load_study(path: str | Path) -> StudyData:
+    """Read a study's output files, recording what is missing or unreadable.
+
+    Parameters
+    ----------
+    path : str or path
+        Output folder of ``demo``, ``table4`` or ``robustness``, or a ``simulate`` NetCDF.
+
+    Returns
+    -------
+    StudyData
+        The data read (controllers are found afterwards by :func:`find_controllers`).
+    """
+    p = Path(path)
+    kinds = detect_kinds(p)
+    root = p.parent if p.is_file() else p
+    data = StudyData(folder=StudyFolder(root), kinds=kinds, simulate_stem=p.stem if p.is_file() else "")
+    for kind in kinds:
+        LOADERS[kind](data)
+    return data
+
+
+def study_vessel_name(data: StudyData) -> str | None:
+    """The vessel the runs record, or None when no file records it (table4, robustness).
+
+    Parameters
+    ----------
+    data : StudyData
+        The loaded study.
+
+    Returns
+    -------
+    str or None
+        Vessel name or data-file path.
+    """
+    for ds in data.runs.values():
+        if "vessel" in ds.attrs:
+            return str(ds.attrs["vessel"])
+    return None
+
+
+__all__ = ["DEMO_RUNS", "LOADERS", "MARKERS", "ControllerFile", "StudyData", "controller_names", "detect_kinds",
+           "find_controllers", "load_study", "study_vessel_name"]

@@ -103,11 +103,11 @@ def layout_sketch(x_transom: float, x_bow: float, draft: float, actuators: Actua
         ax.annotate(f"{name}\nx = {x:+.1f} m, z = {z:+.1f} m", (x, z), xytext=(0, -26), textcoords="offset points",
                     ha="center", fontsize=8)
     ax.set_xlim(x_transom - 8.0, x_bow + 5.0)
-    ax.set_ylim(min(tfoil_z, tab_z) - 5.0, 4.0)
+    ax.set_ylim(min(tfoil_z, tab_z) - 5.0, 5.0)
     ax.set_aspect("equal")
     ax.set_xlabel("x [m] (forward →)")
     ax.set_ylabel("z [m]")
-    ax.legend(fontsize=7, loc="upper left", ncol=3, frameon=False)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.42), ncol=3, frameon=False)
     if title:
         ax.set_title(title, fontsize=9)
     fig.tight_layout()

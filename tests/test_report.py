@@ -364,7 +364,7 @@ def browser_errors(events: list[dict]) -> list[str]:
     return errors
 
 
-def test_rendered_report_in_headless_chromium(study, report_html, browser):
+def test_rendered_report_in_headless_chromium(browser, study, report_html):
     state = load_page(browser, report_html)
     # Every figure has loaded, from the page itself, and has a non-zero size on screen.
     assert len(state["images"]) == 5
@@ -402,7 +402,20 @@ def save_screenshot_and_pdf(browser: DevTools, folder: Path) -> None:
     assert png.startswith(b"\x89PNG") and pdf.startswith(b"%PDF") and pdf.count(b"/Type /Page") >= 2
 
 
-def test_report_with_a_corrupt_file_in_chromium(study, browser, tmp_path):
+def test_browser_checks_see_a_request_a_console_error_and_a_broken_image(browser, tmp_path):
+    """The checks above can fail: a page that fetches, logs an error and has an undecodable image is caught."""
+    page = tmp_path / "bad.html"
+    page.write_text('<!DOCTYPE html><html><body><img alt="remote" src="http://127.0.0.1:9/figure.png">'
+                    '<img alt="broken" src="data:image/png;base64,AAAA"><script>console.error("boom")</script>'
+                    '</body></html>')
+    state = load_page(browser, page)
+    requested = [e["params"]["request"]["url"] for e in browser.events if e.get("method") == "Network.requestWillBeSent"]
+    assert "http://127.0.0.1:9/figure.png" in requested
+    assert any("boom" in e for e in browser_errors(browser.events))
+    assert [min(i["natural"]) for i in state["images"]] == [0, 0]
+
+
+def test_report_with_a_corrupt_file_in_chromium(browser, study, tmp_path):
     broken = tmp_path / "broken"
     shutil.copytree(study, broken)
     (broken / "paper_case_summary.nc").write_bytes((study / "paper_case_summary.nc").read_bytes()[:2000])

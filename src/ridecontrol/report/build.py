@@ -140,7 +140,7 @@ def build_report(path: str | Path, design_cache: str | Path | None = None, vesse
                 provenance_section(data, vessel, command, when or dt.datetime.now(dt.timezone.utc))]
     title = f"Ride control study: {', '.join(data.kinds)}"
     if speed is not None and "hs" in attrs:
-        title += f" — Hs {float(attrs['hs']) * scale:.3g} m, {speed / KNOT:.1f} kn"
+        title += f" — Hs {float(attrs['hs']) * scale:.3g} m, {speed / KNOT:.1f} kn" + (" full scale" if scale != 1 else "")
     return Report(title, str(Path(path)), data.kinds, sections, data.folder.problems)
 
 

@@ -121,6 +121,9 @@ def sea_section(data: StudyData) -> Section:
                                                      ("duration", "record [s]"), ("dt", "time step [s]"),
                                                      ("start_time", "statistics from [s]")) if k in a]
         section.tables.append(text_table("Sea, speed and record", rows))
+        if float(a.get("model_scale", 1.0)) != 1.0:
+            section.paragraphs.append(f"The file is at model scale 1:{float(a['model_scale']):g}; the values below "
+                                      "are at that scale (Froude scaling, docs/conventions.md).")
     if data.grid is not None:
         g = data.grid
         cases = [[Cell(str(c)), number_cell(int(g["sea_state"].sel(case=c))), number_cell(float(g["hs"].sel(case=c))),

@@ -59,7 +59,9 @@ def study(tmp_path_factory) -> Path:
             cache / f"{key}-{kind}.nc")
     out = root / "out"
     common = ("--duration", "45", "--outdir", str(out), "--design-cache", str(cache))
-    run_cli("demo", "--no-ga", "--plot-window", "30", "45", *common)
+    said = run_cli("demo", "--no-ga", "--plot-window", "30", "45", *common)
+    # The demo writes its report itself (the report fixture below writes it again for the whole folder).
+    assert f"wrote {out / 'report.html'}" in said and "<section id=\"comparison\">" in (out / "report.html").read_text()
     run_cli("table4", "--cases", "5:41", "--jobs", "1", *common)
     write_robustness(out, {k: str(cache / f"{key}-{k}.nc") for k in ("pd", "pd-rms", "mu")})
     return out

@@ -22,7 +22,7 @@ from .appendages import foil_damping_matrix, foil_heave_damping
 from .particulars import ActuatorLayout
 from .statespace import HeavePitchCoefficients, frequency_response, motion_impedance
 
-BUILTIN_VESSELS: dict[str, str] = {"wpc86": "wpc86.nc"}
+BUILTIN_VESSELS: dict[str, str] = {"wpc86": "wpc86.nc", "s175": "s175.nc"}
 """Built-in vessel names and their data files in ``ridecontrol/data``."""
 
 

@@ -172,3 +172,35 @@ def test_stf_terms_match_veres_forward_speed_coefficients(s175):
     for i in range(1, s175.speeds.size):
         errs = stf_coupling_errors(s175, i)
         assert max(errs.values()) <= STF_TOLERANCE, f"U = {s175.speeds[i]} m/s: {errs}"
+
+
+def test_one_speed_structure_as_wamit2vessel_writes_it(tmp_path):
+    # One speed (zero, as WAMIT gives): savemat/loadmat squeeze the speed axes away; the import still reads it and
+    # gives the same numbers as speed 0 of the two-speed structure (1e-12).
+    v = _synthetic()
+    v.velocities = np.array(0.0)
+    for name in ("A", "B", "C"):
+        setattr(v, name, getattr(v, name)[:, :, :, 0])
+    for rao in (v.forceRAO,):  # motionRAO is the same object here
+        rao.amp = np.array([a[:, :, 0] for a in rao.amp] + [None], dtype=object)[:-1]
+        rao.phase = np.array([p[:, :, 0] for p in rao.phase] + [None], dtype=object)[:-1]
+    as_dict = {k: (vars(x) if isinstance(x, SimpleNamespace) else x) for k, x in vars(v).items()}
+    savemat(tmp_path / "one.mat", {"vessel": as_dict})
+    one = heave_pitch_from_mss(read_mss_vessel(tmp_path / "one.mat"))
+    two = heave_pitch_from_mss(_synthetic())
+    assert one.speeds.tolist() == [0.0]
+    np.testing.assert_allclose(one.added_mass[0], two.added_mass[0], rtol=1e-12)
+    np.testing.assert_allclose(one.excitation[0], two.excitation[0], rtol=1e-12)
+
+
+def test_s175_long_wave_limits_in_our_axes():
+    # Sign/phase convention check independent of VERES's own RAOs: in the longest head wave (0.105 rad/s) the
+    # shipped S175 heaves with the wave (X3 = 1 ± 0.01, phase within 0.01 rad) and pitches bow down on the
+    # up-slope of a wave travelling towards −x: X5/(ka) = +i within 5 % and 0.05 rad.
+    vessel = Vessel("s175", load_vessel("s175").hydro, include_foil_damping=False)
+    w = vessel.omega_range[0]
+    r = vessel.raos([w], 0.0)
+    x3 = complex(r["heave_rao"].values[0])
+    x5 = complex(r["pitch_rao"].values[0]) / (w**2 / vessel.g)
+    assert abs(abs(x3) - 1.0) < 0.01 and abs(np.angle(x3)) < 0.01
+    assert abs(abs(x5) - 1.0) < 0.05 and abs(np.angle(x5) - np.pi / 2) < 0.05

@@ -210,8 +210,10 @@ def _rao_phasors(rao: object, name: str, source: str, heading_index: int, n_spee
             a_dof, p_dof = amp[dof], phase[dof]
         except (IndexError, TypeError):
             raise DataFileError(f"{label}.amp", "needs one array per dof (six)") from None
-        a = _real_array(a_dof, f"{name}.amp{{{dof + 1}}}", source, 3)
-        p = _real_array(p_dof, f"{name}.phase{{{dof + 1}}}", source, 3)
+        ndim = 2 if n_speeds == 1 and np.ndim(a_dof) == 2 else 3  # one speed: squeeze_me drops the slot axis
+        a = _real_array(a_dof, f"{name}.amp{{{dof + 1}}}", source, ndim).reshape(omega.size, -1, 1) \
+            if ndim == 2 else _real_array(a_dof, f"{name}.amp{{{dof + 1}}}", source, 3)
+        p = _real_array(p_dof, f"{name}.phase{{{dof + 1}}}", source, ndim).reshape(a.shape)
         if a.shape != p.shape or a.shape[0] != omega.size or a.shape[2] < n_speeds:
             raise DataFileError(f"{label}.amp{{{dof + 1}}}", f"shape {a.shape} does not match {omega.size} "
                                 f"frequencies and {n_speeds} speeds (phase shape {p.shape})")
@@ -316,7 +318,7 @@ def heave_pitch_from_mss(vessel: object, source: str = "<mss>", heading: float =
     main = vessel.main
     for name in REQUIRED_MAIN:
         _field(main, name, f"{source}:main")
-    speeds = _ascending(np.atleast_1d(_real_array(vessel.velocities, "velocities", source, 1)), "velocities", source)
+    speeds = _ascending(_real_array(np.atleast_1d(vessel.velocities), "velocities", source, 1), "velocities", source)
     grid = _ascending(_real_array(vessel.freqs, "freqs", source, 1), "freqs", source)
     arrays = {}
     for name in ("A", "B", "C"):

@@ -96,8 +96,8 @@ def print_raos(data: MssHeavePitch) -> list[tuple[float, float, float]]:
     vessel = Vessel(base.name, base.hydro, include_foil_damping=False)
     print("\n2. Heave and pitch RAOs, ridecontrol (Vessel.raos, frequency-dependent) vs VERES motionRAO, head seas")
     print("   | U [m/s] | U [kn] | heave worst [% of peak] | at w [rad/s] | pitch worst [% of peak] | at w [rad/s] "
-          "| complex heave / pitch [% of peak] |")
-    print("   |---|---|---|---|---|---|---|")
+          "| complex heave / pitch [% of peak] | local heave / pitch where amp >= 10 % of peak [%] |")
+    print("   |---|---|---|---|---|---|---|---|")
     out = []
     for i, u in enumerate(data.speeds):
         r = vessel.raos(data.motion_omega, float(u))
@@ -106,8 +106,11 @@ def print_raos(data: MssHeavePitch) -> list[tuple[float, float, float]]:
         err = rao_errors(ours, ref)
         where = np.argmax(np.abs(np.abs(ours) - np.abs(ref)), axis=0)
         cplx = np.max(np.abs(ours - ref), axis=0) / np.max(np.abs(ref), axis=0)
+        big = np.abs(ref) >= 0.1 * np.max(np.abs(ref), axis=0)
+        local = [np.max(np.abs(np.abs(ours[big[:, c], c]) / np.abs(ref[big[:, c], c]) - 1.0)) for c in (0, 1)]
         print(f"   | {u:.3f} | {u / 0.514444:.1f} | {100 * err[0]:.3f} | {data.motion_omega[where[0]]:.3f} "
-              f"| {100 * err[1]:.3f} | {data.motion_omega[where[1]]:.3f} | {100 * cplx[0]:.3f} / {100 * cplx[1]:.3f} |")
+              f"| {100 * err[1]:.3f} | {data.motion_omega[where[1]]:.3f} | {100 * cplx[0]:.3f} / {100 * cplx[1]:.3f} "
+              f"| {100 * local[0]:.2f} / {100 * local[1]:.2f} |")
         out.append((float(u), float(err[0]), float(err[1])))
     worst = max(max(e[1], e[2]) for e in out)
     print(f"   worst over all speeds: {100 * worst:.3f} % (tolerance {100 * TOLERANCE:.0f} %): "

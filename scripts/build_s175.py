@@ -16,9 +16,18 @@ from ridecontrol.hydro.mss_import import build_s175_dataset
 ROOT = Path(__file__).resolve().parents[1]
 
 
+def default_mat() -> Path:
+    """``shared/data/mss-vessels/s175.mat`` in the nearest ancestor of the repository that has it (``../shared``)."""
+    for parent in ROOT.parents:
+        candidate = parent / "shared" / "data" / "mss-vessels" / "s175.mat"
+        if candidate.is_file():
+            return candidate
+    return ROOT.parent / "shared" / "data" / "mss-vessels" / "s175.mat"
+
+
 def main(argv: list[str]) -> int:
-    """Import ``argv[0]`` (default ``../shared/data/mss-vessels/s175.mat``) and write ``argv[1]``."""
-    mat = Path(argv[0]) if argv else ROOT.parent / "shared" / "data" / "mss-vessels" / "s175.mat"
+    """Import ``argv[0]`` (default :func:`default_mat`) and write ``argv[1]``."""
+    mat = Path(argv[0]) if argv else default_mat()
     out = Path(argv[1]) if len(argv) > 1 else ROOT / "src" / "ridecontrol" / "data" / "s175.nc"
     ds = build_s175_dataset(mat)
     save_hydro_dataset(ds, out)

@@ -28,7 +28,8 @@ up, pitch bow down, origin on the waterline above the CG) is therefore::
     F_ours = −conj(amp · e^{i·phase})            (force, moment and motion RAOs)
 
 and A, B are resampled from VERES's encounter grid to the encounter frequency
-ω + ω²U/g of each wave frequency with a shape-preserving cubic (PCHIP); above the
+ω + ω²U/g of each wave frequency with a cubic spline (not-a-knot; the dataset
+validation refuses any negative diagonal damping it might create); above the
 highest encounter frequency of the data they are continued as
 ``A = A(ω_max)``, ``B = B(ω_max)(ω_max/ω_e)²``.
 """
@@ -41,7 +42,7 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
-from scipy.interpolate import PchipInterpolator
+from scipy.interpolate import CubicSpline
 
 from ..errors import DataFileError, InputError
 from ..waves.encounter import encounter_frequency
@@ -352,9 +353,10 @@ def heave_pitch_from_mss(vessel: object, source: str = "<mss>", heading: float =
 def resample_encounter(coefficients: np.ndarray, grid: np.ndarray, encounter_omega: np.ndarray) -> np.ndarray:
     """Coefficients given on an encounter-frequency grid, at other encounter frequencies.
 
-    Shape-preserving cubic interpolation (PCHIP: no overshoot, so no spurious
-    negative damping) inside the grid; above it the value at the highest grid
-    frequency is held (:func:`continue_above` then applies the tail law).
+    Cubic spline (not-a-knot) inside the grid: on the S175 data it reproduces
+    VERES's RAOs at speed three times closer than PCHIP or linear interpolation
+    (docs/s175.md). Above the grid the value at its highest frequency is held
+    (:func:`continue_above` then applies the tail law).
 
     Parameters
     ----------
@@ -374,7 +376,7 @@ def resample_encounter(coefficients: np.ndarray, grid: np.ndarray, encounter_ome
     if np.any(we < grid[0] * (1.0 - 1e-12)):
         raise InputError("encounter_omega", f"must be >= {grid[0]:g} rad/s, the lowest frequency of the data")
     inside = np.clip(we, grid[0], grid[-1])
-    return PchipInterpolator(grid, np.asarray(coefficients, dtype=float), axis=0)(inside)
+    return CubicSpline(grid, np.asarray(coefficients, dtype=float), axis=0)(inside)
 
 
 def continue_above(values: np.ndarray, encounter_omega: np.ndarray, omega_max: float, decay: int) -> np.ndarray:
@@ -516,8 +518,8 @@ def s175_attributes(data: MssHeavePitch, vessel: object, mat_path: str | os.Path
         "actuators_source": "ridecontrol's own choice (not published): positions and counts in S175_ACTUATORS, "
                             "sizes and limits the wpc86 defaults",
         "mss_cg_from_origin_x": data.cg_forward_of_origin,
-        "encounter_resampling": "PCHIP in encounter frequency on the VERES grid; above its top frequency "
-                                "A = A(w_max), B = B(w_max)(w_max/w_e)^2",
+        "encounter_resampling": "cubic spline (not-a-knot) in encounter frequency on the VERES grid; above its top "
+                                "frequency A = A(w_max), B = B(w_max)(w_max/w_e)^2",
         "licence": "MSS toolbox data, MIT licence, Copyright (c) 2004 Thor I. Fossen (LICENSE-MSS-s175.txt)",
         "source": "MSS toolbox vessel structure s175.mat (ShipX/VERES 4.02.3 strip theory, "
                   "github.com/cybergalactic/MSS), imported by ridecontrol.hydro.mss_import",

@@ -204,3 +204,15 @@ def test_s175_long_wave_limits_in_our_axes():
     x5 = complex(r["pitch_rao"].values[0]) / (w**2 / vessel.g)
     assert abs(abs(x3) - 1.0) < 0.01 and abs(np.angle(x3)) < 0.01
     assert abs(abs(x5) - 1.0) < 0.05 and abs(np.angle(x5) - np.pi / 2) < 0.05
+
+
+def test_wrong_shapes_are_refused_naming_the_field():
+    # A with a third speed slot that the velocities do not have, and RAOs with fewer frequencies than 'w'.
+    v = _synthetic()
+    v.A = np.concatenate([v.A, v.A[..., :1]], axis=3)
+    with pytest.raises(DataFileError, match=r"x.mat:A: shape must be \(6, 6, 3, 2\)"):
+        heave_pitch_from_mss(v, source="x.mat")
+    v = _synthetic()
+    v.forceRAO = SimpleNamespace(amp=v.forceRAO.amp, phase=v.forceRAO.phase, w=np.array([0.4, 0.8, 1.2, 1.6]))
+    with pytest.raises(DataFileError, match=r"x.mat:forceRAO.amp\{3\}: shape \(3, 2, 10\) does not match 4"):
+        heave_pitch_from_mss(v, source="x.mat")

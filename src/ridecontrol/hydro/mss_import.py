@@ -199,6 +199,13 @@ def head_sea_index(headings: np.ndarray, heading: float = np.pi, source: str = "
     return i
 
 
+def _speed_slots(value: object, name: str, source: str, n_speeds: int) -> np.ndarray:
+    """An RAO array (freq, heading, speed slot); with one speed, squeeze_me may have dropped the slot axis."""
+    ndim = 2 if n_speeds == 1 and np.ndim(value) == 2 else 3
+    array = _real_array(value, name, source, ndim)
+    return array[:, :, None] if ndim == 2 else array
+
+
 def _rao_phasors(rao: object, name: str, source: str, heading_index: int, n_speeds: int
                  ) -> tuple[np.ndarray, np.ndarray]:
     """Wave frequencies and the Fossen-axes phasors amp·e^{i·phase}, shape (ns, nw, 2), of heave and pitch."""
@@ -211,13 +218,12 @@ def _rao_phasors(rao: object, name: str, source: str, heading_index: int, n_spee
             a_dof, p_dof = amp[dof], phase[dof]
         except (IndexError, TypeError):
             raise DataFileError(f"{label}.amp", "needs one array per dof (six)") from None
-        ndim = 2 if n_speeds == 1 and np.ndim(a_dof) == 2 else 3  # one speed: squeeze_me drops the slot axis
-        a = _real_array(a_dof, f"{name}.amp{{{dof + 1}}}", source, ndim).reshape(omega.size, -1, 1) \
-            if ndim == 2 else _real_array(a_dof, f"{name}.amp{{{dof + 1}}}", source, 3)
-        p = _real_array(p_dof, f"{name}.phase{{{dof + 1}}}", source, ndim).reshape(a.shape)
-        if a.shape != p.shape or a.shape[0] != omega.size or a.shape[2] < n_speeds:
+        a = _speed_slots(a_dof, f"{name}.amp{{{dof + 1}}}", source, n_speeds)
+        p = _speed_slots(p_dof, f"{name}.phase{{{dof + 1}}}", source, n_speeds)
+        if a.shape != p.shape or a.shape[0] != omega.size or a.shape[1] <= heading_index or a.shape[2] < n_speeds:
             raise DataFileError(f"{label}.amp{{{dof + 1}}}", f"shape {a.shape} does not match {omega.size} "
-                                f"frequencies and {n_speeds} speeds (phase shape {p.shape})")
+                                f"frequencies, heading {heading_index + 1} and {n_speeds} speeds "
+                                f"(phase shape {p.shape})")
         out[:, :, col] = (a[:, heading_index, :n_speeds] * np.exp(1j * p[:, heading_index, :n_speeds])).T
     return omega, out
 
@@ -324,7 +330,7 @@ def heave_pitch_from_mss(vessel: object, source: str = "<mss>", heading: float =
     arrays = {}
     for name in ("A", "B", "C"):
         raw = _real_array(_field(vessel, name, source), name, source, 4 if speeds.size > 1 else 3)
-        raw = raw.reshape(raw.shape[:3] + (speeds.size,))
+        raw = raw[..., None] if raw.ndim == 3 else raw
         if raw.shape != (6, 6, grid.size, speeds.size):
             raise DataFileError(f"{source}:{name}", f"shape must be (6, 6, {grid.size}, {speeds.size}), "
                                 f"got {raw.shape}")

@@ -24,22 +24,20 @@ from pathlib import Path
 import numpy as np
 
 from ridecontrol.hydro.forward_speed import stf_radiation
-from ridecontrol.hydro.mss_import import (FSD_HEAVE, FSD_PITCH, MssHeavePitch, heave_pitch_from_mss,
+from ridecontrol.hydro.mss_import import (FSD_HEAVE, FSD_PITCH, MssHeavePitch, find_in_ancestors, heave_pitch_from_mss,
                                           radiation_at_encounter, rao_errors, read_mss_vessel, stf_coupling_errors)
 from ridecontrol.vessel.statespace import motion_impedance
 from ridecontrol.vessel.vessel import Vessel, load_vessel
 
 ROOT = Path(__file__).resolve().parents[1]
+MAT_RELATIVE = "shared/data/mss-vessels/s175.mat"
 TOLERANCE = 0.03
 
 
 def default_mat() -> Path:
-    """``shared/data/mss-vessels/s175.mat`` in the nearest ancestor folder of the repository that has it."""
-    for parent in ROOT.parents:
-        candidate = parent / "shared" / "data" / "mss-vessels" / "s175.mat"
-        if candidate.is_file():
-            return candidate
-    return ROOT.parent / "shared" / "data" / "mss-vessels" / "s175.mat"
+    """``../shared/data/mss-vessels/s175.mat`` beside the repository (or beside a parent folder of it)."""
+    found = find_in_ancestors(ROOT, MAT_RELATIVE)
+    return found if found is not None else ROOT.parent / MAT_RELATIVE
 
 
 def raos_from(data: MssHeavePitch, added: np.ndarray, damping: np.ndarray, excitation: np.ndarray,

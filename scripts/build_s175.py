@@ -11,18 +11,16 @@ import sys
 from pathlib import Path
 
 from ridecontrol.hydro.dataset import save_hydro_dataset
-from ridecontrol.hydro.mss_import import build_s175_dataset
+from ridecontrol.hydro.mss_import import build_s175_dataset, find_in_ancestors
 
 ROOT = Path(__file__).resolve().parents[1]
+MAT_RELATIVE = "shared/data/mss-vessels/s175.mat"
 
 
 def default_mat() -> Path:
-    """``shared/data/mss-vessels/s175.mat`` in the nearest ancestor of the repository that has it (``../shared``)."""
-    for parent in ROOT.parents:
-        candidate = parent / "shared" / "data" / "mss-vessels" / "s175.mat"
-        if candidate.is_file():
-            return candidate
-    return ROOT.parent / "shared" / "data" / "mss-vessels" / "s175.mat"
+    """``../shared/data/mss-vessels/s175.mat`` beside the repository (or beside a parent folder of it)."""
+    found = find_in_ancestors(ROOT, MAT_RELATIVE)
+    return found if found is not None else ROOT.parent / MAT_RELATIVE
 
 
 def main(argv: list[str]) -> int:

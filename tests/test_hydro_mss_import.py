@@ -9,8 +9,8 @@ from scipy.io import savemat
 
 from ridecontrol.errors import DataFileError, InputError
 from ridecontrol.hydro.dataset import load_hydro_dataset
-from ridecontrol.hydro.mss_import import (build_s175_dataset, heave_pitch_from_mss, rao_errors, read_mss_vessel,
-                                          shift_to_cg, stf_coupling_errors, to_hydro_dataset)
+from ridecontrol.hydro.mss_import import (build_s175_dataset, find_in_ancestors, heave_pitch_from_mss, rao_errors,
+                                          read_mss_vessel, shift_to_cg, stf_coupling_errors, to_hydro_dataset)
 from ridecontrol.vessel.vessel import Vessel, builtin_data_path, load_vessel
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -20,11 +20,8 @@ STF_TOLERANCE = 0.03  # of each coefficient's peak (issue 11)
 
 def _mss_dir() -> Path | None:
     """``shared/data/mss-vessels`` next to the repository (``../shared``) or next to a parent folder."""
-    for parent in ROOT.parents:
-        candidate = parent / "shared" / "data" / "mss-vessels"
-        if (candidate / "s175.mat").is_file():
-            return candidate
-    return None
+    found = find_in_ancestors(ROOT, "shared/data/mss-vessels/s175.mat")
+    return None if found is None else found.parent
 
 
 MSS_DIR = _mss_dir()

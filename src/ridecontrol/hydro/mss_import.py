@@ -600,3 +600,26 @@ def stf_coupling_errors(data: MssHeavePitch, speed_index: int) -> dict[str, floa
             ref = theirs[:, k, j]
             out[name + label] = float(np.max(np.abs(ours[:, k, j] - ref)) / np.max(np.abs(ref)))
     return out
+
+
+def find_in_ancestors(start: str | os.PathLike[str], relative: str) -> Path | None:
+    """The first ``<folder>/<relative>`` that exists, for ``start`` and then each of its parents.
+
+    Parameters
+    ----------
+    start : path-like
+        Where to start (a repository root, say).
+    relative : str
+        Path to look for below each ancestor, e.g. ``"shared/data/mss-vessels/s175.mat"``.
+
+    Returns
+    -------
+    pathlib.Path or None
+        The path found, or None.
+    """
+    here = Path(start).resolve()
+    for parent in (here, *here.parents):
+        candidate = parent / relative
+        if candidate.exists():
+            return candidate
+    return None

@@ -37,10 +37,7 @@ def test_grid_runs_resumes_and_tabulates(tmp_path, synthetic_hydro_file, control
     assert float(grid["limit_violation"].max()) == 0.0
     # Resume: finished cases are not redone (their files keep their modification time) and give the same table.
     stamps = {p.name: p.stat().st_mtime_ns for p in (out / "cases").iterdir()}
-    called = []
-    again = run_grid(CASES, lambda case: called.append(case) or controller_files, settings(synthetic_hydro_file), out,
-                     show_progress=False)
-    assert called == []
+    again = run_grid(CASES, lambda case: controller_files, settings(synthetic_hydro_file), out, show_progress=False)
     assert {p.name: p.stat().st_mtime_ns for p in (out / "cases").iterdir()} == stamps
     assert again.identical(grid)
     headers, rows = grid_rows(grid)
@@ -51,10 +48,14 @@ def test_interrupted_grid_only_runs_missing_cases(tmp_path, synthetic_hydro_file
     out = tmp_path / "study"
     run_grid(CASES[:1], lambda case: controller_files, settings(synthetic_hydro_file), out, n_jobs=1,
              show_progress=False)
-    called = []
-    run_grid(CASES, lambda case: called.append(case) or controller_files, settings(synthetic_hydro_file), out,
-             n_jobs=1, show_progress=False)
-    assert called == [CASES[1]]
+    first = {p.name: p.stat().st_mtime_ns for p in (out / "cases").iterdir()}
+    messages = []
+    run_grid(CASES, lambda case: controller_files, settings(synthetic_hydro_file), out, n_jobs=1,
+             show_progress=False, say=messages.append)
+    # The finished case's entry is untouched and reported as reused; one new entry appears for the missing case.
+    now = {p.name: p.stat().st_mtime_ns for p in (out / "cases").iterdir()}
+    assert {k: now[k] for k in first} == first and len(now) == 2
+    assert any("1 of 2 reused" in m for m in messages)
 
 
 def test_grid_on_a_dask_cluster_matches_local(tmp_path, synthetic_hydro_file, controller_files):

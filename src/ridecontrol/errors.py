@@ -2,13 +2,32 @@
 
 Every user-facing error names the offending field and, where it applies, the
 allowed range, so that the CLI can print it as one clear line.
+
+Every error pickles and unpickles to an equal error (same class, ``args`` and
+attributes), whatever its ``__init__`` signature, so that an error raised on a
+Dask or joblib worker reaches the user as itself.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 
 class RideControlError(Exception):
     """Base class of all errors raised deliberately by ridecontrol."""
+
+    def __reduce__(self):
+        # Exception's default reduce calls cls(*self.args), which breaks for subclasses whose
+        # __init__ takes other arguments than the message (InputError(field, message)).
+        return (_rebuild_error, (type(self), self.args, dict(self.__dict__)))
+
+
+def _rebuild_error(cls: type, args: tuple, state: dict) -> RideControlError:
+    """Recreate a pickled error without calling its ``__init__``."""
+    error = cls.__new__(cls)
+    error.args = args
+    error.__dict__.update(state)
+    return error
 
 
 class InputError(RideControlError, ValueError):
@@ -35,6 +54,28 @@ class DataFileError(InputError):
 
 class UnstableSystemError(RideControlError, ValueError):
     """A controller or closed loop that is not internally stable."""
+
+
+class IncompleteRunError(RideControlError):
+    """Some work units of a study failed; the others finished and are kept.
+
+    Parameters
+    ----------
+    failures : sequence of (str, str)
+        (unit label, error message) of each failed unit.
+    total : int
+        Number of units of the run.
+    unit : str
+        What a unit is, e.g. ``"case"`` or ``"sample"``.
+    """
+
+    def __init__(self, failures: Sequence[tuple[str, str]], total: int, unit: str = "case") -> None:
+        self.failures = tuple((str(label), str(message)) for label, message in failures)
+        self.total = int(total)
+        self.unit = unit
+        listed = "; ".join(f"{label}: {message}" for label, message in self.failures)
+        super().__init__(f"{len(self.failures)} of {self.total} {unit}s failed ({listed}); the others are kept, "
+                         f"run the same command again to retry only the failed {unit}s")
 
 
 def require_finite(field: str, value: float) -> float:

@@ -1,16 +1,30 @@
-"""``ridecontrol table4`` and ``ridecontrol robustness``: the paper's Table 4 analogue and Monte Carlo."""
+"""``ridecontrol table4`` and ``ridecontrol robustness``: the paper's Table 4 analogue and Monte Carlo.
+
+Both run their work units in local processes or on a Dask cluster
+(``--scheduler``), keep every finished unit as a content-keyed cache entry (so
+a rerun computes only what is missing or changed), and write their tables as
+one output set (:func:`ridecontrol.io.output_set`): all files or none. SIGTERM
+is handled like SIGINT, so the clean-up runs in both cases; the exit status is
+130 after SIGINT and 143 after SIGTERM, 2 when some units failed (the others
+are kept) or an input is bad.
+"""
 
 from __future__ import annotations
 
+import contextlib
+import signal
+import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 import click
 
 from ..constants import KNOT
 from ..errors import InputError
-from ..io import write_netcdf, write_text
+from ..io import output_set, write_netcdf, write_text
 from ..metrics.tables import to_csv, to_markdown, to_text
 from ..simulation.scenario import Scenario
+from ..study.cache import prepare_folder
 from ..study.controllers import DesignPoint, cached_controllers
 from ..study.evaluation import ALLOCATORS, AllocatorChoice
 from ..study.grid import DEFAULT_GRID, GridCase, GridSettings, run_grid
@@ -43,10 +57,55 @@ def parse_cases(text: str | None) -> tuple[GridCase, ...]:
     for item in text.split(","):
         try:
             ssn, kn = item.split(":")
-            cases.append(GridCase(int(ssn), float(kn)))
+            case = GridCase(int(ssn), float(kn))
         except ValueError:
             raise InputError("cases", f"expected SSN:KN pairs like 5:41.0, got {item!r}") from None
+        if case.case_id in (c.case_id for c in cases):
+            raise InputError("cases", f"{item!r} is given twice (as {case.case_id}); give each case once")
+        cases.append(case)
     return tuple(cases)
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised like Ctrl-C so that every clean-up handler of an interrupt runs."""
+
+
+@contextlib.contextmanager
+def interrupt_handling(kept: Path, unit: str) -> Iterator[None]:
+    """Treat SIGTERM like SIGINT inside the block; on either, exit 130 (SIGINT) or 143 (SIGTERM) with a resume hint.
+
+    Parameters
+    ----------
+    kept : pathlib.Path
+        Where the finished units are kept (named in the message).
+    unit : str
+        What a unit is (``"case"``, ``"sample"``).
+
+    Yields
+    ------
+    None
+    """
+    def on_term(signum, frame):
+        raise Terminated()
+
+    previous = signal.signal(signal.SIGTERM, on_term)
+    try:
+        yield
+    except KeyboardInterrupt as exc:
+        click.echo(f"interrupted: no table written; finished {unit}s are kept in {kept}, run the same command "
+                   f"again to resume", err=True)
+        sys.exit(143 if isinstance(exc, Terminated) else 130)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _say(message: str) -> None:
+    click.echo(message, err=True)
+
+
+def _check_jobs(jobs: int) -> None:
+    if jobs < 1:
+        raise InputError("jobs", f"{jobs} worker processes: give at least 1")
 
 
 @click.command("table4")
@@ -57,32 +116,39 @@ def parse_cases(text: str | None) -> tuple[GridCase, ...]:
 @click.option("--seed", type=int, default=1, show_default=True)
 @click.option("--allocator", "allocator_name", type=click.Choice(sorted(ALLOCATORS)), default="exact",
               show_default=True)
-@click.option("--jobs", type=int, default=2, show_default=True, help="Worker processes.")
-@click.option("--scheduler", default=None, help="Address of an existing Dask scheduler to run the cases on.")
+@click.option("--jobs", type=int, default=2, show_default=True, help="Local worker processes.")
+@click.option("--scheduler", default=None,
+              help="Address of a Dask scheduler to run the cases on (docs/cluster.md), e.g. tcp://10.0.0.5:8786.")
 @click.option("--design-cache", type=click.Path(file_okay=False), default=".ridecontrol/controllers",
               show_default=True)
 def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, scheduler, design_cache) -> None:
     """Vertical motions over a grid of sea states × speeds: uncontrolled, PD and μ (resumable)."""
+    _check_jobs(jobs)
     vessel = load_vessel(vessel_name)
     grid_cases = parse_cases(cases)
     for case in grid_cases:
         nato_sea_state(case.sea_state)
         vessel.check_speed(case.speed, field="cases speed")
     design_sea = nato_sea_state(DESIGN_SEA_STATE)
+    out = Path(outdir)
+    names = [out / f"table4.{ext}" for ext in ("nc", "csv", "md")]
 
-    def controllers_for(case: GridCase) -> dict[str, str]:
+    def controllers_for(case: GridCase) -> dict[str, Path]:
         point = DesignPoint(speed=case.speed, sea_state=design_sea)
         files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache, say=click.echo)
-        return {"pd": str(files["pd"]), "pd-rms": str(files["pd-rms"]), "mu": str(files["mu"])}
+        return {k: files[k] for k in ("pd", "pd-rms", "mu")}
 
     settings = GridSettings(vessel=vessel_name, duration=duration, seed=seed,
                             allocator=AllocatorChoice(ALLOCATORS[allocator_name]))
-    result = run_grid(grid_cases, controllers_for, settings, outdir, n_jobs=jobs, scheduler=scheduler)
-    headers, rows = grid_rows(result)
-    out = Path(outdir)
-    write_netcdf(result, out / "table4.nc")
-    write_text(to_csv(headers, rows), out / "table4.csv")
-    write_text(to_markdown(headers, rows), out / "table4.md")
+    # The case folder exists before the output set is staged, so the staging lies inside the output folder.
+    prepare_folder(out / "cases", field="outdir")
+    with interrupt_handling(out / "cases", "case"), output_set(out, planned=names) as outputs:
+        result = run_grid(grid_cases, controllers_for, settings, out, n_jobs=jobs, scheduler=scheduler,
+                          vessel=vessel, say=_say)
+        headers, rows = grid_rows(result)
+        write_netcdf(result, outputs.path(names[0]))
+        write_text(to_csv(headers, rows), outputs.path(names[1]))
+        write_text(to_markdown(headers, rows), outputs.path(names[2]))
     click.echo(to_text(headers, rows))
     click.echo(f"wrote {out}/table4.md, table4.csv, table4.nc")
 
@@ -96,33 +162,39 @@ def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, sch
 @click.option("--duration", type=float, default=600.0, show_default=True, help="Record per sample [s].")
 @click.option("--speed-kn", type=float, default=WPC86_DESIGN_SPEED_KN, show_default=True)
 @click.option("--sea-state", type=int, default=5, show_default=True)
-@click.option("--jobs", type=int, default=2, show_default=True)
+@click.option("--jobs", type=int, default=2, show_default=True, help="Local worker processes.")
+@click.option("--scheduler", default=None, help="Address of a Dask scheduler to run the samples on (docs/cluster.md).")
 @click.option("--outdir", type=click.Path(file_okay=False), default="robustness", show_default=True)
 @click.option("--design-cache", type=click.Path(file_okay=False), default=".ridecontrol/controllers",
               show_default=True)
-def robustness(vessel_name, samples, seed, wave_seed, uncertainty, duration, speed_kn, sea_state, jobs, outdir,
-               design_cache) -> None:
+def robustness(vessel_name, samples, seed, wave_seed, uncertainty, duration, speed_kn, sea_state, jobs, scheduler,
+               outdir, design_cache) -> None:
     """Monte Carlo over the ±uncertainty coefficient box, plus the μ-analysis worst case."""
     from ..study.worst_case import worst_case_delta
 
+    _check_jobs(jobs)
     vessel = load_vessel(vessel_name)
     speed = vessel.check_speed(speed_kn * KNOT, field="speed_kn")
     sea = nato_sea_state(sea_state)
-    point = DesignPoint(speed=speed, sea_state=sea, uncertainty=uncertainty)
-    files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache, say=click.echo)
-    delta, mu_peak, omega = worst_case_delta(vessel, point, files["mu"])
-    click.echo(f"μ-analysis worst case: robust-stability μ lower bound {mu_peak:.3f} at {omega:.3f} rad/s; "
-               f"δ on the box boundary = [{', '.join(f'{d:+.2f}' for d in delta)}]")
-    settings = RobustnessSettings(vessel=vessel_name, scenario=Scenario(sea, speed, duration=duration,
-                                                                        seed=wave_seed, dt=0.01),
-                                  uncertainty=uncertainty, allocator=AllocatorChoice(ALLOCATORS["exact"]))
-    mc = monte_carlo({k: str(files[k]) for k in ("pd", "pd-rms", "mu")}, settings, n_samples=samples, seed=seed,
-                     extra_points={"nominal": [0.0] * 8, "mu_worst": delta}, n_jobs=jobs)
-    headers, rows = spread_rows(mc, mc.sel(sample="nominal"))
     out = Path(outdir)
-    write_netcdf(mc, out / "robustness.nc")
-    write_text(to_csv(headers, rows), out / "robustness.csv")
-    write_text(to_markdown(headers, rows), out / "robustness.md")
+    names = [out / f"robustness.{ext}" for ext in ("nc", "csv", "md")]
+    point = DesignPoint(speed=speed, sea_state=sea, uncertainty=uncertainty)
+    prepare_folder(out / "samples", field="outdir")
+    with interrupt_handling(out / "samples", "sample"), output_set(out, planned=names) as outputs:
+        files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache, say=click.echo)
+        delta, mu_peak, omega = worst_case_delta(vessel, point, files["mu"])
+        click.echo(f"μ-analysis worst case: robust-stability μ lower bound {mu_peak:.3f} at {omega:.3f} rad/s; "
+                   f"δ on the box boundary = [{', '.join(f'{d:+.2f}' for d in delta)}]")
+        scenario = Scenario(sea, speed, duration=duration, seed=wave_seed, dt=0.01)
+        settings = RobustnessSettings(vessel=vessel_name, scenario=scenario, uncertainty=uncertainty,
+                                      allocator=AllocatorChoice(ALLOCATORS["exact"]))
+        mc = monte_carlo({k: files[k] for k in ("pd", "pd-rms", "mu")}, settings, n_samples=samples, seed=seed,
+                         extra_points={"nominal": [0.0] * 8, "mu_worst": delta}, n_jobs=jobs, scheduler=scheduler,
+                         cache_dir=out / "samples", vessel=vessel, say=_say)
+        headers, rows = spread_rows(mc, mc.sel(sample="nominal"))
+        write_netcdf(mc, outputs.path(names[0]))
+        write_text(to_csv(headers, rows), outputs.path(names[1]))
+        write_text(to_markdown(headers, rows), outputs.path(names[2]))
     click.echo(to_text(headers, rows))
     n_unstable = int((~mc["stable"]).sum())
     click.echo(f"closed loops unstable: {n_unstable} of {mc['stable'].size}; wrote {out}/robustness.md")
@@ -130,4 +202,4 @@ def robustness(vessel_name, samples, seed, wave_seed, uncertainty, duration, spe
         raise SystemExit(1)
 
 
-__all__ = ["parse_cases", "robustness", "table4"]
+__all__ = ["Terminated", "interrupt_handling", "parse_cases", "robustness", "table4"]

@@ -6,21 +6,31 @@ the ``pd`` and ``pid`` baselines are tuned on the same weighted generalised plan
 (:func:`ridecontrol.baseline.tuning.tune_baseline`), and ``pd-rms`` is a PD tuned
 for the least RMS motion in the design sea with the μ controller's RMS actuator
 demand as its budget (:func:`ridecontrol.baseline.tuning.tune_baseline_rms`) — the
-like-for-like baseline. Files land in a cache folder
-and are reused when present, so an interrupted or repeated study does not
-design again.
+like-for-like baseline. Files land in a cache folder and are reused when
+present, so an interrupted or repeated study does not design again.
+
+The cache is keyed by content (:mod:`ridecontrol.study.cache`): an entry's name
+is ``<vessel>_<point>-<kind>-<key>.nc`` with the vessel name sanitised, and its
+key hashes the vessel's hydrodynamic data (values and attributes), the design
+point, the kind and the result-format version. Another vessel content under
+the same name, another design option, a file copied over another entry's name
+or a truncated file is designed again (and said so), never reused; no name
+taken from a data file can place a file outside the cache folder.
 """
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..constants import KNOT
 from ..controller import LinearController, load_controller
+from ..errors import DataFileError
 from ..vessel.vessel import Vessel
 from ..waves.spectra import SeaState
+from .cache import cache_key, changed_inputs, entry_path, prepare_folder, read_entry, safe_name, stored_seconds, write_entry
 
 
 @dataclass(frozen=True)
@@ -42,8 +52,8 @@ class DesignPoint:
     uncertainty: float = 0.2
 
     def key(self, vessel: Vessel) -> str:
-        """File-name-safe identifier of the point for this vessel."""
-        return (f"{vessel.name}_{self.speed / KNOT:.2f}kn_hs{self.sea_state.hs:.2f}_tp{self.sea_state.tp:.2f}"
+        """File-name-safe identifier of the point for this vessel (the vessel name sanitised)."""
+        return (f"{safe_name(vessel.name, 40)}_{self.speed / KNOT:.2f}kn_hs{self.sea_state.hs:.2f}_tp{self.sea_state.tp:.2f}"
                 f"_p{self.uncertainty:.2f}")
 
 
@@ -69,6 +79,49 @@ def design_mu(vessel: Vessel, point: DesignPoint, say: Callable[[str], None] | N
                                 name=f"{point.key(vessel)}-mu", progress=say)
 
 
+def controller_inputs(vessel: Vessel, point: DesignPoint, kind: str) -> dict:
+    """Everything that determines a designed controller (its cache key's inputs).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel (its data enter by content).
+    point : DesignPoint
+        Design point.
+    kind : str
+        Controller kind.
+
+    Returns
+    -------
+    dict
+        Inputs for :func:`ridecontrol.study.cache.cache_key`.
+    """
+    return {"result": "designed-controller", "kind": kind, "vessel": vessel, "design_point": point}
+
+
+def controller_entry(vessel: Vessel, point: DesignPoint, kind: str, cache_dir: str | Path) -> tuple[Path, str]:
+    """Cache file and key of one controller.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    point : DesignPoint
+        Design point.
+    kind : str
+        Controller kind.
+    cache_dir : path-like
+        Cache folder.
+
+    Returns
+    -------
+    (pathlib.Path, str)
+        The entry's file (inside ``cache_dir``) and its key.
+    """
+    key = cache_key(controller_inputs(vessel, point, kind))
+    return entry_path(cache_dir, f"{point.key(vessel)}-{kind}", key), key
+
+
 def cached_controllers(vessel: Vessel, point: DesignPoint, kinds: tuple[str, ...], cache_dir: str | Path,
                        say: Callable[[str], None] | None = None) -> dict[str, Path]:
     """Controller files of the given kinds at a design point, designing the missing ones.
@@ -82,39 +135,72 @@ def cached_controllers(vessel: Vessel, point: DesignPoint, kinds: tuple[str, ...
     kinds : tuple of str
         Any of ``"mu"``, ``"pd"``, ``"pid"``, ``"pd-rms"``.
     cache_dir : path-like
-        Folder of the cached files ``<key>-<kind>.nc``.
+        Folder of the cached files (see the module docstring).
     say : callable, optional
-        Progress messages.
+        Progress messages, including why an entry is designed again and the time a reuse saved.
 
     Returns
     -------
     dict
         Kind → file.
     """
+    say = say or (lambda _msg: None)
+    prepare_folder(cache_dir, field="design-cache")
+    entries = {k: controller_entry(vessel, point, k, cache_dir) for k in kinds}
+    missing, saved = [], 0.0
+    for kind, (path, key) in entries.items():
+        seconds, reason = _valid_entry(path, key)
+        if seconds is not None:
+            saved += seconds
+            continue
+        reason = reason or changed_inputs(path, controller_inputs(vessel, point, kind))
+        if reason:
+            say(f"controller cache: {reason}; designing it again")
+        missing.append(kind)
+    if len(missing) < len(kinds):
+        say(f"controller cache: {len(kinds) - len(missing)} of {len(kinds)} for {point.key(vessel)} reused from "
+            f"{Path(cache_dir)} (designing them took {saved:.1f} s)")
+    if missing:
+        say(f"designing {', '.join(missing)} for {point.key(vessel)}")
+        for kind, (controller, seconds) in _design(vessel, point, missing, say).items():
+            path, key = entries[kind]
+            write_entry(controller.to_dataset(), path, key, controller_inputs(vessel, point, kind), seconds)
+    return {k: entries[k][0] for k in kinds}
+
+
+def _valid_entry(path: Path, key: str) -> tuple[float | None, str | None]:
+    """(design seconds, None) if the entry holds a valid controller for this key, else (None, why not or None)."""
+    entry, reason = read_entry(path, key)
+    if entry is None:
+        return None, reason
+    try:
+        load_controller(path)
+    except DataFileError as exc:
+        return None, f"{path} is not a valid controller ({exc})"
+    return stored_seconds(entry), None
+
+
+def _design(vessel: Vessel, point: DesignPoint, kinds: list[str],
+            say: Callable[[str], None]) -> dict[str, tuple[LinearController, float]]:
+    """Design the μ controller of the point and tune the requested baselines on it, timing each."""
     from ..baseline.tuning import tune_baseline, tune_baseline_rms
     from ..robust.design import closed_loop_rms
 
-    folder = Path(cache_dir)
-    folder.mkdir(parents=True, exist_ok=True)
-    paths = {k: folder / f"{point.key(vessel)}-{k}.nc" for k in kinds}
-    missing = [k for k in kinds if not paths[k].exists()]
-    if not missing:
-        return paths
-    say = say or (lambda _msg: None)
-    say(f"designing {', '.join(missing)} for {point.key(vessel)}")
+    start = time.perf_counter()
     design = design_mu(vessel, point, say)
-    if "mu" in missing:
-        design.controller.save(paths["mu"])
-    for kind in (k for k in missing if k in ("pd", "pid")):
+    out = {"mu": (design.controller, time.perf_counter() - start)}
+    for kind in (k for k in kinds if k in ("pd", "pid")):
+        start = time.perf_counter()
         tuned = tune_baseline(design.generalised_plant, kind, name=f"{point.key(vessel)}-{kind}")
-        tuned.controller.save(paths[kind])
-    if "pd-rms" in missing:
+        out[kind] = (tuned.controller, time.perf_counter() - start)
+    if "pd-rms" in kinds:
+        start = time.perf_counter()
         case = design.case
         budget = closed_loop_rms(case.coefficients, design.controller.system, case.encounter_grid,
                                  case.motion_density)["demand"]
         tuned = tune_baseline_rms(case, budget, name=f"{point.key(vessel)}-pd-rms")
-        tuned.controller.save(paths["pd-rms"])
-    return paths
+        out["pd-rms"] = (tuned.controller, time.perf_counter() - start)
+    return {k: out[k] for k in kinds}
 
 
 def load_all(paths: dict[str, Path]) -> dict[str, LinearController]:

@@ -1,29 +1,39 @@
 """The Table-4 analogue: a grid of sea states × speeds, run in parallel and resumable.
 
-Each case runs the uncontrolled vessel, the PD baseline and the μ controller
-(the controllers designed for the case's speed beforehand, in the parent
-process) and writes its summary to ``<outdir>/cases/<case_id>.nc`` atomically;
-a case whose file exists is not run again. Cases run in joblib processes, or
-on an existing Dask cluster through joblib's Dask backend.
+Each case runs the uncontrolled vessel and each controller designed for the
+case's speed (designed beforehand, in this process). A case is a work unit
+that carries data, not paths (:class:`CaseWork`: the case, the vessel's
+hydrodynamic data, the controllers' matrices, the settings), so it runs the
+same in this process, in local worker processes or on the workers of a Dask
+cluster that share no files with the client. The worker returns the case's
+summary; this process stores it as a content-keyed cache entry
+``<outdir>/cases/<case_id>-<key>.nc`` (:mod:`ridecontrol.study.cache`): a case
+whose entry exists for the same vessel data, controllers and settings is not
+run again, a changed input runs it again and says why.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+import os
+import time
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import xarray as xr
 
 from ..constants import KNOT
-from ..controller import load_controller
-from ..io import write_netcdf
+from ..controller import LinearController, load_controller
+from ..errors import IncompleteRunError
 from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario
-from ..vessel.vessel import load_vessel
+from ..vessel.vessel import Vessel, load_vessel
 from ..waves.spectra import nato_sea_state
+from .cache import (cache_key, changed_inputs, digest, entry_path, options_of, prepare_folder, read_entry, stored_seconds,
+                    strip_cache_attrs, write_entry)
 from .evaluation import AllocatorChoice, run_controller, summarise, summary_dataset
+from .parallel import ControllerData, WorkUnit, run_units, stderr_say
 
 
 @dataclass(frozen=True)
@@ -43,7 +53,7 @@ class GridCase:
 
     @property
     def case_id(self) -> str:
-        """File-name-safe identifier, e.g. ``ssn5_41.00kn``."""
+        """Identifier, e.g. ``ssn5_41.00kn`` (sanitised again where it becomes a file name)."""
         return f"ssn{self.sea_state}_{self.speed_kn:.2f}kn"
 
     @property
@@ -96,104 +106,216 @@ def _default_allocator() -> AllocatorChoice:
     return AllocatorChoice(ExactAllocator)
 
 
-def evaluate_case(case: GridCase, controller_files: dict[str, str], settings: GridSettings) -> xr.Dataset:
-    """Run one grid case: uncontrolled, then each controller file, on the same waves.
+ControllerSource = LinearController | str | os.PathLike
+"""A controller, or the file it is stored in (read in this process, never on a worker)."""
+
+
+def evaluate_case(case: GridCase, controllers: Mapping[str, ControllerSource], settings: GridSettings,
+                  vessel: Vessel | None = None) -> xr.Dataset:
+    """Run one grid case: uncontrolled, then each controller, on the same waves.
 
     Parameters
     ----------
     case : GridCase
         Sea state and speed.
-    controller_files : dict
-        Run label (e.g. ``"pd"``, ``"mu"``) → controller NetCDF file designed for this speed.
+    controllers : mapping
+        Run label (e.g. ``"pd"``, ``"mu"``) → controller designed for this speed (or its file).
     settings : GridSettings
         Shared settings.
+    vessel : Vessel, optional
+        The vessel's data; default: loaded from ``settings.vessel``.
 
     Returns
     -------
     xarray.Dataset
-        Summary over ``run`` (``none`` first), with the case in attributes.
+        Summary over ``run`` (``none`` first), with the case and the options in attributes.
     """
-    vessel = load_vessel(settings.vessel)
+    vessel = vessel or load_vessel(settings.vessel)
     sea = nato_sea_state(case.sea_state)
     scenario = Scenario(sea, case.speed, duration=settings.duration, seed=settings.seed, dt=settings.dt)
     rows = {"none": summarise(run_controller(vessel, scenario, None, settings.allocator).dataset,
                               settings.start_time)}
-    for label, path in controller_files.items():
-        run = run_controller(vessel, scenario, load_controller(path), settings.allocator, settings.loop)
+    for label, source in controllers.items():
+        run = run_controller(vessel, scenario, as_controller(source), settings.allocator, settings.loop)
         rows[label] = summarise(run.dataset, settings.start_time)
     attrs = {"case_id": case.case_id, "sea_state": case.sea_state, "hs": sea.hs, "tp": sea.tp,
              "speed_kn": case.speed_kn, "speed": case.speed, "duration": settings.duration, "seed": settings.seed,
-             "allocator": settings.allocator.label, "start_time": settings.start_time}
+             "allocator": settings.allocator.label, "start_time": settings.start_time, "dt": settings.dt,
+             "vessel": vessel.name, "options_json": _json(options_of(settings))}
     return summary_dataset(rows, attrs)
 
 
-def _run_and_store(case: GridCase, controller_files: dict[str, str], settings: GridSettings, path: str) -> str:
-    write_netcdf(evaluate_case(case, controller_files, settings), path)
-    return path
+def as_controller(source: ControllerSource) -> LinearController:
+    """The controller itself, read from its file if a path is given.
+
+    Parameters
+    ----------
+    source : LinearController or path-like
+        Controller or controller file.
+
+    Returns
+    -------
+    LinearController
+        The controller.
+    """
+    return source if isinstance(source, LinearController) else load_controller(source)
 
 
-def run_grid(cases: Sequence[GridCase], controllers_for: Callable[[GridCase], dict[str, str]],
+@dataclass(frozen=True)
+class CaseWork:
+    """The work unit of one case: everything it needs as data, nothing as a path.
+
+    Parameters
+    ----------
+    case : GridCase
+        The case.
+    vessel : Vessel
+        The vessel with its hydrodynamic data.
+    controllers : tuple of (str, ControllerData)
+        Run label and controller, in run order.
+    settings : GridSettings
+        Shared settings.
+    """
+
+    case: GridCase
+    vessel: Vessel
+    controllers: tuple[tuple[str, ControllerData], ...]
+    settings: GridSettings
+
+    def inputs(self) -> dict:
+        """Everything that determines the case's result (the cache key's inputs)."""
+        return {"result": "table4-case", "vessel": self.vessel, "case": self.case,
+                "controllers": [list(pair) for pair in self.controllers], "options": options_of(self.settings)}
+
+
+def run_case(work: CaseWork) -> tuple[xr.Dataset, float]:
+    """Worker side of a case: evaluate it from the data of the work unit.
+
+    Parameters
+    ----------
+    work : CaseWork
+        The case and its data.
+
+    Returns
+    -------
+    (xarray.Dataset, float)
+        The case summary (:func:`evaluate_case`) and the compute time [s].
+    """
+    start = time.perf_counter()
+    controllers = {label: data.build() for label, data in work.controllers}
+    summary = evaluate_case(work.case, controllers, work.settings, work.vessel)
+    return summary, time.perf_counter() - start
+
+
+@dataclass(frozen=True)
+class _CasePlan:
+    """A case with its work unit, cache key and entry."""
+
+    work: CaseWork
+    key: str
+    path: Path
+
+    @property
+    def case_id(self) -> str:
+        return self.work.case.case_id
+
+
+def _plan(case: GridCase, controllers: Mapping[str, ControllerSource], vessel: Vessel, settings: GridSettings,
+          case_dir: Path) -> _CasePlan:
+    """The work unit, key and entry path of a case."""
+    data = tuple((label, ControllerData.from_controller(as_controller(c))) for label, c in controllers.items())
+    work = CaseWork(case, vessel, data, settings)
+    key = cache_key(work.inputs())
+    return _CasePlan(work, key, entry_path(case_dir, case.case_id, key))
+
+
+def run_grid(cases: Sequence[GridCase], controllers_for: Callable[[GridCase], Mapping[str, ControllerSource]],
              settings: GridSettings, outdir: str | Path, *, n_jobs: int = 2, scheduler: str | None = None,
-             show_progress: bool = True) -> xr.Dataset:
+             show_progress: bool = True, vessel: Vessel | None = None,
+             say: Callable[[str], None] | None = None) -> xr.Dataset:
     """Run (or resume) a grid of cases and gather their summaries.
 
     Parameters
     ----------
     cases : sequence of GridCase
-        The grid.
+        The grid (no duplicates).
     controllers_for : callable
-        Case → {run label: controller file}; called in this process before the
-        cases are dispatched (so designs are made once per speed, not per worker).
+        Case → {run label: controller or controller file}; called in this process for every case
+        (designs are made once per speed and cached, not per worker); the controllers' data go to the workers.
     settings : GridSettings
         Shared settings.
     outdir : path-like
-        Study folder; case results go to ``outdir/cases``.
+        Study folder; case entries go to ``outdir/cases``.
     n_jobs : int
-        Worker processes (joblib ``loky`` backend).
+        Local worker processes (1: in this process).
     scheduler : str, optional
-        Address of an existing Dask scheduler; the cases then run there through
-        joblib's Dask backend.
+        Address of a Dask scheduler; the cases then run on its workers.
     show_progress : bool
         Progress bar over cases.
+    vessel : Vessel, optional
+        The vessel's data; default: loaded from ``settings.vessel``.
+    say : callable, optional
+        Messages (reuse, recomputation, failures); default: stderr.
 
     Returns
     -------
     xarray.Dataset
-        Summaries over (``case``, ``run``).
+        Summaries over (``case``, ``run``), the options in attributes.
+
+    Raises
+    ------
+    IncompleteRunError
+        If some cases failed (after every other case has finished and been stored).
     """
-    import joblib
+    vessel = vessel or load_vessel(settings.vessel)
+    case_dir = prepare_folder(Path(outdir) / "cases", field="outdir")
+    plans = [_plan(c, controllers_for(c), vessel, settings, case_dir) for c in cases]
+    todo = _missing(plans, say or stderr_say)
+    by_id = {p.case_id: p for p in todo}
+    vessel_sha = digest(vessel)
 
-    case_dir = Path(outdir) / "cases"
-    case_dir.mkdir(parents=True, exist_ok=True)
-    todo = [c for c in cases if not (case_dir / f"{c.case_id}.nc").exists()]
-    jobs = [joblib.delayed(_run_and_store)(c, controllers_for(c), settings, str(case_dir / f"{c.case_id}.nc"))
-            for c in todo]
-    bar = _progress(show_progress, len(cases), len(cases) - len(todo))
-    if jobs:
-        if scheduler:
-            from distributed import Client
+    def store(case_id: str, outcome: tuple[xr.Dataset, float]) -> None:
+        summary, seconds = outcome
+        plan = by_id[case_id]
+        summary.attrs["vessel_sha256"] = vessel_sha
+        write_entry(summary, plan.path, plan.key, plan.work.inputs(), seconds)
 
-            with Client(scheduler), joblib.parallel_config(backend="dask"):
-                _consume(joblib.Parallel(return_as="generator_unordered")(jobs), bar)
-        else:
-            _consume(joblib.Parallel(n_jobs=n_jobs, return_as="generator_unordered")(jobs), bar)
-    if bar is not None:
-        bar.close()
-    return gather_cases([case_dir / f"{c.case_id}.nc" for c in cases])
-
-
-def _consume(results, bar) -> None:
-    for _ in results:
-        if bar is not None:
-            bar.update(1)
+    units = [WorkUnit(p.case_id, run_case, p.work) for p in todo]
+    failures = run_units(units, store, n_jobs=n_jobs, scheduler=scheduler, total=len(plans), unit_name="case",
+                         show_progress=show_progress, say=say)
+    if failures:
+        raise IncompleteRunError(failures, total=len(plans), unit="case")
+    return gather_cases([p.path for p in plans])
 
 
-def _progress(enabled: bool, total: int, done: int):
-    if not enabled:
-        return None
-    from tqdm import tqdm
+def _missing(plans: Sequence[_CasePlan], say: Callable[[str], None]) -> list[_CasePlan]:
+    """The plans without a valid cache entry, saying why each present-but-unusable entry is not used."""
+    todo, saved = [], 0.0
+    for plan in plans:
+        entry, reason = read_entry(plan.path, plan.key)
+        if entry is not None:
+            saved += stored_seconds(entry)
+            continue
+        reason = reason or changed_inputs(plan.path, plan.work.inputs())
+        if reason:
+            say(f"case {plan.case_id}: {reason}; computing it again")
+        todo.append(plan)
+    if len(todo) < len(plans):
+        say(f"cases: {len(plans) - len(todo)} of {len(plans)} reused from {plans[0].path.parent} "
+            f"(computing them took {saved:.1f} s); {len(todo)} to run")
+    return todo
 
-    return tqdm(total=total, initial=done, desc="cases", unit="case")
+
+
+def _json(value) -> str:
+    import json
+
+    return json.dumps(value, sort_keys=True)
+
+
+RESULT_ATTRS = ("duration", "dt", "seed", "allocator", "start_time", "vessel", "vessel_sha256", "options_json",
+                "result_format")
+"""Case attributes that every case of a grid shares and the gathered result keeps (the options it was made with)."""
 
 
 def gather_cases(paths: Sequence[Path]) -> xr.Dataset:
@@ -202,22 +324,23 @@ def gather_cases(paths: Sequence[Path]) -> xr.Dataset:
     Parameters
     ----------
     paths : sequence of path
-        Case files written by :func:`run_grid`.
+        Case entries written by :func:`run_grid`.
 
     Returns
     -------
     xarray.Dataset
-        Variables over (``case``, ``run``); case attributes become coordinates.
+        Variables over (``case``, ``run``); case attributes become coordinates, the shared options
+        (:data:`RESULT_ATTRS`) global attributes.
     """
     parts = []
     for p in paths:
-        with xr.open_dataset(p) as ds:
-            part = ds.load()
+        with xr.open_dataset(p, engine="netcdf4") as ds:
+            part = strip_cache_attrs(ds.load())
         a = part.attrs
         part = part.expand_dims(case=[a["case_id"]]).assign_coords(
             sea_state=("case", [int(a["sea_state"])]), hs=("case", [float(a["hs"])]),
             tp=("case", [float(a["tp"])]), speed_kn=("case", [float(a["speed_kn"])]))
         parts.append(part)
     out = xr.concat(parts, dim="case", combine_attrs="drop")
-    out.attrs = {k: v for k, v in parts[0].attrs.items() if k in ("duration", "seed", "allocator", "start_time")}
+    out.attrs = {k: v for k, v in parts[0].attrs.items() if k in RESULT_ATTRS}
     return out

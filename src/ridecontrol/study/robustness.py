@@ -5,23 +5,39 @@ the ±p box (paper §4); the controllers, designed on the nominal model, fly it
 in the same seeded sea. Reductions are taken against the *same perturbed*
 vessel uncontrolled. Extra named points (e.g. the worst case found by μ
 analysis) are run the same way.
+
+Each sample is a work unit that carries data (:class:`SampleWork`: δ, the
+vessel's data, the controllers' matrices, the settings) and runs in this
+process, in local worker processes or on a Dask cluster
+(:mod:`ridecontrol.study.parallel`). With a cache folder, each finished sample
+is stored as a content-keyed entry (:mod:`ridecontrol.study.cache`), so an
+interrupted or partly failed study run again computes only the missing samples.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import json
+import time
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
-from ..controller import load_controller
-from ..errors import UnstableSystemError
+from ..errors import IncompleteRunError, UnstableSystemError
 from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario, design_coefficients
 from ..uncertainty.lft import COEFFICIENT_NAMES, parameter_box
-from ..vessel.vessel import load_vessel
+from ..vessel.vessel import Vessel, load_vessel
+from .cache import (RESULT_FORMAT_VERSION, cache_key, changed_inputs, digest, entry_path, options_of, prepare_folder, read_entry,
+                    stored_seconds, write_entry)
 from .evaluation import AllocatorChoice, reduction, run_controller, summarise
+from .grid import ControllerSource, as_controller
+from .parallel import ControllerData, WorkUnit, run_units, stderr_say
+
+METRICS: dict[str, str] = {"rms_heave": "m", "rms_pitch": "rad", "msi_bow": "%", "driving_energy": "J"}
+"""Metrics kept per sample and run, with units."""
 
 
 @dataclass(frozen=True)
@@ -52,32 +68,35 @@ class RobustnessSettings:
     start_time: float = 30.0
 
 
-def evaluate_sample(delta: np.ndarray, controller_files: dict[str, str], settings: RobustnessSettings) -> dict:
+def evaluate_sample(delta: np.ndarray, controllers: Mapping[str, ControllerSource], settings: RobustnessSettings,
+                    vessel: Vessel | None = None) -> dict:
     """Run one perturbed vessel uncontrolled and with each controller.
 
     Parameters
     ----------
     delta : ndarray, shape (8,)
         Normalised perturbation (|δ_i| ≤ 1 inside the box).
-    controller_files : dict
-        Run label → controller file.
+    controllers : mapping
+        Run label → controller (or its file).
     settings : RobustnessSettings
         Shared settings.
+    vessel : Vessel, optional
+        The vessel's data; default: loaded from ``settings.vessel``.
 
     Returns
     -------
     dict
         ``{"stable": {label: bool}, "summary": {label: metrics or None}}``.
     """
-    vessel = load_vessel(settings.vessel)
+    vessel = vessel or load_vessel(settings.vessel)
     nominal = design_coefficients(vessel, settings.scenario)
     true = parameter_box(nominal, settings.uncertainty).coefficients(delta)
     out = {"stable": {"none": True}, "summary": {}}
     ds = run_controller(vessel, settings.scenario, None, settings.allocator, settings.loop, true, nominal).dataset
     out["summary"]["none"] = summarise(ds, settings.start_time)
-    for label, path in controller_files.items():
+    for label, source in controllers.items():
         try:
-            run = run_controller(vessel, settings.scenario, load_controller(path), settings.allocator, settings.loop,
+            run = run_controller(vessel, settings.scenario, as_controller(source), settings.allocator, settings.loop,
                                  true, nominal)
         except UnstableSystemError:
             out["stable"][label], out["summary"][label] = False, None
@@ -87,15 +106,91 @@ def evaluate_sample(delta: np.ndarray, controller_files: dict[str, str], setting
     return out
 
 
-def monte_carlo(controller_files: dict[str, str], settings: RobustnessSettings, n_samples: int = 50,
+def sample_dataset(label: str, delta: np.ndarray, result: dict) -> xr.Dataset:
+    """One sample's outcome as a Dataset over ``run`` (a cache entry, and a row of :func:`monte_carlo`).
+
+    Parameters
+    ----------
+    label : str
+        Sample name.
+    delta : ndarray, shape (8,)
+        Its perturbation.
+    result : dict
+        From :func:`evaluate_sample`.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``stable`` and the :data:`METRICS` over ``run`` (NaN where unstable), ``delta`` over ``coefficient``.
+    """
+    runs = list(result["stable"])
+    data = {m: ("run", [np.nan if result["summary"][r] is None else result["summary"][r][m] for r in runs],
+                {"units": u}) for m, u in METRICS.items()}
+    ds = xr.Dataset(data, coords={"run": runs, "coefficient": list(COEFFICIENT_NAMES)}, attrs={"sample": label})
+    ds["stable"] = ("run", np.array([result["stable"][r] for r in runs], dtype=np.int8))
+    ds["delta"] = ("coefficient", np.asarray(delta, dtype=float))
+    return ds
+
+
+@dataclass(frozen=True)
+class SampleWork:
+    """The work unit of one sample: everything it needs as data.
+
+    Parameters
+    ----------
+    label : str
+        Sample name.
+    delta : tuple of float
+        Normalised perturbation.
+    vessel : Vessel
+        The vessel with its hydrodynamic data.
+    controllers : tuple of (str, ControllerData)
+        Run label and controller, in run order.
+    settings : RobustnessSettings
+        Shared settings.
+    """
+
+    label: str
+    delta: tuple[float, ...]
+    vessel: Vessel
+    controllers: tuple[tuple[str, ControllerData], ...]
+    settings: RobustnessSettings
+
+    def inputs(self) -> dict:
+        """Everything that determines the sample's result (the cache key's inputs)."""
+        return {"result": "robustness-sample", "vessel": self.vessel, "delta": list(self.delta),
+                "controllers": [list(pair) for pair in self.controllers], "options": options_of(self.settings)}
+
+
+def run_sample(work: SampleWork) -> tuple[xr.Dataset, float]:
+    """Worker side of a sample: evaluate it from the data of the work unit.
+
+    Parameters
+    ----------
+    work : SampleWork
+        The sample and its data.
+
+    Returns
+    -------
+    (xarray.Dataset, float)
+        :func:`sample_dataset` of the sample and the compute time [s].
+    """
+    start = time.perf_counter()
+    controllers = {label: data.build() for label, data in work.controllers}
+    result = evaluate_sample(np.asarray(work.delta), controllers, work.settings, work.vessel)
+    return sample_dataset(work.label, np.asarray(work.delta), result), time.perf_counter() - start
+
+
+def monte_carlo(controllers: Mapping[str, ControllerSource], settings: RobustnessSettings, n_samples: int = 50,
                 seed: int = 0, extra_points: dict[str, Sequence[float]] | None = None, n_jobs: int = 2,
-                show_progress: bool = True) -> xr.Dataset:
+                show_progress: bool = True, *, scheduler: str | None = None, cache_dir: str | Path | None = None,
+                vessel: Vessel | None = None, say: Callable[[str], None] | None = None) -> xr.Dataset:
     """Monte Carlo over the coefficient box, plus named extra points.
 
     Parameters
     ----------
-    controller_files : dict
-        Run label → controller file.
+    controllers : mapping
+        Run label → controller (or its file, read in this process).
     settings : RobustnessSettings
         Shared settings.
     n_samples : int
@@ -105,9 +200,17 @@ def monte_carlo(controller_files: dict[str, str], settings: RobustnessSettings, 
     extra_points : dict, optional
         Name → δ (e.g. ``{"mu_worst_case": δ}``), run after the samples.
     n_jobs : int
-        Worker processes.
+        Local worker processes (1: in this process).
     show_progress : bool
         Progress bar.
+    scheduler : str, optional
+        Address of a Dask scheduler to run the samples on.
+    cache_dir : path-like, optional
+        Folder of the per-sample cache entries; None: nothing is stored.
+    vessel : Vessel, optional
+        The vessel's data; default: loaded from ``settings.vessel``.
+    say : callable, optional
+        Messages (reuse, failures); default: stderr.
 
     Returns
     -------
@@ -115,41 +218,75 @@ def monte_carlo(controller_files: dict[str, str], settings: RobustnessSettings, 
         Over (``sample``, ``run``): ``stable``, ``rms_heave``, ``rms_pitch``, ``msi_bow`` and the reductions
         ``heave_reduction``, ``pitch_reduction``, ``msi_reduction`` [%] vs the same vessel uncontrolled;
         ``delta(sample, coefficient)``.
+
+    Raises
+    ------
+    IncompleteRunError
+        If some samples failed (after every other sample has finished).
     """
-    import joblib
-
-    nominal = design_coefficients(load_vessel(settings.vessel), settings.scenario)
-    box_samples = parameter_box(nominal, settings.uncertainty).sample(n_samples, seed)
-    labels = [f"mc{i:03d}" for i in range(n_samples)]
-    deltas = list(box_samples)
+    vessel = vessel or load_vessel(settings.vessel)
+    nominal = design_coefficients(vessel, settings.scenario)
+    box = parameter_box(nominal, settings.uncertainty)
+    points = {f"mc{i:03d}": d for i, d in enumerate(box.sample(n_samples, seed))}
     for name, d in (extra_points or {}).items():
-        labels.append(name)
-        deltas.append(np.asarray(d, dtype=float))
-    jobs = [joblib.delayed(evaluate_sample)(d, controller_files, settings) for d in deltas]
-    results = joblib.Parallel(n_jobs=n_jobs, return_as="generator")(jobs)
-    if show_progress:
-        from tqdm import tqdm
+        points[name] = np.asarray(d, dtype=float)
+    data = tuple((label, ControllerData.from_controller(as_controller(c))) for label, c in controllers.items())
+    works = [SampleWork(label, tuple(float(x) for x in d), vessel, data, settings) for label, d in points.items()]
+    done = _cached_samples(works, cache_dir, say or stderr_say)
+    todo = [w for w in works if w.label not in done]
+    by_label = {w.label: w for w in todo}
 
-        results = tqdm(results, total=len(jobs), desc="samples", unit="sample")
-    results = list(results)
-    return _pack(labels, np.array(deltas), results, ["none", *controller_files], settings)
+    def store(label: str, outcome: tuple[xr.Dataset, float]) -> None:
+        sample, seconds = outcome
+        if cache_dir is not None:
+            work = by_label[label]
+            key = cache_key(work.inputs())
+            write_entry(sample, entry_path(cache_dir, label, key), key, work.inputs(), seconds)
+        done[label] = sample
+
+    units = [WorkUnit(w.label, run_sample, w) for w in todo]
+    failures = run_units(units, store, n_jobs=n_jobs, scheduler=scheduler, total=len(works), unit_name="sample",
+                         show_progress=show_progress, say=say)
+    if failures:
+        raise IncompleteRunError(failures, total=len(works), unit="sample")
+    attrs = {"sample_seed": seed, "n_samples": n_samples, "vessel_sha256": digest(vessel),
+             "options_json": json.dumps(options_of(settings), sort_keys=True)}
+    return _pack([done[w.label] for w in works], ["none", *controllers], settings, attrs)
 
 
-def _pack(labels, deltas, results, runs, settings: RobustnessSettings) -> xr.Dataset:
-    metrics = ("rms_heave", "rms_pitch", "msi_bow", "driving_energy")
-    shape = (len(labels), len(runs))
-    data = {m: np.full(shape, np.nan) for m in metrics}
-    stable = np.zeros(shape, dtype=bool)
-    for i, res in enumerate(results):
-        for j, run in enumerate(runs):
-            stable[i, j] = res["stable"][run]
-            if res["summary"][run] is not None:
-                for m in metrics:
-                    data[m][i, j] = res["summary"][run][m]
+def _cached_samples(works: Sequence[SampleWork], cache_dir: str | Path | None,
+                    say: Callable[[str], None]) -> dict[str, xr.Dataset]:
+    """Samples with a valid cache entry, saying why a present entry is not used and what reuse saved."""
+    if cache_dir is None:
+        return {}
+    prepare_folder(cache_dir, field="outdir")
+    found, saved = {}, 0.0
+    for work in works:
+        key = cache_key(work.inputs())
+        path = entry_path(cache_dir, work.label, key)
+        entry, reason = read_entry(path, key)
+        if entry is not None:
+            found[work.label], saved = entry, saved + stored_seconds(entry)
+            continue
+        reason = reason or changed_inputs(path, work.inputs())
+        if reason:
+            say(f"sample {work.label}: {reason}; computing it again")
+    if found:
+        say(f"samples: {len(found)} of {len(works)} reused from {cache_dir} (computing them took {saved:.1f} s); "
+            f"{len(works) - len(found)} to run")
+    return found
+
+
+
+def _pack(samples: Sequence[xr.Dataset], runs: list[str], settings: RobustnessSettings, attrs: dict) -> xr.Dataset:
+    """Stack the samples' datasets (fresh or from the cache: the values, not their storage types, are used)."""
+    labels = [str(s.attrs["sample"]) for s in samples]
+    data = {m: np.array([s[m].sel(run=runs).values for s in samples], dtype=float) for m in METRICS}
+    stable = np.array([s["stable"].sel(run=runs).values for s in samples], dtype=bool)
+    deltas = np.array([s["delta"].values for s in samples], dtype=float)
     ds = xr.Dataset(coords={"sample": labels, "run": runs, "coefficient": list(COEFFICIENT_NAMES)})
-    units = {"rms_heave": "m", "rms_pitch": "rad", "msi_bow": "%", "driving_energy": "J"}
-    for m in metrics:
-        ds[m] = (("sample", "run"), data[m], {"units": units[m]})
+    for m, units in METRICS.items():
+        ds[m] = (("sample", "run"), data[m], {"units": units})
     ds["stable"] = (("sample", "run"), stable, {"long_name": "linear closed loop stable"})
     for metric, name in (("rms_heave", "heave_reduction"), ("rms_pitch", "pitch_reduction"),
                          ("msi_bow", "msi_reduction")):
@@ -159,7 +296,9 @@ def _pack(labels, deltas, results, runs, settings: RobustnessSettings) -> xr.Dat
     ds["delta"] = (("sample", "coefficient"), deltas, {"long_name": "normalised perturbation, |δ| ≤ 1 in the box"})
     sc = settings.scenario
     ds.attrs = {"uncertainty": settings.uncertainty, "hs": sc.sea_state.hs, "tp": sc.sea_state.tp,
-                "speed": sc.speed, "duration": sc.duration, "seed": sc.seed, "allocator": settings.allocator.label}
+                "speed": sc.speed, "duration": sc.duration, "seed": sc.seed, "allocator": settings.allocator.label,
+                "dt": sc.dt, "start_time": settings.start_time, "vessel": str(settings.vessel),
+                "result_format": RESULT_FORMAT_VERSION, **attrs}
     return ds
 
 

@@ -1,0 +1,399 @@
+"""Content-keyed cache entries of the studies: designed controllers, Table 4 cases, Monte Carlo samples.
+
+An entry is one NetCDF file whose name is a sanitised label and the first
+16 hex digits of its key; the key is the SHA-256 of everything that determines
+the entry's content — the vessel data's *content* (values and attributes of
+the hydrodynamic dataset, not its name or path), the design or run options,
+and :data:`RESULT_FORMAT_VERSION`. The full key and the inputs it was made from
+are stored in the entry's attributes, so that
+
+- a changed input gives another key, hence another file (the stale entry is
+  named in a message saying which inputs changed);
+- an entry whose stored key differs from its name's (e.g. a file copied to
+  another entry's name) or that cannot be read (truncated, corrupt) is
+  recomputed, never trusted and never fatal.
+
+Each entry is written atomically through :func:`ridecontrol.io.output_set`
+(a private staging folder in the cache folder, renamed into place), so a
+killed run leaves no half entry and its staging folder is removed by the next
+write. Names that reach the file system pass :func:`safe_name` and every
+entry path is checked to lie inside its cache folder.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import os
+import re
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from ..errors import InputError
+from ..io import output_set, remove_stale_staging, write_netcdf
+
+RESULT_FORMAT_VERSION = 1
+"""Version of the cached results' format and of the code producing them; bump it when either changes."""
+
+KEY_ATTR = "cache_key"
+INPUTS_ATTR = "cache_inputs_json"
+SECONDS_ATTR = "compute_seconds"
+_KEY_DIGITS = 16
+
+
+def canonical(value: Any) -> Any:
+    """A JSON-serialisable, order-independent form of a cache input.
+
+    Dataclasses become their class name and fields, classes their qualified
+    name, arrays and datasets their content digest; floats keep every bit.
+    Unknown types raise ``TypeError`` rather than being keyed by
+    an unstable ``repr``.
+
+    Parameters
+    ----------
+    value : object
+        None, bool, int, float, str, sequence, mapping, dataclass, class,
+        numpy array or scalar, xarray Dataset, or an object with ``to_dataset()``.
+
+    Returns
+    -------
+    object
+        Nested dicts, lists and scalars.
+    """
+    if value is None or isinstance(value, (bool, str, int, float)):
+        return value  # json writes floats with repr: every bit is kept
+    if isinstance(value, np.generic):
+        return canonical(value.item())
+    if isinstance(value, np.ndarray):
+        return {"array": array_digest(value)}
+    if isinstance(value, xr.Dataset):
+        return {"dataset": dataset_digest(value)}
+    if isinstance(value, type):
+        return f"{value.__module__}.{value.__qualname__}"
+    if dataclasses.is_dataclass(value):
+        fields = {f.name: canonical(getattr(value, f.name)) for f in dataclasses.fields(value)}
+        return {"type": canonical(type(value)), "fields": fields}
+    if isinstance(value, Mapping):
+        return {str(k): canonical(v) for k, v in sorted(value.items(), key=lambda kv: str(kv[0]))}
+    if isinstance(value, (list, tuple)):
+        return [canonical(v) for v in value]
+    if hasattr(value, "to_dataset"):
+        return {"type": canonical(type(value)), "dataset": dataset_digest(value.to_dataset())}
+    raise TypeError(f"no canonical cache form for {type(value).__name__}")
+
+
+def options_of(settings: Any) -> dict:
+    """A settings dataclass in canonical form without its ``vessel`` field (the vessel enters keys by content).
+
+    Parameters
+    ----------
+    settings : dataclass
+        E.g. :class:`ridecontrol.study.grid.GridSettings`.
+
+    Returns
+    -------
+    dict
+        Field name → canonical value.
+    """
+    fields = dict(canonical(settings)["fields"])
+    fields.pop("vessel", None)
+    return fields
+
+
+def digest(value: Any) -> str:
+    """SHA-256 (hex) of the canonical form of ``value``.
+
+    Parameters
+    ----------
+    value : object
+        Anything :func:`canonical` accepts.
+
+    Returns
+    -------
+    str
+        64 hex digits.
+    """
+    text = json.dumps(canonical(value), sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def array_digest(values: np.ndarray) -> str:
+    """SHA-256 (hex) of an array's dtype, shape and values.
+
+    Parameters
+    ----------
+    values : ndarray
+        Any array; object arrays (e.g. strings read from NetCDF) are hashed through their text.
+
+    Returns
+    -------
+    str
+        64 hex digits.
+    """
+    arr = np.asarray(values)
+    h = hashlib.sha256(f"{arr.dtype.str}{arr.shape}".encode())
+    if arr.dtype.kind == "O":
+        h.update(json.dumps([str(v) for v in arr.ravel()]).encode())
+    else:
+        h.update(np.ascontiguousarray(arr).tobytes())
+    return h.hexdigest()
+
+
+def dataset_digest(ds: xr.Dataset) -> str:
+    """SHA-256 (hex) of a dataset's content: every variable's name, dims, values and attributes, and its attributes.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        E.g. a vessel's hydrodynamic data.
+
+    Returns
+    -------
+    str
+        64 hex digits; independent of the file the data came from and of variable order.
+    """
+    h = hashlib.sha256()
+    for name in sorted(map(str, ds.variables)):
+        var = ds.variables[name]
+        head = [name, list(var.dims), canonical(dict(var.attrs))]
+        h.update(json.dumps(head, sort_keys=True).encode())
+        values = var.values
+        # Strings hash by text whether they are fixed-width (in memory) or objects (read from NetCDF).
+        h.update(array_digest(values.astype(object) if values.dtype.kind in "US" else values).encode())
+    h.update(json.dumps(canonical(dict(ds.attrs)), sort_keys=True).encode())
+    return h.hexdigest()
+
+
+def cache_key(inputs: Mapping[str, Any]) -> str:
+    """Key of an entry from its inputs and :data:`RESULT_FORMAT_VERSION`.
+
+    Parameters
+    ----------
+    inputs : mapping
+        Everything that determines the entry's content (see :func:`canonical`).
+
+    Returns
+    -------
+    str
+        64 hex digits.
+    """
+    return digest({"result_format": RESULT_FORMAT_VERSION, **inputs})
+
+
+def safe_name(text: str, max_length: int = 60) -> str:
+    """A label usable as (part of) a file name: no separators, no leading dot, bounded length.
+
+    Parameters
+    ----------
+    text : str
+        Any text, e.g. a vessel name taken from a data file.
+    max_length : int
+        Longest result.
+
+    Returns
+    -------
+    str
+        Letters, digits and ``_ . + -`` only; ``"unnamed"`` if nothing is left.
+    """
+    cleaned = re.sub(r"[^A-Za-z0-9_.+-]+", "_", str(text))
+    cleaned = re.sub(r"\.{2,}", "_", cleaned).strip("._-")[:max_length].strip("._-")
+    return cleaned or "unnamed"
+
+
+def entry_path(folder: str | os.PathLike[str], label: str, key: str) -> Path:
+    """File of the entry ``label`` with key ``key`` in ``folder`` (checked to lie inside it).
+
+    Parameters
+    ----------
+    folder : path-like
+        Cache folder.
+    label : str
+        Human-readable part of the name (sanitised here).
+    key : str
+        The entry's key.
+
+    Returns
+    -------
+    pathlib.Path
+        ``folder/<safe label>-<key[:16]>.nc``.
+    """
+    root = Path(os.path.abspath(folder))
+    path = Path(os.path.abspath(root / f"{safe_name(label)}-{key[:_KEY_DIGITS]}.nc"))
+    if path.parent != root:
+        raise InputError("cache", f"entry {label!r} would lie outside the cache folder {root}")
+    return Path(folder) / path.name
+
+
+def read_entry(path: Path, key: str) -> tuple[xr.Dataset | None, str | None]:
+    """Load a cache entry if it is present, readable and made from the same inputs.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        From :func:`entry_path`.
+    key : str
+        The key the entry must carry.
+
+    Returns
+    -------
+    dataset : xarray.Dataset or None
+        The entry, loaded into memory; None if it must be (re)computed.
+    reason : str or None
+        Why a present file is not used (unreadable, other inputs); None if it is used or absent.
+    """
+    if not path.is_file():
+        return None, None
+    try:
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            entry = ds.load()
+    except Exception as exc:  # noqa: BLE001 — any unreadable entry is recomputed, whatever the reader raised
+        return None, f"{path} is unreadable ({type(exc).__name__}: {exc}); computing it again"
+    if entry.attrs.get(KEY_ATTR) != key:
+        return None, f"{path} was made from other inputs (its stored key differs); computing it again"
+    return entry, None
+
+
+def prepare_folder(folder: str | os.PathLike[str], field: str = "cache") -> Path:
+    """Create a cache folder if needed and remove the staging folders killed runs left in it.
+
+    Parameters
+    ----------
+    folder : path-like
+        Cache folder.
+    field : str
+        Name of the option that gave it, for the error message.
+
+    Returns
+    -------
+    pathlib.Path
+        The folder.
+
+    Raises
+    ------
+    InputError
+        If it cannot be created.
+    """
+    path = Path(folder)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(field, f"cannot create the folder {path}: {exc.strerror or exc}") from None
+    remove_stale_staging(path)
+    return path
+
+
+def write_entry(ds: xr.Dataset, path: Path, key: str, inputs: Mapping[str, Any], seconds: float) -> Path:
+    """Write a cache entry atomically, with its key, inputs and compute time in its attributes.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Content.
+    path : pathlib.Path
+        From :func:`entry_path`.
+    key : str
+        Its key.
+    inputs : mapping
+        What the key was made from (stored as JSON, for the messages of :func:`changed_inputs`).
+    seconds : float
+        Time it took to compute [s] (reported as saved when the entry is reused).
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
+    out = ds.copy()
+    out.attrs.update({KEY_ATTR: key, INPUTS_ATTR: json.dumps(canonical(dict(inputs)), sort_keys=True),
+                      SECONDS_ATTR: float(seconds), "result_format": RESULT_FORMAT_VERSION})
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with output_set(path.parent) as outputs:
+        write_netcdf(out, outputs.path(path))
+    return path
+
+
+def changed_inputs(path: Path, inputs: Mapping[str, Any]) -> str | None:
+    """If another entry of the same label exists, the inputs that differ from it (for the message).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The entry that is missing (from :func:`entry_path`).
+    inputs : mapping
+        Its inputs.
+
+    Returns
+    -------
+    str or None
+        E.g. ``"ssn5_41.00kn-1a2b….nc was made with other settings.duration, settings.seed"``; None if
+        no other entry of this label exists.
+    """
+    label = path.name[: -(len(".nc") + _KEY_DIGITS + 1)]
+    others = sorted(p for p in path.parent.glob(f"{label}-*.nc") if p != path and _is_entry_name(p.name, label))
+    if not others:
+        return None
+    newest = max(others, key=lambda p: p.stat().st_mtime_ns)
+    try:
+        with xr.open_dataset(newest, engine="netcdf4") as ds:
+            old = json.loads(ds.attrs.get(INPUTS_ATTR, "{}"))
+    except Exception:  # noqa: BLE001 — an unreadable old entry only loses the detail of the message
+        old = {}
+    fields = _differing_fields(old, canonical(dict(inputs))) or ["code version or result format"]
+    return f"{newest.name} was made with other {', '.join(fields)}"
+
+
+def _is_entry_name(name: str, label: str) -> bool:
+    """Whether ``name`` is ``<label>-<16 hex digits>.nc``."""
+    return re.fullmatch(re.escape(label) + r"-[0-9a-f]{16}\.nc", name) is not None
+
+
+def _differing_fields(old: Any, new: Any, prefix: str = "") -> list[str]:
+    """Dotted names of the leaves that differ between two canonical forms (dataclasses by field)."""
+    if isinstance(old, dict) and isinstance(new, dict):
+        old, new = old.get("fields", old), new.get("fields", new)
+        out = []
+        for k in sorted(set(old) | set(new)):
+            name = f"{prefix}.{k}" if prefix else k
+            out += _differing_fields(old.get(k), new.get(k), name) if k in old and k in new else [name]
+        return out
+    return [] if old == new else [prefix or "inputs"]
+
+
+def stored_seconds(ds: xr.Dataset) -> float:
+    """Compute time recorded in an entry [s] (0 if absent).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A cache entry.
+
+    Returns
+    -------
+    float
+        Seconds.
+    """
+    return float(ds.attrs.get(SECONDS_ATTR, 0.0))
+
+
+def strip_cache_attrs(ds: xr.Dataset) -> xr.Dataset:
+    """The entry without its cache bookkeeping attributes (for result files that must be reproducible).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A cache entry.
+
+    Returns
+    -------
+    xarray.Dataset
+        Shallow copy without key, inputs and compute time (the result format is kept).
+    """
+    out = ds.copy()
+    for name in (KEY_ATTR, INPUTS_ATTR, SECONDS_ATTR):
+        out.attrs.pop(name, None)
+    return out

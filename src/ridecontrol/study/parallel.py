@@ -1,0 +1,333 @@
+"""Run a study's work units in this process, in local worker processes, or on a Dask cluster.
+
+A work unit carries data, never paths: a module-level function and one
+picklable argument holding everything it needs (the case, the vessel's
+hydrodynamic data, the controllers' matrices as :class:`ControllerData`, the
+settings). The worker returns a result (a summary Dataset); the caller's
+``on_result`` stores it in this process, so workers need no shared file system.
+
+Results are consumed as they complete, in any order: a unit that raises is
+reported at once with its label and its own message (the errors of ridecontrol
+pickle, see :mod:`ridecontrol.errors`), the other units go on, and the failures
+are returned for the caller to summarise. On Dask, a unit whose worker is
+lost is rescheduled by the scheduler itself (``distributed.scheduler.allowed-failures``,
+3 by default); its future completes once, so it is stored and counted once.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import secrets
+import sys
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..controller import DEMANDS, MEASUREMENTS, LinearController
+from ..errors import InputError
+from .cache import RESULT_FORMAT_VERSION
+
+CONNECT_TIMEOUT_S = 20.0
+"""How long to try to reach a Dask scheduler before giving up [s]."""
+
+
+@dataclass(frozen=True)
+class ControllerData:
+    """A controller as plain arrays and text, to send to a worker (``control.StateSpace`` does not pickle).
+
+    Parameters
+    ----------
+    name, kind : str
+        As :class:`ridecontrol.controller.LinearController`.
+    metadata_json : str
+        Its metadata as JSON.
+    a, b, c, d : ndarray
+        State-space matrices (see :attr:`LinearController.matrices`).
+    """
+
+    name: str
+    kind: str
+    metadata_json: str
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    d: np.ndarray
+
+    @classmethod
+    def from_controller(cls, controller: LinearController) -> ControllerData:
+        """The data of a controller.
+
+        Parameters
+        ----------
+        controller : LinearController
+            The controller.
+
+        Returns
+        -------
+        ControllerData
+            Its matrices, name, kind and metadata.
+        """
+        a, b, c, d = controller.matrices
+        return cls(controller.name, controller.kind, json.dumps(controller.metadata, sort_keys=True), a, b, c, d)
+
+    def build(self) -> LinearController:
+        """The controller again (on the worker).
+
+        Returns
+        -------
+        LinearController
+            Same matrices, name, kind and metadata.
+        """
+        import control
+
+        system = control.ss(self.a, self.b, self.c, self.d, inputs=list(MEASUREMENTS), outputs=list(DEMANDS))
+        return LinearController(system=system, name=self.name, kind=self.kind,
+                                metadata=json.loads(self.metadata_json))
+
+
+@dataclass(frozen=True)
+class WorkUnit:
+    """One unit of work: ``function(argument)`` run on a worker.
+
+    Parameters
+    ----------
+    label : str
+        Unique name used in messages (e.g. the case id).
+    function : callable
+        Module-level function (pickled by reference; the worker imports ridecontrol).
+    argument : object
+        Its single, picklable argument.
+    """
+
+    label: str
+    function: Callable[[Any], Any]
+    argument: Any
+
+
+def stderr_say(message: str) -> None:
+    """Print a message on stderr at once (the default of every ``say``).
+
+    Parameters
+    ----------
+    message : str
+        One line.
+    """
+    print(message, file=sys.stderr, flush=True)
+
+
+def describe_error(error: BaseException) -> str:
+    """One-line description of a worker's error: its class and message.
+
+    Parameters
+    ----------
+    error : BaseException
+        The error.
+
+    Returns
+    -------
+    str
+        E.g. ``"InputError: hs: 40 m is outside the allowed range (0, 30] m"``.
+    """
+    text = str(error).strip().splitlines()
+    return f"{type(error).__name__}: {text[0] if text else repr(error)}"
+
+
+def run_units(units: Sequence[WorkUnit], on_result: Callable[[str, Any], None], *, n_jobs: int = 1,
+              scheduler: str | None = None, total: int | None = None, unit_name: str = "case",
+              show_progress: bool = True, say: Callable[[str], None] | None = None) -> list[tuple[str, str]]:
+    """Run work units and hand each result to ``on_result`` as soon as it arrives.
+
+    Parameters
+    ----------
+    units : sequence of WorkUnit
+        Units to run (labels unique).
+    on_result : callable
+        ``on_result(label, result)``, called in this process once per successful unit.
+    n_jobs : int
+        Local worker processes (1: run in this process). Ignored with ``scheduler``.
+    scheduler : str, optional
+        Address of a Dask scheduler (e.g. ``tcp://10.0.0.5:8786``) to run the units on.
+    total : int, optional
+        Size of the whole study for the progress bar (units already done count as done); default ``len(units)``.
+    unit_name : str
+        What a unit is, for the bar and the messages.
+    show_progress : bool
+        Progress bar (tqdm, on stderr).
+    say : callable, optional
+        Where failure messages go (default: stderr).
+
+    Returns
+    -------
+    list of (str, str)
+        (label, error description) of each failed unit, in the order they failed.
+    """
+    labels = [u.label for u in units]
+    if len(set(labels)) != len(labels):
+        raise InputError(unit_name, f"duplicate {unit_name}s in {labels}")
+    if n_jobs < 1:
+        raise InputError("jobs", f"{n_jobs} worker processes: at least 1 is needed")
+    total = len(units) if total is None else total
+    report = _Reporter(show_progress, total, total - len(units), unit_name, say)
+    failures: list[tuple[str, str]] = []
+    try:
+        with contextlib.closing(_outcomes(units, n_jobs, scheduler, report)) as outcomes:
+            for label, error, result in outcomes:
+                if error is None:
+                    on_result(label, result)
+                    report.advance()
+                else:
+                    failures.append((label, describe_error(error)))
+                    report.say(f"{unit_name} {label} failed: {failures[-1][1]}")
+    finally:
+        report.close()
+    return failures
+
+
+def _outcomes(units: Sequence[WorkUnit], n_jobs: int, scheduler: str | None,
+              report: _Reporter) -> Iterator[tuple[str, BaseException | None, Any]]:
+    """(label, error or None, result) of each unit, in the order they complete."""
+    if not units:
+        return
+    if scheduler:
+        yield from _dask_outcomes(units, scheduler, report)
+    elif n_jobs == 1 or len(units) == 1:
+        yield from _serial_outcomes(units)
+    else:
+        yield from _process_outcomes(units, n_jobs)
+
+
+def _serial_outcomes(units: Sequence[WorkUnit]) -> Iterator[tuple[str, BaseException | None, Any]]:
+    """Run each unit in this process."""
+    for unit in units:
+        try:
+            result = unit.function(unit.argument)
+        except Exception as exc:  # noqa: BLE001 — a failed unit is reported, the others go on
+            yield unit.label, exc, None
+        else:
+            yield unit.label, None, result
+
+
+def _process_outcomes(units: Sequence[WorkUnit], n_jobs: int) -> Iterator[tuple[str, BaseException | None, Any]]:
+    """Run the units in joblib's loky worker processes, yielding them as they complete."""
+    from concurrent.futures import as_completed
+
+    from joblib.externals.loky import get_reusable_executor
+
+    # The reusable pool is joblib's: its workers outlive one call, so repeated studies skip the start-up.
+    executor = get_reusable_executor(max_workers=min(n_jobs, len(units)))
+    futures = {executor.submit(u.function, u.argument): u.label for u in units}
+    finished = False
+    try:
+        for future in as_completed(futures):
+            error = future.exception()
+            yield futures[future], error, None if error is not None else future.result()
+        finished = True
+    finally:
+        if not finished:
+            # Interrupted: stop the workers now rather than let them finish units nobody will store.
+            for future in futures:
+                future.cancel()
+            executor.shutdown(wait=False, kill_workers=True)
+
+
+def _dask_outcomes(units: Sequence[WorkUnit], scheduler: str,
+                   report: _Reporter) -> Iterator[tuple[str, BaseException | None, Any]]:
+    """Run the units on a Dask cluster, yielding them as they complete."""
+    from distributed import as_completed
+
+    client = _connect(scheduler)
+    try:
+        _check_workers(client, scheduler, report)
+        tag = secrets.token_hex(4)
+        futures = {client.submit(u.function, u.argument, key=f"ridecontrol-{u.label}-{tag}", pure=False): u.label
+                   for u in units}
+        try:
+            for future in as_completed(futures):
+                if future.status == "finished":
+                    yield futures[future], None, future.result()
+                else:
+                    yield futures[future], _future_error(future), None
+                future.release()
+        finally:
+            client.cancel(list(futures))
+    finally:
+        client.close()
+
+
+def _connect(scheduler: str):
+    """A Dask client of the scheduler, or one InputError saying why it cannot be reached."""
+    from distributed import Client
+
+    try:
+        return Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+    except (OSError, TimeoutError, ValueError, TypeError) as exc:
+        raise InputError("scheduler", f"cannot connect to the Dask scheduler at {scheduler!r} within "
+                         f"{CONNECT_TIMEOUT_S:g} s: {exc}") from None
+
+
+def _future_error(future) -> BaseException:
+    """The error of a future that did not finish (raised, or cancelled when its workers were lost)."""
+    if future.status == "error":
+        return future.exception()
+    return RuntimeError(f"the Dask task ended as {future.status!r} (workers lost or the scheduler restarted)")
+
+
+def worker_environment() -> tuple[str, int]:
+    """What a worker runs: ridecontrol's version and the result format (compared with the client's).
+
+    Returns
+    -------
+    (str, int)
+        ``ridecontrol.__version__`` and :data:`ridecontrol.study.cache.RESULT_FORMAT_VERSION`.
+    """
+    from .. import __version__
+
+    return __version__, RESULT_FORMAT_VERSION
+
+
+def _check_workers(client, scheduler: str, report: _Reporter) -> None:
+    """Fail early if a connected worker cannot import ridecontrol or runs another version of it."""
+    expected = worker_environment()
+    try:
+        seen = client.run(worker_environment)
+    except Exception as exc:  # noqa: BLE001 — whatever a broken worker raises, the message is the same
+        raise InputError("scheduler", f"a worker of {scheduler} cannot run ridecontrol ({describe_error(exc)}); "
+                         f"install ridecontrol {expected[0]} on every worker (docs/cluster.md)") from None
+    wrong = {addr: env for addr, env in seen.items() if tuple(env) != expected}
+    if wrong:
+        raise InputError("scheduler", f"workers run another ridecontrol (version, result format) than this client "
+                         f"{expected}: {wrong}; install the same version everywhere (docs/cluster.md)")
+    if not seen:
+        report.say(f"the scheduler at {scheduler} has no workers yet; the work waits until workers join")
+
+
+class _Reporter:
+    """Progress bar over units plus messages printed without breaking the bar."""
+
+    def __init__(self, enabled: bool, total: int, done: int, unit_name: str, say: Callable[[str], None] | None):
+        self._say = say or stderr_say
+        self._bar = None
+        if enabled:
+            from tqdm import tqdm
+
+            self._bar = tqdm(total=total, initial=done, desc=f"{unit_name}s", unit=unit_name)
+
+    def advance(self) -> None:
+        if self._bar is not None:
+            self._bar.update(1)
+
+    def say(self, message: str) -> None:
+        if self._bar is None:
+            self._say(message)
+            return
+        from tqdm import tqdm
+
+        with tqdm.external_write_mode(file=sys.stderr):
+            self._say(message)
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()

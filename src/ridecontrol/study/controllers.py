@@ -163,9 +163,40 @@ def cached_controllers(vessel: Vessel, point: DesignPoint, kinds: tuple[str, ...
     if missing:
         say(f"designing {', '.join(missing)} for {point.key(vessel)}")
         for kind, (controller, seconds) in _design(vessel, point, missing, say).items():
-            path, key = entries[kind]
-            write_entry(controller.to_dataset(), path, key, controller_inputs(vessel, point, kind), seconds)
+            store_controller(vessel, point, kind, controller, cache_dir, seconds)
     return {k: entries[k][0] for k in kinds}
+
+
+def store_controller(vessel: Vessel, point: DesignPoint, kind: str, controller: LinearController,
+                     cache_dir: str | Path, seconds: float = 0.0) -> Path:
+    """Put a controller into the cache as the design of ``kind`` at this point (atomic, content-keyed).
+
+    :func:`cached_controllers` stores its designs this way; a controller designed elsewhere can be
+    placed in the cache the same way (e.g. to run a study with it).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel it is for.
+    point : DesignPoint
+        Design point.
+    kind : str
+        Its kind in the study (``"mu"``, ``"pd"``, ``"pid"``, ``"pd-rms"``).
+    controller : LinearController
+        The controller.
+    cache_dir : path-like
+        Cache folder.
+    seconds : float
+        Time it took to design [s] (reported when it is reused).
+
+    Returns
+    -------
+    pathlib.Path
+        The entry's file.
+    """
+    path, key = controller_entry(vessel, point, kind, cache_dir)
+    prepare_folder(cache_dir, field="design-cache")
+    return write_entry(controller.to_dataset(), path, key, controller_inputs(vessel, point, kind), seconds)
 
 
 def _valid_entry(path: Path, key: str) -> tuple[float | None, str | None]:

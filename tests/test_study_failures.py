@@ -1,0 +1,159 @@
+"""Study work units carry data, and a failing unit is reported at once while the others finish (issue 12)."""
+
+import os
+import pickle
+import time
+
+import numpy as np
+import pytest
+
+from ridecontrol.errors import IncompleteRunError, InputError
+from ridecontrol.study.grid import CaseWork, GridCase, GridSettings, run_case, run_grid
+from ridecontrol.study.parallel import ControllerData, WorkUnit, run_units
+from ridecontrol.vessel.vessel import load_vessel
+from study_support import damper, unstable
+
+CASES = (GridCase(4, 30.0), GridCase(5, 41.0), GridCase(3, 30.0))
+
+
+def settings(hydro_file):
+    return GridSettings(vessel=hydro_file, duration=60.0, dt=0.025, seed=1, start_time=5.0)
+
+
+# Module-level, so that loky and Dask workers can import them by reference.
+def fail_at_once(label: str) -> str:
+    raise InputError("cases", f"{label}: injected failure on the worker")
+
+
+def finish_later(label: str) -> str:
+    time.sleep(1.5)
+    return label
+
+
+def test_controller_data_rebuilds_the_same_controller():
+    # control.StateSpace does not pickle; the data does, and rebuilds the same matrices, name, kind and metadata.
+    original = damper("d", 2.0)
+    again = pickle.loads(pickle.dumps(ControllerData.from_controller(original))).build()
+    for a, b in zip(original.matrices, again.matrices):
+        np.testing.assert_array_equal(a, b)
+    assert (again.name, again.kind, again.metadata) == (original.name, original.kind, original.metadata)
+
+
+def test_a_case_runs_from_its_data_in_another_folder_without_the_files(tmp_path, synthetic_hydro_file, monkeypatch):
+    # The pickled work unit holds the vessel data and the controllers' matrices: run in a folder where neither
+    # the hydro file nor any controller file exists (settings.vessel names a path that is not there), it gives
+    # exactly the result of the run from the files.
+    vessel = load_vessel(synthetic_hydro_file)
+    controllers = (("pd", ControllerData.from_controller(damper("pd"))),)
+    here = run_case(CaseWork(CASES[0], vessel, controllers, settings(synthetic_hydro_file)))[0]
+    blob = pickle.dumps(CaseWork(CASES[0], vessel, controllers, settings("missing/hydro.nc")))
+    monkeypatch.chdir(tmp_path)
+    there = run_case(pickle.loads(blob))[0]
+    for name in here.data_vars:
+        np.testing.assert_array_equal(here[name].values, there[name].values)
+
+
+@pytest.mark.parametrize("n_jobs", [1, 2], ids=["in-process", "loky-processes"])
+def test_a_failing_case_is_reported_with_its_message_the_others_finish_and_a_rerun_runs_only_it(
+        tmp_path, synthetic_hydro_file, n_jobs):
+    bad = CASES[1]
+
+    def controllers(case, broken=True):
+        return {"pd": unstable("bad-pd") if broken and case == bad else damper("pd")}
+
+    messages = []
+    with pytest.raises(IncompleteRunError) as info:
+        run_grid(CASES, controllers, settings(synthetic_hydro_file), tmp_path, n_jobs=n_jobs, show_progress=False,
+                 say=messages.append)
+    # Reported with the case and the worker's own error; the summary lists it; the other two are stored.
+    failed = [m for m in messages if "failed" in m]
+    assert failed == [f"case {bad.case_id} failed: UnstableSystemError: controller 'bad-pd': the linear closed "
+                      f"loop is unstable (largest pole real part 1 1/s, must be < 0)"]
+    assert info.value.failures == ((bad.case_id, failed[0].split(" failed: ")[1]),)
+    assert str(info.value).startswith("1 of 3 cases failed")
+    stored = sorted(p.name.split("-")[0] for p in (tmp_path / "cases").glob("*.nc"))
+    assert stored == sorted(c.case_id for c in CASES if c != bad)
+    # Rerun with the case fixed: only it runs (the other two are reused), and the grid is complete.
+    messages.clear()
+    grid = run_grid(CASES, lambda c: controllers(c, broken=False), settings(synthetic_hydro_file), tmp_path,
+                    n_jobs=n_jobs, show_progress=False, say=messages.append)
+    assert "cases: 2 of 3 reused" in messages[-1] and messages[-1].endswith("1 to run")
+    assert list(grid["case"].values) == [c.case_id for c in CASES]
+
+
+def _events_of(n_jobs, scheduler=None):
+    events = []
+    units = [WorkUnit("slow", finish_later, "slow"), WorkUnit("bad", fail_at_once, "bad")]
+    failures = run_units(units, lambda label, result: events.append(("result", label)), n_jobs=n_jobs,
+                         scheduler=scheduler, show_progress=False, say=lambda m: events.append(("say", m)))
+    return events, failures
+
+
+@pytest.mark.parametrize("n_jobs", [2], ids=["loky-processes"])
+def test_the_failure_is_reported_before_the_slower_unit_finishes(n_jobs):
+    # Consumption as completed: the unit that fails at once is reported before the 1.5 s unit's result arrives.
+    events, failures = _events_of(n_jobs)
+    assert events == [("say", "case bad failed: InputError: cases: bad: injected failure on the worker"),
+                      ("result", "slow")]
+    assert failures == [("bad", "InputError: cases: bad: injected failure on the worker")]
+
+
+def test_dask_path_reports_the_workers_own_error_and_finishes_the_others():
+    # Same through a Dask scheduler (in-process LocalCluster on the inproc transport, no network socket):
+    # the InputError comes back as itself.
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+        events, failures = _events_of(1, scheduler=cluster.scheduler_address)
+    assert events == [("say", "case bad failed: InputError: cases: bad: injected failure on the worker"),
+                      ("result", "slow")]
+    assert failures == [("bad", "InputError: cases: bad: injected failure on the worker")]
+
+
+def test_unreachable_scheduler_is_one_input_error(monkeypatch):
+    # Nothing listens on port 9 of the loopback; the connection attempt is bounded (patched short for the test).
+    import ridecontrol.study.parallel as parallel
+
+    monkeypatch.setattr(parallel, "CONNECT_TIMEOUT_S", 2.0)
+    with pytest.raises(InputError, match="scheduler: cannot connect to the Dask scheduler at 'tcp://127.0.0.1:9'"):
+        run_units([WorkUnit("a", finish_later, "a")], lambda *a: None, scheduler="tcp://127.0.0.1:9",
+                  show_progress=False)
+
+
+def test_duplicate_units_and_zero_jobs_are_rejected():
+    with pytest.raises(InputError, match="duplicate"):
+        run_units([WorkUnit("a", finish_later, "a")] * 2, lambda *a: None, show_progress=False)
+    with pytest.raises(InputError, match="jobs"):
+        run_units([WorkUnit("a", finish_later, "a")], lambda *a: None, n_jobs=0, show_progress=False)
+
+
+def worker_pid(label: str) -> int:
+    time.sleep(0.5)
+    return os.getpid()
+
+
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"  # a zombie has ended
+    except FileNotFoundError:
+        return False
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc"), reason="reads process states from /proc")
+def test_no_worker_process_is_left_after_an_interrupt():
+    # An interrupt while units run kills the loky workers instead of letting them finish units nobody stores:
+    # the worker that returned the first result is gone within 10 s (polled) of the interrupt.
+    pids = []
+
+    def interrupt(label, pid):
+        pids.append(pid)
+        raise KeyboardInterrupt
+
+    units = [WorkUnit(f"u{i}", worker_pid, f"u{i}") for i in range(6)]
+    with pytest.raises(KeyboardInterrupt):
+        run_units(units, interrupt, n_jobs=2, show_progress=False)
+    assert pids and pids[0] != os.getpid()
+    deadline = time.monotonic() + 10.0
+    while _alive(pids[0]) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not _alive(pids[0])

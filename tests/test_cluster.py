@@ -1,0 +1,280 @@
+"""table4 and robustness on a real Dask cluster: a `dask scheduler` and two `dask worker` processes (issue 12).
+
+Each process of the cluster runs in its own temporary folder, one thread, bound to
+127.0.0.1 only, and shares no file with the client: the client's vessel file,
+design cache and output folder are given as paths relative to the client's
+folder, which the workers cannot resolve. The cluster is always shut down
+(fixture finaliser, bounded waits).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+import xarray as xr
+
+import ridecontrol
+from ridecontrol.io import write_netcdf
+from study_support import damper, seed_design_cache, unstable
+
+pytestmark = pytest.mark.slow
+
+CASES = "4:30,5:41,3:30"
+FAILING = "ssn5_41.00kn"  # the case at 41 kn, whose cached controllers are made unstable in the failure test
+SRC = str(Path(ridecontrol.__file__).resolve().parents[1])
+START_TIMEOUT_S = 120.0
+RUN_TIMEOUT_S = 900.0
+
+
+def _env() -> dict:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = SRC + os.pathsep + env.get("PYTHONPATH", "")
+    env.update(OPENBLAS_NUM_THREADS="1", MPLBACKEND="Agg", PYTHONUNBUFFERED="1")
+    return env
+
+
+class Process:
+    """A subprocess whose output lines are collected with their arrival times (monotonic clock)."""
+
+    def __init__(self, args, cwd: Path, env: dict):
+        self.args = [str(a) for a in args]
+        self.popen = subprocess.Popen(self.args, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                      text=True, bufsize=1)
+        self.lines: dict[str, list[tuple[float, str]]] = {"stdout": [], "stderr": []}
+        self._threads = [threading.Thread(target=self._read, args=(name,), daemon=True) for name in self.lines]
+        for t in self._threads:
+            t.start()
+
+    def _read(self, name: str) -> None:
+        stream = getattr(self.popen, name)
+        for line in iter(stream.readline, ""):
+            # tqdm redraws with carriage returns: each redraw is its own "line".
+            for part in line.rstrip("\n").split("\r"):
+                self.lines[name].append((time.monotonic(), part))
+
+    def text(self, name: str) -> str:
+        return "\n".join(line for _, line in self.lines[name])
+
+    def first(self, name: str, pattern: str) -> float | None:
+        """Arrival time of the first line matching ``pattern``."""
+        return next((t for t, line in self.lines[name] if re.search(pattern, line)), None)
+
+    def wait(self, timeout: float = RUN_TIMEOUT_S) -> int:
+        rc = self.popen.wait(timeout=timeout)
+        for t in self._threads:
+            t.join(timeout=10)
+        return rc
+
+    def stop(self) -> None:
+        if self.popen.poll() is None:
+            self.popen.terminate()
+            try:
+                self.popen.wait(timeout=15)
+            except subprocess.TimeoutExpired:
+                self.popen.kill()
+                self.popen.wait(timeout=15)
+        for t in self._threads:
+            t.join(timeout=10)
+
+
+class Cluster:
+    """A scheduler and worker processes on 127.0.0.1, each in its own folder."""
+
+    def __init__(self, root: Path):
+        self.root = root
+        self.dask = Path(sys.executable).with_name("dask")
+        self.env = _env()
+        self.scheduler_file = root / "scheduler.json"
+        self.scheduler: Process | None = None
+        self.workers: list[Process] = []
+        self.address = ""
+
+    def start(self, n_workers: int = 2) -> None:
+        folder = self.root / "scheduler"
+        folder.mkdir(parents=True)
+        self.scheduler = Process([self.dask, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                                  "--scheduler-file", self.scheduler_file], folder, self.env)
+        self.address = self._wait_for_address()
+        for i in range(n_workers):
+            self.start_worker(f"w{i}")
+        self.wait_for_workers(n_workers)
+
+    def _wait_for_address(self) -> str:
+        deadline = time.monotonic() + START_TIMEOUT_S
+        while time.monotonic() < deadline:
+            if self.scheduler_file.exists():
+                try:
+                    address = json.loads(self.scheduler_file.read_text())["address"]
+                except (json.JSONDecodeError, KeyError):
+                    address = None
+                if address:
+                    assert address.startswith("tcp://127.0.0.1:"), address
+                    return address
+            if self.scheduler.popen.poll() is not None:
+                raise RuntimeError(f"dask scheduler exited: {self.scheduler.text('stderr')}")
+            time.sleep(0.2)
+        raise TimeoutError("dask scheduler did not start")
+
+    def start_worker(self, name: str) -> Process:
+        folder = self.root / name
+        folder.mkdir()
+        worker = Process([self.dask, "worker", self.address, "--host", "127.0.0.1", "--nthreads", "1",
+                          "--no-nanny", "--no-dashboard", "--name", name, "--local-directory", folder],
+                         folder, self.env)
+        self.workers.append(worker)
+        return worker
+
+    def client(self):
+        from distributed import Client
+
+        return Client(self.address, timeout=30, set_as_default=False)
+
+    def wait_for_workers(self, n: int) -> None:
+        with self.client() as client:
+            client.wait_for_workers(n, timeout=START_TIMEOUT_S)
+
+    def stop(self) -> None:
+        for p in [*self.workers, self.scheduler]:
+            if p is not None:
+                p.stop()
+
+
+@pytest.fixture
+def cluster(tmp_path):
+    c = Cluster(tmp_path / "cluster")
+    try:
+        c.start()
+        yield c
+    finally:
+        c.stop()
+
+
+@pytest.fixture
+def client_dir(tmp_path, synthetic_hydro):
+    """The client's folder: the vessel file and a design cache seeded with dampers, all as relative paths."""
+    folder = tmp_path / "client"
+    folder.mkdir()
+    write_netcdf(synthetic_hydro, folder / "syn.nc")
+    seed_design_cache(str(folder / "syn.nc"), [30.0, 41.0], folder / "cache", make=damper)
+    return folder
+
+
+def ridecontrol_cli(folder: Path, *args) -> Process:
+    return Process([sys.executable, "-m", "ridecontrol", *args], folder, _env())
+
+
+def table4(folder: Path, outdir: str, *extra) -> Process:
+    return ridecontrol_cli(folder, "table4", "--vessel", "syn.nc", "--cases", CASES, "--duration", "60",
+                           "--outdir", outdir, "--design-cache", "cache", *extra)
+
+
+def robustness(folder: Path, outdir: str, *extra) -> Process:
+    return ridecontrol_cli(folder, "robustness", "--vessel", "syn.nc", "--samples", "2", "--duration", "60",
+                           "--speed-kn", "41", "--outdir", outdir, "--design-cache", "cache", *extra)
+
+
+def finished(process: Process, expect: int = 0) -> Process:
+    rc = process.wait()
+    assert rc == expect, f"exit {rc}\nstdout:\n{process.text('stdout')}\nstderr:\n{process.text('stderr')}"
+    return process
+
+
+def assert_same_results(a: Path, b: Path, stem: str) -> None:
+    # Tables byte for byte; the NetCDF results identical in values, coordinates and attributes.
+    for ext in ("csv", "md"):
+        assert (a / f"{stem}.{ext}").read_bytes() == (b / f"{stem}.{ext}").read_bytes()
+    with xr.open_dataset(a / f"{stem}.nc") as x, xr.open_dataset(b / f"{stem}.nc") as y:
+        assert x.identical(y)
+
+
+def test_table4_and_robustness_on_a_real_cluster_match_the_local_run(cluster, client_dir):
+    local = finished(table4(client_dir, "t4-local", "--jobs", "1"))
+    remote = finished(table4(client_dir, "t4-remote", "--scheduler", cluster.address))
+    assert_same_results(client_dir / "t4-local", client_dir / "t4-remote", "table4")
+    # Same progress bar as the local run, ending at 3/3 cases.
+    assert "cases: 100%" in remote.text("stderr") and "3/3" in remote.text("stderr")
+    assert "cases: 100%" in local.text("stderr")
+    # The workers' folders hold nothing of the study: the client wrote every case file.
+    for w in ("w0", "w1"):
+        assert not list((cluster.root / w).rglob("*.nc"))
+    finished(robustness(client_dir, "rb-local", "--jobs", "1"))
+    finished(robustness(client_dir, "rb-remote", "--scheduler", cluster.address))
+    assert_same_results(client_dir / "rb-local", client_dir / "rb-remote", "robustness")
+
+
+def test_a_failing_case_is_reported_within_10_s_the_others_finish_and_a_rerun_runs_only_it(cluster, client_dir):
+    # Controllers at 41 kn that destabilise the loop: that case raises UnstableSystemError on the worker.
+    seed_design_cache(str(client_dir / "syn.nc"), [41.0], client_dir / "cache", make=unstable)
+    run = finished(table4(client_dir, "t4", "--scheduler", cluster.address), expect=2)
+    err = run.text("stderr")
+    message = f"case {FAILING} failed: UnstableSystemError: controller 'pd-41.0': the linear closed loop is unstable"
+    assert message in err
+    assert re.search(rf"error: 1 of 3 cases failed \({FAILING}: UnstableSystemError: .*\); the others are kept", err)
+    # Latency: from the worker logging the failure to the client printing it, < 10 s (generous: typically < 1 s).
+    failed_on_worker = min(t for t in (w.first("stderr", "Compute Failed") for w in cluster.workers) if t is not None)
+    reported = run.first("stderr", re.escape(message))
+    finished_at = run.first("stderr", r"error: 1 of 3 cases failed")
+    print(f"\nfailure logged by the worker -> reported by the client: {reported - failed_on_worker:.2f} s; "
+          f"the run ended {finished_at - reported:.2f} s after the report")
+    assert reported - failed_on_worker < 10.0, f"reported {reported - failed_on_worker:.1f} s after the failure"
+    # The other two cases finished and are kept; no table was written (no partial output set).
+    assert sorted(p.name.split("-")[0] for p in (client_dir / "t4" / "cases").glob("*.nc")) == [
+        "ssn3_30.00kn", "ssn4_30.00kn"]
+    assert not list((client_dir / "t4").glob("table4.*"))
+    # Fix the controllers and run again: only the failed case runs.
+    seed_design_cache(str(client_dir / "syn.nc"), [41.0], client_dir / "cache", make=damper)
+    again = finished(table4(client_dir, "t4", "--scheduler", cluster.address))
+    assert "cases: 2 of 3 reused" in again.text("stderr") and "1 to run" in again.text("stderr")
+    finished(table4(client_dir, "t4-local", "--jobs", "1"))
+    assert_same_results(client_dir / "t4", client_dir / "t4-local", "table4")
+
+
+def test_a_worker_killed_during_a_case_leaves_every_case_done_exactly_once(cluster, client_dir):
+    with cluster.client() as client:
+        pids = client.run(os.getpid)
+    run = ridecontrol_cli(client_dir, "table4", "--vessel", "syn.nc", "--cases", CASES, "--duration", "600",
+                          "--outdir", "t4", "--design-cache", "cache", "--scheduler", cluster.address)
+    victim = _kill_a_busy_worker(cluster, pids)
+    finished(run)
+    assert victim in pids.values()
+    killed = next(w for w in cluster.workers if w.popen.pid == victim)
+    assert killed.popen.wait(timeout=30) == -signal.SIGKILL
+    # Every case once: one entry per case, three rows, and the progress bar never counts past 3/3.
+    entries = sorted(p.name.split("-")[0] for p in (client_dir / "t4" / "cases").glob("*.nc"))
+    assert entries == ["ssn3_30.00kn", "ssn4_30.00kn", "ssn5_41.00kn"]
+    with xr.open_dataset(client_dir / "t4" / "table4.nc") as ds:
+        assert sorted(ds["case"].values) == entries
+    counts = [int(m) for m in re.findall(r"\| (\d+)/3 \[", run.text("stderr"))]
+    assert counts and max(counts) == 3
+
+
+def _kill_a_busy_worker(cluster: Cluster, pids: dict) -> int:
+    """SIGKILL a worker while it is running a ridecontrol case; its pid."""
+    deadline = time.monotonic() + RUN_TIMEOUT_S
+    with cluster.client() as client:
+        while time.monotonic() < deadline:
+            busy = [addr for addr, keys in client.processing().items()
+                    if any(str(k).startswith("ridecontrol-ssn") for k in keys)]
+            executing = [addr for addr in busy if _executing(client, addr)]
+            if executing:
+                pid = pids[executing[0]]
+                time.sleep(1.0)  # well inside the case (a 600 s record takes several seconds)
+                os.kill(pid, signal.SIGKILL)
+                return pid
+            time.sleep(0.2)
+    raise TimeoutError("no worker ever ran a case")
+
+
+def _executing(client, address: str) -> bool:
+    """Whether the worker is executing a task now (not only holding one in its queue)."""
+    info = client.run(lambda dask_worker: len(dask_worker.state.executing), workers=[address])
+    return bool(info.get(address))

@@ -128,8 +128,8 @@ def test_every_run_input_changes_the_sample_key(vessel):
     data = (("pd", ControllerData.from_controller(damper("pd"))),)
 
     def key(delta=(0.0,) * 8, v=vessel, **changes):
-        fields = dict(vessel="x.nc", scenario=scenario, uncertainty=0.2, allocator=AllocatorChoice(PseudoInverseAllocator),
-                      start_time=5.0)
+        fields = dict(vessel="x.nc", scenario=scenario, uncertainty=0.2,
+                      allocator=AllocatorChoice(PseudoInverseAllocator), start_time=5.0)
         return cache_key(SampleWork("mc000", delta, v, data, RobustnessSettings(**{**fields, **changes})).inputs())
 
     keys = {

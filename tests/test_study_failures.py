@@ -102,7 +102,8 @@ def test_dask_path_reports_the_workers_own_error_and_finishes_the_others():
     # Same through a Dask scheduler (in-process LocalCluster on the inproc transport, no network socket):
     # the InputError comes back as itself.
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster:
         events, failures = _events_of(1, scheduler=cluster.scheduler_address)
     assert events == [("say", "case bad failed: InputError: cases: bad: injected failure on the worker"),
                       ("result", "slow")]

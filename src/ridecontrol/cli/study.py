@@ -133,10 +133,14 @@ def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, sch
     out = Path(outdir)
     names = [out / f"table4.{ext}" for ext in ("nc", "csv", "md")]
 
+    designs: dict[float, dict[str, Path]] = {}  # one design (or cache look-up) per speed, not per case
+
     def controllers_for(case: GridCase) -> dict[str, Path]:
-        point = DesignPoint(speed=case.speed, sea_state=design_sea)
-        files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache, say=click.echo)
-        return {k: files[k] for k in ("pd", "pd-rms", "mu")}
+        if case.speed not in designs:
+            point = DesignPoint(speed=case.speed, sea_state=design_sea)
+            designs[case.speed] = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache,
+                                                     say=click.echo)
+        return {k: designs[case.speed][k] for k in ("pd", "pd-rms", "mu")}
 
     settings = GridSettings(vessel=vessel_name, duration=duration, seed=seed,
                             allocator=AllocatorChoice(ALLOCATORS[allocator_name]))

@@ -30,7 +30,8 @@ from ..controller import LinearController, load_controller
 from ..errors import DataFileError
 from ..vessel.vessel import Vessel
 from ..waves.spectra import SeaState
-from .cache import cache_key, changed_inputs, entry_path, prepare_folder, read_entry, safe_name, stored_seconds, write_entry
+from .cache import (cache_key, changed_inputs, entry_path, prepare_folder, read_entry, safe_name, stored_seconds,
+                    write_entry)
 
 
 @dataclass(frozen=True)
@@ -53,7 +54,8 @@ class DesignPoint:
 
     def key(self, vessel: Vessel) -> str:
         """File-name-safe identifier of the point for this vessel (the vessel name sanitised)."""
-        return (f"{safe_name(vessel.name, 40)}_{self.speed / KNOT:.2f}kn_hs{self.sea_state.hs:.2f}_tp{self.sea_state.tp:.2f}"
+        return (f"{safe_name(vessel.name, 40)}_{self.speed / KNOT:.2f}kn"
+                f"_hs{self.sea_state.hs:.2f}_tp{self.sea_state.tp:.2f}"
                 f"_p{self.uncertainty:.2f}")
 
 

@@ -30,8 +30,8 @@ from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario
 from ..vessel.vessel import Vessel, load_vessel
 from ..waves.spectra import nato_sea_state
-from .cache import (cache_key, changed_inputs, digest, entry_path, options_of, prepare_folder, read_entry, stored_seconds,
-                    strip_cache_attrs, write_entry)
+from .cache import (cache_key, changed_inputs, digest, entry_path, options_of, prepare_folder, read_entry,
+                    stored_seconds, strip_cache_attrs, write_entry)
 from .evaluation import AllocatorChoice, run_controller, summarise, summary_dataset
 from .parallel import ControllerData, WorkUnit, run_units, stderr_say
 

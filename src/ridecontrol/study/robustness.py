@@ -30,8 +30,8 @@ from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario, design_coefficients
 from ..uncertainty.lft import COEFFICIENT_NAMES, parameter_box
 from ..vessel.vessel import Vessel, load_vessel
-from .cache import (RESULT_FORMAT_VERSION, cache_key, changed_inputs, digest, entry_path, options_of, prepare_folder, read_entry,
-                    stored_seconds, write_entry)
+from .cache import (RESULT_FORMAT_VERSION, cache_key, changed_inputs, digest, entry_path, options_of,
+                    prepare_folder, read_entry, stored_seconds, write_entry)
 from .evaluation import AllocatorChoice, reduction, run_controller, summarise
 from .grid import ControllerSource, as_controller
 from .parallel import ControllerData, WorkUnit, run_units, stderr_say

@@ -72,6 +72,9 @@ def test_interrupted_table4_reruns_to_byte_identical_results_without_temporaries
             proc.send_signal(sig)
             out, _ = proc.communicate(timeout=TIMEOUT_S)
             present = [n for n in OUTPUTS if (folder / outdir / n).exists()]
+            print(f"\n{sig.name} after {delay:.1f} s: {'sent' if sent else 'run had ended'}, exit {proc.returncode}, "
+                  f"tables present: {present or 'none'}, case entries kept: "
+                  f"{len(list((folder / outdir / 'cases').glob('*.nc')))}")
             # All of the set or none of it, whatever the moment.
             assert present in ([], list(OUTPUTS)), (sig.name, delay, present)
             if sent and proc.returncode != 0:

@@ -177,7 +177,7 @@ def test_controller_cache_reuses_by_content_and_redesigns_other_content(vessel, 
     first = cached_controllers(vessel, point, ("mu", "pd"), tmp_path, say=messages.append)
     again = cached_controllers(vessel, point, ("mu", "pd"), tmp_path, say=messages.append)
     assert again == first and len(fake_design) == 1
-    assert "2 of 2 for synthetic_41.00kn_hs3.25_tp9.70_p0.20 reused" in messages[-1]
+    assert messages[-1].startswith("controllers for synthetic_41.00kn_hs3.25_tp9.70_p0.20: 2 of 2 reused")
     assert "designing them took 25.0 s" in messages[-1]
     # Added mass x1.5 under the same vessel name: designed again, and the message names the changed input.
     messages.clear()

@@ -27,7 +27,8 @@ import hashlib
 import json
 import os
 import re
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -362,6 +363,69 @@ def _differing_fields(old: Any, new: Any, prefix: str = "") -> list[str]:
             out += _differing_fields(old.get(k), new.get(k), name) if k in old and k in new else [name]
         return out
     return [] if old == new else [prefix or "inputs"]
+
+
+@dataclass(frozen=True)
+class Entry:
+    """A cache entry to look up.
+
+    Parameters
+    ----------
+    label : str
+        Name in messages (e.g. a case id).
+    path : pathlib.Path
+        Its file (:func:`entry_path`).
+    key : str
+        Its key.
+    inputs : mapping
+        What the key was made from.
+    """
+
+    label: str
+    path: Path
+    key: str
+    inputs: Mapping[str, Any]
+
+
+def find_entries(entries: Sequence[Entry], say: Callable[[str], None], unit: str, *, scope: str = "",
+                 doing: str = "computing", check: Callable[[Path], str | None] | None = None) -> dict[str, xr.Dataset]:
+    """The valid entries among ``entries``, saying why a present one is not used and what the reuse saved.
+
+    Parameters
+    ----------
+    entries : sequence of Entry
+        Entries to look up.
+    say : callable
+        Messages.
+    unit : str
+        What an entry is (``"case"``, ``"sample"``, ``"controller"``).
+    scope : str
+        Added to the summary, e.g. ``" for wpc86_41.00kn_…"``.
+    doing : str
+        Verb of the summary ("computing them took … s").
+    check : callable, optional
+        Extra validation of a readable entry's file: None if valid, else why not.
+
+    Returns
+    -------
+    dict
+        Label → entry (loaded) for the entries that are reused.
+    """
+    found, saved = {}, 0.0
+    for entry in entries:
+        ds, reason = read_entry(entry.path, entry.key)
+        if ds is not None and check is not None and (reason := check(entry.path)) is not None:
+            ds = None
+        if ds is not None:
+            found[entry.label], saved = ds, saved + stored_seconds(ds)
+            continue
+        reason = reason or changed_inputs(entry.path, entry.inputs)
+        if reason:
+            say(f"{unit} {entry.label}: {reason}; {doing} it again")
+    if found:
+        say(f"{unit}s{scope}: {len(found)} of {len(entries)} reused from {entries[0].path.parent} ({doing} them took "
+            f"{saved:.1f} s); {len(entries) - len(found)} to run")
+    return found
 
 
 def stored_seconds(ds: xr.Dataset) -> float:

@@ -30,8 +30,7 @@ from ..controller import LinearController, load_controller
 from ..errors import DataFileError
 from ..vessel.vessel import Vessel
 from ..waves.spectra import SeaState
-from .cache import (cache_key, changed_inputs, entry_path, prepare_folder, read_entry, safe_name, stored_seconds,
-                    write_entry)
+from .cache import Entry, cache_key, entry_path, find_entries, prepare_folder, safe_name, write_entry
 
 
 @dataclass(frozen=True)
@@ -149,19 +148,10 @@ def cached_controllers(vessel: Vessel, point: DesignPoint, kinds: tuple[str, ...
     say = say or (lambda _msg: None)
     prepare_folder(cache_dir, field="design-cache")
     entries = {k: controller_entry(vessel, point, k, cache_dir) for k in kinds}
-    missing, saved = [], 0.0
-    for kind, (path, key) in entries.items():
-        seconds, reason = _valid_entry(path, key)
-        if seconds is not None:
-            saved += seconds
-            continue
-        reason = reason or changed_inputs(path, controller_inputs(vessel, point, kind))
-        if reason:
-            say(f"controller cache: {reason}; designing it again")
-        missing.append(kind)
-    if len(missing) < len(kinds):
-        say(f"controller cache: {len(kinds) - len(missing)} of {len(kinds)} for {point.key(vessel)} reused from "
-            f"{Path(cache_dir)} (designing them took {saved:.1f} s)")
+    lookup = [Entry(k, path, key, controller_inputs(vessel, point, k)) for k, (path, key) in entries.items()]
+    found = find_entries(lookup, say, "controller", scope=f" for {point.key(vessel)}", doing="designing",
+                         check=_controller_problem)
+    missing = [k for k in kinds if k not in found]
     if missing:
         say(f"designing {', '.join(missing)} for {point.key(vessel)}")
         for kind, (controller, seconds) in _design(vessel, point, missing, say).items():
@@ -201,16 +191,13 @@ def store_controller(vessel: Vessel, point: DesignPoint, kind: str, controller: 
     return write_entry(controller.to_dataset(), path, key, controller_inputs(vessel, point, kind), seconds)
 
 
-def _valid_entry(path: Path, key: str) -> tuple[float | None, str | None]:
-    """(design seconds, None) if the entry holds a valid controller for this key, else (None, why not or None)."""
-    entry, reason = read_entry(path, key)
-    if entry is None:
-        return None, reason
+def _controller_problem(path: Path) -> str | None:
+    """None if the file holds a valid controller, else what is wrong with it."""
     try:
         load_controller(path)
     except DataFileError as exc:
-        return None, f"{path} is not a valid controller ({exc})"
-    return stored_seconds(entry), None
+        return f"{path} is not a valid controller ({exc})"
+    return None
 
 
 def _design(vessel: Vessel, point: DesignPoint, kinds: list[str],

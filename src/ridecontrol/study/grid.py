@@ -14,6 +14,7 @@ run again, a changed input runs it again and says why.
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import time
@@ -30,10 +31,10 @@ from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario
 from ..vessel.vessel import Vessel, load_vessel
 from ..waves.spectra import nato_sea_state
-from .cache import (cache_key, changed_inputs, digest, entry_path, options_of, prepare_folder, read_entry,
-                    stored_seconds, strip_cache_attrs, write_entry)
+from .cache import (Entry, cache_key, digest, entry_path, find_entries, options_of, prepare_folder, strip_cache_attrs,
+                    write_entry)
 from .evaluation import AllocatorChoice, run_controller, summarise, summary_dataset
-from .parallel import ControllerData, WorkUnit, run_units, stderr_say
+from .parallel import ControllerData, WorkUnit, built_controllers, controller_data, run_units, stderr_say
 
 
 @dataclass(frozen=True)
@@ -202,8 +203,7 @@ def run_case(work: CaseWork) -> tuple[xr.Dataset, float]:
         The case summary (:func:`evaluate_case`) and the compute time [s].
     """
     start = time.perf_counter()
-    controllers = {label: data.build() for label, data in work.controllers}
-    summary = evaluate_case(work.case, controllers, work.settings, work.vessel)
+    summary = evaluate_case(work.case, built_controllers(work.controllers), work.settings, work.vessel)
     return summary, time.perf_counter() - start
 
 
@@ -223,8 +223,7 @@ class _CasePlan:
 def _plan(case: GridCase, controllers: Mapping[str, ControllerSource], vessel: Vessel, settings: GridSettings,
           case_dir: Path) -> _CasePlan:
     """The work unit, key and entry path of a case."""
-    data = tuple((label, ControllerData.from_controller(as_controller(c))) for label, c in controllers.items())
-    work = CaseWork(case, vessel, data, settings)
+    work = CaseWork(case, vessel, controller_data({k: as_controller(c) for k, c in controllers.items()}), settings)
     key = cache_key(work.inputs())
     return _CasePlan(work, key, entry_path(case_dir, case.case_id, key))
 
@@ -289,27 +288,13 @@ def run_grid(cases: Sequence[GridCase], controllers_for: Callable[[GridCase], Ma
 
 
 def _missing(plans: Sequence[_CasePlan], say: Callable[[str], None]) -> list[_CasePlan]:
-    """The plans without a valid cache entry, saying why each present-but-unusable entry is not used."""
-    todo, saved = [], 0.0
-    for plan in plans:
-        entry, reason = read_entry(plan.path, plan.key)
-        if entry is not None:
-            saved += stored_seconds(entry)
-            continue
-        reason = reason or changed_inputs(plan.path, plan.work.inputs())
-        if reason:
-            say(f"case {plan.case_id}: {reason}; computing it again")
-        todo.append(plan)
-    if len(todo) < len(plans):
-        say(f"cases: {len(plans) - len(todo)} of {len(plans)} reused from {plans[0].path.parent} "
-            f"(computing them took {saved:.1f} s); {len(todo)} to run")
-    return todo
-
+    """The plans without a valid cache entry (saying why a present entry is not used)."""
+    found = find_entries([Entry(p.case_id, p.path, p.key, p.work.inputs()) for p in plans], say, "case")
+    return [p for p in plans if p.case_id not in found]
 
 
 def _json(value) -> str:
-    import json
-
+    """Canonical JSON text of an attribute value."""
     return json.dumps(value, sort_keys=True)
 
 

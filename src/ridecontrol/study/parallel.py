@@ -20,7 +20,7 @@ import contextlib
 import json
 import secrets
 import sys
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -86,6 +86,38 @@ class ControllerData:
         system = control.ss(self.a, self.b, self.c, self.d, inputs=list(MEASUREMENTS), outputs=list(DEMANDS))
         return LinearController(system=system, name=self.name, kind=self.kind,
                                 metadata=json.loads(self.metadata_json))
+
+
+def controller_data(controllers: Mapping[str, LinearController]) -> tuple[tuple[str, ControllerData], ...]:
+    """Controllers as (run label, data) pairs, in run order, to put into a work unit.
+
+    Parameters
+    ----------
+    controllers : mapping
+        Run label → controller.
+
+    Returns
+    -------
+    tuple of (str, ControllerData)
+        The pairs.
+    """
+    return tuple((label, ControllerData.from_controller(c)) for label, c in controllers.items())
+
+
+def built_controllers(pairs: Sequence[tuple[str, ControllerData]]) -> dict[str, LinearController]:
+    """The controllers of a work unit again (worker side).
+
+    Parameters
+    ----------
+    pairs : sequence of (str, ControllerData)
+        From :func:`controller_data`.
+
+    Returns
+    -------
+    dict
+        Run label → controller.
+    """
+    return {label: data.build() for label, data in pairs}
 
 
 @dataclass(frozen=True)

@@ -30,11 +30,11 @@ from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario, design_coefficients
 from ..uncertainty.lft import COEFFICIENT_NAMES, parameter_box
 from ..vessel.vessel import Vessel, load_vessel
-from .cache import (RESULT_FORMAT_VERSION, cache_key, changed_inputs, digest, entry_path, options_of,
-                    prepare_folder, read_entry, stored_seconds, write_entry)
+from .cache import (RESULT_FORMAT_VERSION, Entry, cache_key, digest, entry_path, find_entries, options_of,
+                    prepare_folder, write_entry)
 from .evaluation import AllocatorChoice, reduction, run_controller, summarise
 from .grid import ControllerSource, as_controller
-from .parallel import ControllerData, WorkUnit, run_units, stderr_say
+from .parallel import ControllerData, WorkUnit, built_controllers, controller_data, run_units, stderr_say
 
 METRICS: dict[str, str] = {"rms_heave": "m", "rms_pitch": "rad", "msi_bow": "%", "driving_energy": "J"}
 """Metrics kept per sample and run, with units."""
@@ -176,8 +176,7 @@ def run_sample(work: SampleWork) -> tuple[xr.Dataset, float]:
         :func:`sample_dataset` of the sample and the compute time [s].
     """
     start = time.perf_counter()
-    controllers = {label: data.build() for label, data in work.controllers}
-    result = evaluate_sample(np.asarray(work.delta), controllers, work.settings, work.vessel)
+    result = evaluate_sample(np.asarray(work.delta), built_controllers(work.controllers), work.settings, work.vessel)
     return sample_dataset(work.label, np.asarray(work.delta), result), time.perf_counter() - start
 
 
@@ -230,7 +229,7 @@ def monte_carlo(controllers: Mapping[str, ControllerSource], settings: Robustnes
     points = {f"mc{i:03d}": d for i, d in enumerate(box.sample(n_samples, seed))}
     for name, d in (extra_points or {}).items():
         points[name] = np.asarray(d, dtype=float)
-    data = tuple((label, ControllerData.from_controller(as_controller(c))) for label, c in controllers.items())
+    data = controller_data({k: as_controller(c) for k, c in controllers.items()})
     works = [SampleWork(label, tuple(float(x) for x in d), vessel, data, settings) for label, d in points.items()]
     done = _cached_samples(works, cache_dir, say or stderr_say)
     todo = [w for w in works if w.label not in done]
@@ -256,26 +255,15 @@ def monte_carlo(controllers: Mapping[str, ControllerSource], settings: Robustnes
 
 def _cached_samples(works: Sequence[SampleWork], cache_dir: str | Path | None,
                     say: Callable[[str], None]) -> dict[str, xr.Dataset]:
-    """Samples with a valid cache entry, saying why a present entry is not used and what reuse saved."""
+    """Samples with a valid cache entry (saying why a present entry is not used); none without a cache folder."""
     if cache_dir is None:
         return {}
     prepare_folder(cache_dir, field="outdir")
-    found, saved = {}, 0.0
+    entries = []
     for work in works:
         key = cache_key(work.inputs())
-        path = entry_path(cache_dir, work.label, key)
-        entry, reason = read_entry(path, key)
-        if entry is not None:
-            found[work.label], saved = entry, saved + stored_seconds(entry)
-            continue
-        reason = reason or changed_inputs(path, work.inputs())
-        if reason:
-            say(f"sample {work.label}: {reason}; computing it again")
-    if found:
-        say(f"samples: {len(found)} of {len(works)} reused from {cache_dir} (computing them took {saved:.1f} s); "
-            f"{len(works) - len(found)} to run")
-    return found
-
+        entries.append(Entry(work.label, entry_path(cache_dir, work.label, key), key, work.inputs()))
+    return find_entries(entries, say, "sample")
 
 
 def _pack(samples: Sequence[xr.Dataset], runs: list[str], settings: RobustnessSettings, attrs: dict) -> xr.Dataset:

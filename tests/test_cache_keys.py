@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import pathlib
 import shutil
 
 import numpy as np
@@ -314,6 +315,9 @@ def test_every_cached_value_round_trips_exactly(vessel):
     assert cache.digest(np.array([1.0, 2.0])) != cache.digest(np.array([1.0, 2.0], dtype=np.float32))
     with pytest.raises(TypeError):
         cache.canonical(object())
+    with pytest.raises(TypeError):  # a path would key a file by its name, not its content
+        cache.canonical(pathlib.Path("vessel.nc"))
+    assert cache.digest({"a", "b"}) == cache.digest({"b", "a"})
     assert cache.dataset_digest(vessel.hydro) == cache.dataset_digest(vessel.hydro.copy(deep=True))
     # Variable order does not matter; a string read back from NetCDF (object dtype) hashes like the original.
     ds = xr.Dataset({"a": ("x", [1.0]), "b": ("x", [2.0])}, coords={"x": ["p"]})

@@ -12,6 +12,7 @@ are kept) or an input is bad.
 from __future__ import annotations
 
 import contextlib
+import os
 import signal
 import sys
 from collections.abc import Iterator
@@ -21,7 +22,7 @@ import click
 
 from ..constants import KNOT
 from ..errors import InputError
-from ..io import output_set, write_netcdf, write_text
+from ..io import check_output_target, output_set, write_netcdf, write_text
 from ..metrics.tables import to_csv, to_markdown, to_text
 from ..simulation.scenario import Scenario
 from ..study.cache import prepare_folder
@@ -103,6 +104,18 @@ def _say(message: str) -> None:
     click.echo(message, err=True)
 
 
+def _prepare_outdir(out: Path, names: list[Path], units: str) -> None:
+    """Check the table paths, then create the folder of the per-unit cache entries.
+
+    The unit folder exists before the output set is staged, so that the staging folder lies inside the
+    output folder (where the next run removes it if this one is killed).
+    """
+    root = Path(os.path.abspath(out))
+    for name in names:
+        check_output_target(Path(os.path.abspath(name)), root)
+    prepare_folder(out / units, field="outdir")
+
+
 def _check_jobs(jobs: int) -> None:
     if jobs < 1:
         raise InputError("jobs", f"{jobs} worker processes: give at least 1")
@@ -144,8 +157,7 @@ def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, sch
 
     settings = GridSettings(vessel=vessel_name, duration=duration, seed=seed,
                             allocator=AllocatorChoice(ALLOCATORS[allocator_name]))
-    # The case folder exists before the output set is staged, so the staging lies inside the output folder.
-    prepare_folder(out / "cases", field="outdir")
+    _prepare_outdir(out, names, "cases")
     with interrupt_handling(out / "cases", "case"), output_set(out, planned=names) as outputs:
         result = run_grid(grid_cases, controllers_for, settings, out, n_jobs=jobs, scheduler=scheduler,
                           vessel=vessel, say=_say)
@@ -183,7 +195,7 @@ def robustness(vessel_name, samples, seed, wave_seed, uncertainty, duration, spe
     out = Path(outdir)
     names = [out / f"robustness.{ext}" for ext in ("nc", "csv", "md")]
     point = DesignPoint(speed=speed, sea_state=sea, uncertainty=uncertainty)
-    prepare_folder(out / "samples", field="outdir")
+    _prepare_outdir(out, names, "samples")
     with interrupt_handling(out / "samples", "sample"), output_set(out, planned=names) as outputs:
         files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache, say=click.echo)
         delta, mu_peak, omega = worst_case_delta(vessel, point, files["mu"])

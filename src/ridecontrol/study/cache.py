@@ -23,6 +23,7 @@ entry path is checked to lie inside its cache folder.
 from __future__ import annotations
 
 import dataclasses
+import enum
 import hashlib
 import json
 import os
@@ -58,8 +59,9 @@ def canonical(value: Any) -> Any:
     Parameters
     ----------
     value : object
-        None, bool, int, float, str, sequence, mapping, dataclass, class,
-        numpy array or scalar, xarray Dataset, or an object with ``to_dataset()``.
+        None, bool, int, float, str, sequence, set, mapping, dataclass, class, enum member,
+        numpy array or scalar, xarray Dataset, or an object with ``to_dataset()``. Paths are
+        refused: a file enters a key by its content, which the caller must read.
 
     Returns
     -------
@@ -76,6 +78,8 @@ def canonical(value: Any) -> Any:
         return {"dataset": dataset_digest(value)}
     if isinstance(value, type):
         return f"{value.__module__}.{value.__qualname__}"
+    if isinstance(value, enum.Enum):
+        return f"{canonical(type(value))}.{value.name}"
     if dataclasses.is_dataclass(value):
         fields = {f.name: canonical(getattr(value, f.name)) for f in dataclasses.fields(value)}
         return {"type": canonical(type(value)), "fields": fields}
@@ -83,6 +87,8 @@ def canonical(value: Any) -> Any:
         return {str(k): canonical(v) for k, v in sorted(value.items(), key=lambda kv: str(kv[0]))}
     if isinstance(value, (list, tuple)):
         return [canonical(v) for v in value]
+    if isinstance(value, (set, frozenset)):
+        return sorted((canonical(v) for v in value), key=lambda v: json.dumps(v, sort_keys=True))
     if hasattr(value, "to_dataset"):
         return {"type": canonical(type(value)), "dataset": dataset_digest(value.to_dataset())}
     raise TypeError(f"no canonical cache form for {type(value).__name__}")

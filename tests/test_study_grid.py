@@ -63,7 +63,8 @@ def test_grid_on_a_dask_cluster_matches_local(tmp_path, synthetic_hydro_file, co
     distributed = pytest.importorskip("distributed")
     local = run_grid(CASES[:1], lambda c: controller_files, settings(synthetic_hydro_file), tmp_path / "a",
                      n_jobs=1, show_progress=False)
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cl:
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None,
+                                  host="127.0.0.1") as cl:
         remote = run_grid(CASES[:1], lambda c: controller_files, settings(synthetic_hydro_file), tmp_path / "b",
                           scheduler=cl.scheduler_address, show_progress=False)
     for name in local.data_vars:

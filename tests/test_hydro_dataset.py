@@ -45,7 +45,9 @@ def synthetic_dataset():
             added[i, j] = linear_added_mass(w, u).T  # stored [radiating j, influenced k]
     damping = np.abs(added) * 0.1
     forces = np.array([[linear_excitation(w, u) for w in OMEGA] for u in SPEEDS])
-    attrs = {"source": "synthetic test data", "history": "created by the test"}
+    # The vessel attributes every loader now requires (docs/guarantees.md).
+    attrs = {"source": "synthetic test data", "history": "created by the test", "lwl": 85.66,
+             "lcg_from_transom": 39.0, "tfoil_x": 32.0, "tfoil_z": -4.1, "tab_x": -39.0, "tab_z": -2.6}
     return make_hydro_dataset(SPEEDS, OMEGA, added, damping, forces, np.diag([7.4e5, 3.7e8]),
                               np.diag([5e6, 2e9]), attrs, rho=1025.0, g=G)
 

@@ -165,6 +165,8 @@ class LinearController:
                 "measurement_units": _MEASUREMENT_UNITS,
                 "demand_units": _DEMAND_UNITS,
                 "metadata_json": json.dumps(self.metadata, sort_keys=True),
+                # Checked on loading: edited matrices that lost the property are refused.
+                "open_loop_stable": int(bool(n == 0 or np.all(np.linalg.eigvals(a).real < 0.0))),
             },
         )
         return ds
@@ -201,7 +203,11 @@ def load_controller(path: str | os.PathLike[str]) -> LinearController:
     Raises
     ------
     DataFileError
-        If the file is missing, unreadable or not a ridecontrol controller.
+        If the file is missing, unreadable or not a ridecontrol controller: a
+        wrong format attribute, a missing matrix or ``kind``, matrices of the
+        wrong dimensions or sizes, non-finite values, invalid metadata, or an
+        unstable state matrix in a file that says ``open_loop_stable = 1``.
+        The field is ``<path>:<variable>``.
     """
     p = Path(path)
     if not p.is_file():
@@ -216,18 +222,57 @@ def load_controller(path: str | os.PathLike[str]) -> LinearController:
                             f"{ds.attrs.get('format')!r}, expected {_FORMAT!r})")
     missing = [v for v in "ABCD" if v not in ds]
     if missing:
-        raise DataFileError(str(p), f"missing variables {missing}")
-    if list(ds["measurement"].values) != list(MEASUREMENTS) or list(ds["demand"].values) != list(DEMANDS):
-        raise DataFileError(str(p), "measurement/demand coordinates must be [heave, pitch] / [F_u, M_u]")
-    n = ds.sizes.get("state", 0)
-    a = ds["A"].values.reshape(n, n)
-    b = ds["B"].transpose("state", "measurement").values.reshape(n, 2)
-    c = ds["C"].transpose("demand", "state").values.reshape(2, n)
-    d = ds["D"].transpose("demand", "measurement").values.reshape(2, 2)
-    system = control.ss(a, b, c, d, inputs=list(MEASUREMENTS), outputs=list(DEMANDS))
+        raise DataFileError(f"{p}:{missing[0]}", f"required matrix variable(s) {missing} missing")
+    a, b, c, d = _checked_matrices(ds, str(p))
+    if "kind" not in ds.attrs:
+        raise DataFileError(f"{p}:kind", f"required attribute is missing; allowed: {', '.join(CONTROLLER_KINDS)}")
     try:
         metadata = json.loads(ds.attrs.get("metadata_json", "{}"))
     except json.JSONDecodeError as exc:
-        raise DataFileError(str(p), f"metadata_json is not valid JSON: {exc}") from None
-    return LinearController(system=system, name=str(ds.attrs.get("name", p.stem)),
-                            kind=str(ds.attrs.get("kind")), metadata=metadata)
+        raise DataFileError(f"{p}:metadata_json", f"is not valid JSON: {exc}") from None
+    if not isinstance(metadata, dict):
+        raise DataFileError(f"{p}:metadata_json", f"must hold a JSON object, got {type(metadata).__name__}")
+    _check_stability_claim(ds, a, str(p))
+    system = control.ss(a, b, c, d, inputs=list(MEASUREMENTS), outputs=list(DEMANDS))
+    try:
+        return LinearController(system=system, name=str(ds.attrs.get("name", p.stem)),
+                                kind=str(ds.attrs["kind"]), metadata=metadata)
+    except InputError as exc:
+        raise DataFileError(f"{p}:{exc.field}", exc.message) from None
+
+
+_MATRIX_DIMS: dict[str, tuple[str, str]] = {"A": ("state", "state_in"), "B": ("state", "measurement"),
+                                             "C": ("demand", "state"), "D": ("demand", "measurement")}
+
+
+def _checked_matrices(ds: xr.Dataset, source: str) -> tuple[np.ndarray, ...]:
+    """A, B, C, D of a controller file with their dimensions, sizes and values checked."""
+    for name, dims in _MATRIX_DIMS.items():
+        if tuple(ds[name].dims) != dims:
+            raise DataFileError(f"{source}:{name}", f"dimensions must be {dims}, got {tuple(ds[name].dims)}")
+    for name, labels in (("measurement", MEASUREMENTS), ("demand", DEMANDS)):
+        if name not in ds.coords or [str(v) for v in ds[name].values] != list(labels):
+            raise DataFileError(f"{source}:{name}", f"coordinate must be {list(labels)}")
+    n = ds.sizes["state"]
+    if ds.sizes["state_in"] != n:
+        raise DataFileError(f"{source}:A", f"must be square, got shape {ds['A'].shape}")
+    out = []
+    for name in "ABCD":
+        values = np.asarray(ds[name].values)
+        if values.dtype.kind not in "iuf":
+            raise DataFileError(f"{source}:{name}", f"must be real numbers, got dtype {values.dtype}")
+        if not np.all(np.isfinite(values)):
+            raise DataFileError(f"{source}:{name}", "contains NaN or infinite values; all must be finite")
+        out.append(values.astype(float))
+    return tuple(out)
+
+
+def _check_stability_claim(ds: xr.Dataset, a: np.ndarray, source: str) -> None:
+    """A file that says its controller is stable must have every pole in the open left half-plane."""
+    claim = ds.attrs.get("open_loop_stable")
+    if claim is None or not int(np.asarray(claim).reshape(-1)[0]):
+        return
+    worst = float(np.max(np.linalg.eigvals(a).real)) if a.size else -np.inf
+    if worst >= 0.0:
+        raise DataFileError(f"{source}:A", f"the file says the controller is stable (open_loop_stable = 1) but "
+                                           f"its largest pole real part is {worst:.4g} 1/s (must be < 0)")

@@ -22,6 +22,7 @@ from ..constants import GRAVITY
 from ..errors import DataFileError, InputError
 from ..io import write_netcdf
 from ..waves.encounter import encounter_frequency
+from .physics import check_vessel_physics
 
 DOF_NAMES: tuple[str, str] = ("Heave", "Pitch")
 
@@ -144,7 +145,10 @@ def validate_hydro_dataset(ds: xr.Dataset, source: str = "<memory>") -> xr.Datas
     coordinates, strictly increasing ``omega`` (> 0) and ``forward_speed`` (≥ 0),
     2×2 matrices, every value finite, diagonal damping ≥ 0, the encounter
     frequency equal to ω + ω²U/g, a ``units`` attribute on every variable and the
-    global attributes ``rho``, ``g``, ``wave_direction``, ``source``, ``history``.
+    global attributes ``rho``, ``g``, ``wave_direction``, ``source``, ``history``;
+    then the physics the solvers rely on (:func:`ridecontrol.hydro.physics.check_vessel_physics`:
+    a safe vessel name, the vessel attributes, positive mass, inertia and restoring,
+    PSD zero-speed damping, positive definite M + A, a stable uncontrolled vessel).
 
     Parameters
     ----------
@@ -197,6 +201,7 @@ def validate_hydro_dataset(ds: xr.Dataset, source: str = "<memory>") -> xr.Datas
     expected = np.stack([encounter_frequency(ds["omega"].values, u, g) for u in ds["forward_speed"].values])
     if not np.allclose(ds["encounter_omega"].values, expected, rtol=1e-6, atol=0.0):
         raise _fail(source, "encounter_omega", "must equal omega + omega^2 U / g (head seas)")
+    check_vessel_physics(ds, source)
     return ds
 
 

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from .blocks import BlockStructure, check_matrix, parse_blocks
 from .mu_lower import (LowerBound, complex_power_lower, mixed_lower, real_lower, structured_norm,
                        svd_start)
@@ -183,7 +184,14 @@ def mussv(M: np.ndarray, blocks: Sequence[Sequence[int]] | np.ndarray, *,
     Raises
     ------
     InputError
-        If ``blocks`` is malformed or ``M`` does not match it.
+        If ``blocks`` is malformed, ``M`` does not match it, or ``M`` has NaN or
+        infinite entries (field ``M``).
+
+    Notes
+    -----
+    Each matrix is divided by a power of two near its largest entry before the
+    bounds are computed and the bounds are multiplied back (μ is homogeneous:
+    μ(cM) = |c| μ(M)), so that the bounds hold for entries from 1e-300 to 1e300.
 
     Examples
     --------
@@ -199,7 +207,11 @@ def mussv(M: np.ndarray, blocks: Sequence[Sequence[int]] | np.ndarray, *,
     structure = parse_blocks(blocks)
     A = check_matrix(M, structure)
     lead = A.shape[:-2]
-    Af = A.reshape((-1, structure.n, structure.m))
+    if not np.all(np.isfinite(A)):
+        raise InputError("M", "contains NaN or infinite entries; μ is defined for finite matrices only")
+    # μ(cM) = |c| μ(M): solve for M/c with c a power of two near max|M| (exact scaling, so the
+    # bounds hold from 1e-300 to 1e300), then scale the bounds back.
+    Af, scale = _normalised(A.reshape((-1, structure.n, structure.m)))
     x0 = None
     if warm_start is not None and warm_start.scaling_params.shape[:-1] == lead \
             and warm_start.structure == structure:
@@ -216,6 +228,16 @@ def mussv(M: np.ndarray, blocks: Sequence[Sequence[int]] | np.ndarray, *,
     def shaped(a: np.ndarray) -> np.ndarray:
         return a.reshape(lead + a.shape[1:])
 
-    return MuResult(upper=shaped(ub.value), lower=shaped(lb.value), D=shaped(D), Dr=shaped(Dr),
-                    G=shaped(G), delta=shaped(lb.delta), structure=structure,
+    # D, Dr, G are scale-free (the certificate uses M/β); Δ scales as 1/c.
+    return MuResult(upper=shaped(ub.value * scale), lower=shaped(lb.value * scale), D=shaped(D), Dr=shaped(Dr),
+                    G=shaped(G), delta=shaped(lb.delta / scale[:, None, None]), structure=structure,
                     scaling_params=shaped(ub.x))
+
+
+def _normalised(M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``M / c`` and ``c`` per matrix of the stack, c = 2^e with max|M/c| in [1, 2) (c = 1 for M = 0)."""
+    peak = np.max(np.abs(M), axis=(1, 2))
+    _, exponent = np.frexp(np.where(peak > 0, peak, 1.0))
+    scale = np.ldexp(1.0, exponent.astype(int) - 1)
+    scale = np.where(peak > 0, scale, 1.0)
+    return M / scale[:, None, None], scale

@@ -73,7 +73,7 @@ def test_bad_input_one_line_nonzero_exit_no_output(tmp_path, synthetic_hydro_fil
         args = ["--vessel", nan_file(tmp_path, synthetic_hydro)]
     elif "--vessel" not in args:
         args = ["--vessel", synthetic_hydro_file] + args
-    res = invoke(["simulate", *args, "--duration", "50", "--output", str(out), "--no-progress"])
+    res = invoke(["simulate", *args, "--duration", "100", "--output", str(out), "--no-progress"])
     assert res.exit_code != 0
     lines = [line for line in res.output.splitlines() if line.strip()]
     assert len(lines) == 1 and lines[0].startswith("error:") and field in lines[0], res.output
@@ -101,7 +101,7 @@ def test_same_seed_gives_identical_netcdf(tmp_path, synthetic_hydro_file):
     outs = []
     for i in range(2):
         out = tmp_path / f"r{i}.nc"
-        res = invoke(["simulate", "--vessel", synthetic_hydro_file, "--speed-kn", "41", "--duration", "60",
+        res = invoke(["simulate", "--vessel", synthetic_hydro_file, "--speed-kn", "41", "--duration", "100",
                       "--seed", "7", "--controller-file", str(tmp_path / "pd.nc"), "--sensor-noise", "0.01", "0.05",
                       "--output", str(out), "--no-progress"])
         assert res.exit_code == 0, res.output

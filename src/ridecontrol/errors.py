@@ -82,14 +82,18 @@ def require_range(field: str, value: float, low: float | None = None, high: floa
     float
         The value as a Python float.
     """
-    v = require_finite(field, value)
+    import math
+
+    v = float(value)
     too_low = low is not None and (v < low if low_inclusive else v <= low)
     too_high = high is not None and (v > high if high_inclusive else v >= high)
-    if too_low or too_high:
+    if too_low or too_high or not math.isfinite(v):
         lo = "-inf" if low is None else f"{low:g}"
         hi = "inf" if high is None else f"{high:g}"
         lb = "[" if low_inclusive and low is not None else "("
         hb = "]" if high_inclusive and high is not None else ")"
         u = f" {unit}" if unit else ""
-        raise InputError(field, f"{v:g}{u} is outside the allowed range {lb}{lo}, {hi}{hb}{u}")
+        what = f"{v:g}{u} is outside" if math.isfinite(v) else f"must be a finite number in"
+        raise InputError(field, f"{what} the allowed range {lb}{lo}, {hi}{hb}{u}" + (
+            "" if math.isfinite(v) else f", got {value!r}"))
     return v

@@ -12,6 +12,7 @@ from __future__ import annotations
 import contextlib
 import os
 import shutil
+import signal
 import tempfile
 from collections.abc import Iterable, Iterator
 from pathlib import Path
@@ -144,6 +145,7 @@ class OutputSet:
         self.root = root
         self.staging = staging
         self._targets: dict[Path, Path] = {}
+        self._obsolete: set[Path] = set()
 
     def path(self, final: str | os.PathLike[str]) -> Path:
         """Staging path to write the output ``final`` to.
@@ -165,8 +167,27 @@ class OutputSet:
         self._targets[target] = staged
         return staged
 
+    def discard(self, final: str | os.PathLike[str]) -> None:
+        """Mark a file of an earlier run's set that this run does not write: it is removed on commit.
+
+        Without this, a set written over an older, larger one (e.g. an
+        open-loop run over a closed-loop one) would leave the older run's
+        extra file beside the new set.
+
+        Parameters
+        ----------
+        final : path-like
+            Final path inside ``root``.
+        """
+        target = _absolute(final)
+        check_output_target(target, self.root)
+        self._obsolete.add(target)
+
     def commit(self) -> list[Path]:
         """Move every staged file into place (each move an atomic rename).
+
+        SIGINT and SIGTERM are held while the files move (a few renames), so an
+        interrupt cannot split the set; a held signal is delivered afterwards.
 
         Returns
         -------
@@ -174,17 +195,37 @@ class OutputSet:
             The final paths, in the order they were moved.
         """
         moved = []
-        for target, staged in sorted(self._targets.items()):
-            if not staged.exists():
-                continue
-            target.parent.mkdir(parents=True, exist_ok=True)
-            os.replace(staged, target)
-            moved.append(target)
+        with _signals_held():
+            for target in sorted(self._obsolete - set(self._targets)):
+                if target.is_file() or target.is_symlink():
+                    target.unlink()
+            for target, staged in sorted(self._targets.items()):
+                if not staged.exists():
+                    continue
+                target.parent.mkdir(parents=True, exist_ok=True)
+                os.replace(staged, target)
+                moved.append(target)
         return moved
 
 
 @contextlib.contextmanager
-def output_set(root: str | os.PathLike[str], planned: Iterable[str | os.PathLike[str]] = ()) -> Iterator[OutputSet]:
+def _signals_held() -> Iterator[None]:
+    """Block SIGINT and SIGTERM in this thread for the duration of the block (no-op where unsupported)."""
+    held = {signal.SIGINT, signal.SIGTERM}
+    try:
+        previous = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    except (AttributeError, OSError, ValueError):
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
+@contextlib.contextmanager
+def output_set(root: str | os.PathLike[str], planned: Iterable[str | os.PathLike[str]] = (), *,
+               field: str = "output") -> Iterator[OutputSet]:
     """Stage a run's outputs; move them into ``root`` together on success.
 
     The location is checked before any work starts: ``root`` (or its nearest
@@ -199,6 +240,8 @@ def output_set(root: str | os.PathLike[str], planned: Iterable[str | os.PathLike
         Output folder of the run; created only when the outputs are moved in.
     planned : iterable of path-like
         Final paths known in advance, checked now rather than after the work.
+    field : str
+        Name of the user's option in error messages (e.g. ``"outdir"``).
 
     Yields
     ------
@@ -211,14 +254,17 @@ def output_set(root: str | os.PathLike[str], planned: Iterable[str | os.PathLike
         If the output location cannot be written.
     """
     root_path = _absolute(root)
-    for target in planned:
-        check_output_target(_absolute(target), root_path)
-    anchor = _existing_ancestor(root_path)
+    try:
+        for target in planned:
+            check_output_target(_absolute(target), root_path)
+        anchor = _existing_ancestor(root_path)
+    except InputError as exc:
+        raise InputError(field, exc.message) from None
     remove_stale_staging(anchor)
     try:
         staging = Path(tempfile.mkdtemp(prefix=f"{STAGING_PREFIX}{os.getpid()}-", dir=anchor))
     except OSError as exc:
-        raise InputError("output", f"cannot write in {anchor}: {exc.strerror or exc}") from None
+        raise InputError(field, f"cannot write in {anchor}: {exc.strerror or exc}") from None
     try:
         outputs = OutputSet(root_path, staging)
         yield outputs

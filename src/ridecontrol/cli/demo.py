@@ -9,7 +9,8 @@ import click
 
 from ..constants import KNOT
 from ..controller import load_controller
-from ..io import save_figure, write_netcdf, write_text
+from ..errors import InputError, require_range
+from ..io import output_set, save_figure, write_netcdf, write_text
 from ..metrics.tables import to_csv, to_markdown, to_text
 from ..plots.timeseries import ACTUATOR_PANELS, MOTION_PANELS, plot_panels
 from ..simulation.closedloop import LoopSettings
@@ -20,7 +21,9 @@ from ..study.paper_case import RunSpec, compare
 from ..study.tables import comparison_rows
 from ..vessel.particulars import WPC86_DESIGN_SPEED_KN
 from ..vessel.vessel import load_vessel
+from ..scaling import FroudeScale
 from ..waves.spectra import nato_sea_state
+from .options import check_duration, check_seed
 
 
 @click.command("demo")
@@ -41,32 +44,38 @@ def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window) -> 
     vessel = load_vessel(vessel_name)
     speed = min(WPC86_DESIGN_SPEED_KN * KNOT, vessel.speed_range[1])
     sea = nato_sea_state(5)
-    point = DesignPoint(speed=speed, sea_state=sea)
-    click.echo(f"vessel {vessel.name}: SSN 5 (Hs {sea.hs} m, Tp {sea.tp} s), head seas, {speed / KNOT:.1f} kn "
-               f"({speed:.2f} m/s full scale, model {speed / 22**0.5:.3f} m/s at 1:22)")
-    files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache, say=click.echo)
-    mu, pd, pd_rms = (load_controller(files[k]) for k in ("mu", "pd", "pd-rms"))
-    click.echo(design_summary(mu.metadata))
-    scenario = Scenario(sea, speed, duration=duration, seed=seed, dt=0.01)
-    exact = AllocatorChoice(ALLOCATORS["exact"])
-    specs = [RunSpec("none", None, exact), RunSpec("pd", pd, exact), RunSpec("pd-rms", pd_rms, exact),
-             RunSpec("mu", mu, exact)]
-    if ga:
-        specs.append(RunSpec("mu+ga", mu, AllocatorChoice(ALLOCATORS["ga"], (("seed", seed),))))
-    settings = LoopSettings()
-    result = compare(vessel, scenario, specs, settings, say=click.echo)
-    headers, rows = comparison_rows(result.summary, runs=tuple(s.label for s in specs if s.label != "mu+ga"))
-    write_netcdf(result.summary, out / "paper_case_summary.nc")
-    write_text(to_csv(headers, rows), out / "paper_case.csv")
-    write_text(to_markdown(headers, rows), out / "paper_case.md")
-    for label, run in result.runs.items():
-        write_netcdf(run.dataset, out / "runs" / f"{label.replace('+', '_')}.nc")
-    motion_runs = {k: result.runs[k].dataset for k in ("none", "pd", "pd-rms", "mu")}
-    title = f"wpc86, SSN 5, {speed / KNOT:.0f} kn, head seas, seed {seed}"
-    save_figure(plot_panels(motion_runs, MOTION_PANELS, window=tuple(plot_window), title=title),
-                out / "fig10_motions.png")
-    save_figure(plot_panels({k: result.runs[k].dataset for k in ("pd", "pd-rms", "mu")}, ACTUATOR_PANELS,
-                            window=tuple(plot_window), title=title), out / "fig11_actuators.png")
+    _check_demo_options(duration, seed, plot_window, sea.tp)
+    labels = ("none", "pd", "pd-rms", "mu") + (("mu+ga",) if ga else ())
+    files = demo_files(out, labels)
+    with output_set(out, files, field="outdir") as outputs:
+        point = DesignPoint(speed=speed, sea_state=sea)
+        click.echo(f"vessel {vessel.name}: SSN 5 (Hs {sea.hs} m, Tp {sea.tp} s), head seas, {speed / KNOT:.1f} kn "
+                   f"({speed:.2f} m/s full scale, model {speed / 22**0.5:.3f} m/s at 1:22)")
+        cached = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache, say=click.echo)
+        mu, pd, pd_rms = (load_controller(cached[k]) for k in ("mu", "pd", "pd-rms"))
+        click.echo(design_summary(mu.metadata))
+        scenario = Scenario(sea, speed, duration=duration, seed=seed, dt=0.01)
+        exact = AllocatorChoice(ALLOCATORS["exact"])
+        specs = [RunSpec("none", None, exact), RunSpec("pd", pd, exact), RunSpec("pd-rms", pd_rms, exact),
+                 RunSpec("mu", mu, exact)]
+        if ga:
+            specs.append(RunSpec("mu+ga", mu, AllocatorChoice(ALLOCATORS["ga"], (("seed", seed),))))
+        settings = LoopSettings()
+        result = compare(vessel, scenario, specs, settings, say=click.echo)
+        headers, rows = comparison_rows(result.summary, runs=tuple(s.label for s in specs if s.label != "mu+ga"))
+        write_netcdf(result.summary, outputs.path(out / "paper_case_summary.nc"))
+        write_text(to_csv(headers, rows), outputs.path(out / "paper_case.csv"))
+        write_text(to_markdown(headers, rows), outputs.path(out / "paper_case.md"))
+        for label, run in result.runs.items():
+            write_netcdf(run.dataset, outputs.path(_run_file(out, label)))
+        motion_runs = {k: result.runs[k].dataset for k in ("none", "pd", "pd-rms", "mu")}
+        title = f"wpc86, SSN 5, {speed / KNOT:.0f} kn, head seas, seed {seed}"
+        save_figure(plot_panels(motion_runs, MOTION_PANELS, window=tuple(plot_window), title=title),
+                    outputs.path(out / "fig10_motions.png"))
+        save_figure(plot_panels({k: result.runs[k].dataset for k in ("pd", "pd-rms", "mu")}, ACTUATOR_PANELS,
+                                window=tuple(plot_window), title=title), outputs.path(out / "fig11_actuators.png"))
+        if not ga:  # an older --ga run's record must not outlive its set
+            outputs.discard(_run_file(out, "mu+ga"))
     click.echo("")
     click.echo(f"Paper's case, {duration:.0f} s record (statistics after {result.summary.attrs['start_time']:.0f} s):")
     click.echo(to_text(headers, rows))
@@ -77,6 +86,38 @@ def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window) -> 
         click.echo(allocator_summary(result))
     click.echo(f"wrote {out}/paper_case.md, paper_case.csv, fig10_motions.png, fig11_actuators.png, runs/*.nc "
                f"({time.perf_counter() - t0:.0f} s)")
+
+
+def _run_file(out: Path, label: str) -> Path:
+    return out / "runs" / f"{label.replace('+', '_')}.nc"
+
+
+def demo_files(out: Path, labels: tuple[str, ...]) -> list[Path]:
+    """The files of one demo run in ``out`` (tables, summary, figures, one record per run label).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        Output folder.
+    labels : tuple of str
+        Run labels.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The paths.
+    """
+    names = ("paper_case_summary.nc", "paper_case.csv", "paper_case.md", "fig10_motions.png", "fig11_actuators.png")
+    return [out / n for n in names] + [_run_file(out, label) for label in (*labels, "mu+ga")]
+
+
+def _check_demo_options(duration: float, seed: int, plot_window: tuple[float, float], tp: float) -> None:
+    """Duration, seed and figure window within their limits (docs/guarantees.md)."""
+    check_duration(duration, tp, FroudeScale(1.0))
+    check_seed("seed", seed)
+    start, end = (require_range("plot_window", v, 0.0, None, unit="s") for v in plot_window)
+    if not start < end <= duration:
+        raise InputError("plot_window", f"needs start < end <= duration ({duration:g} s), got {start:g} {end:g}")
 
 
 def design_summary(metadata: dict) -> str:

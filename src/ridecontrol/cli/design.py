@@ -79,21 +79,51 @@ def design(vessel_name: str, speed_kn: float | None, speed: float | None, sea_st
            tp: float | None, spectrum: str, kind: str, uncertainty: float, performance_target: float,
            authority_factor: float, max_iter: int, output: str, plot: bool) -> None:
     """Design the ride controller (mu-synthesis) or a PD/PID baseline and save it."""
+    from ..io import output_set
+
+    t0 = time.perf_counter()
+    _check_design_options(uncertainty, performance_target, authority_factor, max_iter, hs, tp)
+    out = Path(output)
+    png = out.with_name(out.stem + "_mu.png")
+    with output_set(out.parent, [out, png]) as outputs:
+        controller = _design(outputs, out, png, vessel_name, speed_kn, speed, sea_state, hs, tp, spectrum, kind,
+                             uncertainty, performance_target, authority_factor, max_iter, plot)
+    click.echo(f"saved {out}" + (f", {png}" if plot else ""))
+    click.echo(f"wall time {time.perf_counter() - t0:.1f} s")
+
+
+MAX_DK_ITERATIONS = 20
+"""Most D–K iterations accepted by ``--max-iter``."""
+
+
+def _check_design_options(uncertainty: float, performance_target: float, authority_factor: float, max_iter: int,
+                          hs: float | None, tp: float | None) -> None:
+    """The numeric options of ``design`` within their limits, before any work."""
     from ..errors import InputError, require_range
+
+    require_range("uncertainty", uncertainty, 0.0, 1.0, high_inclusive=False)
+    require_range("performance_target", performance_target, 0.0, 1.0, low_inclusive=False)
+    require_range("authority_factor", authority_factor, 0.0, 10.0, low_inclusive=False)
+    if not 1 <= max_iter <= MAX_DK_ITERATIONS:
+        raise InputError("max_iter", f"{max_iter} is outside the allowed range [1, {MAX_DK_ITERATIONS}]")
+    for name, value, unit in (("hs", hs, "m"), ("tp", tp, "s")):
+        if value is not None:
+            require_range(name, value, 0.0, None, low_inclusive=False, unit=unit)
+
+
+def _design(outputs, out: Path, png: Path, vessel_name: str, speed_kn, speed, sea_state: int, hs, tp, spectrum: str,
+            kind: str, uncertainty: float, performance_target: float, authority_factor: float, max_iter: int,
+            plot: bool):
+    """Design the controller and write it (and its μ plot) into the staging folder of ``outputs``."""
     from ..robust.design import (design_frequency_grid, design_mu_controller, mu_analysis, vertex_check,
                                  weighted_generalised_plant)
     from ..uncertainty import uncertain_plant
 
-    t0 = time.perf_counter()
-    require_range("uncertainty", uncertainty, 0.0, 1.0, high_inclusive=False)
-    if max_iter < 1:
-        raise InputError("max_iter", f"must be >= 1, got {max_iter}")
     case = _case(vessel_name, speed_kn, speed, sea_state, hs, tp, spectrum)
     d = case.description
     _echo(f"design case: {d['vessel']} at {d['speed_ms']:.2f} m/s, Hs {d['hs_m']:.2f} m, Tp {d['tp_s']:.2f} s "
           f"({d['spectrum']}); coefficients at encounter frequency {d['design_encounter_omega_rad_s']:.3f} rad/s")
     factor = (authority_factor, authority_factor)
-    out = Path(output)
     if kind == "mu":
         res = design_mu_controller(case, uncertainty=uncertainty, performance_target=performance_target,
                                    authority_factor=factor, max_iter=max_iter,
@@ -130,14 +160,13 @@ def design(vessel_name: str, speed_kn: float | None, speed: float | None, sea_st
     click.echo(f"  vertex check: {len(vertices.vertices) - vertices.n_unstable}/{len(vertices.vertices)} vertices "
                f"stable (worst closed-loop max Re = {vertices.worst:.4g} 1/s)")
     _print_rms(case, controller.system, case.authority)
-    controller.save(out)
-    click.echo(f"saved {out}")
+    controller.save(outputs.path(out))
     if plot:
         from ..io import save_figure
         from ..plots.mu import plot_mu
 
-        png = out.with_name(out.stem + "_mu.png")
         title = f"{d['vessel']} {d['speed_ms']:.2f} m/s, Hs {d['hs_m']:.2f} m, Tp {d['tp_s']:.1f} s: {kind}"
-        save_figure(plot_mu(mu, title=title, encounter_peak=d["encounter_peak_rad_s"]), png)
-        click.echo(f"saved {png}")
-    click.echo(f"wall time {time.perf_counter() - t0:.1f} s")
+        save_figure(plot_mu(mu, title=title, encounter_peak=d["encounter_peak_rad_s"]), outputs.path(png))
+    else:  # an older run's plot must not sit beside a controller it does not show
+        outputs.discard(png)
+    return controller

@@ -2,7 +2,37 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import click
+
+REFERENCE_PANELS = (0.6, 4088)
+"""(panel size [m], hull panels) of the shipped wpc86 mesh: the count scales as 1/size²."""
+
+
+def check_panel_size(panel_size: float) -> float:
+    """Raise unless the hull panel size gives a mesh whose dense BEM matrices fit in memory.
+
+    Capytaine's direct solver holds two dense complex N×N matrices (16 B per
+    entry); N is estimated from the shipped mesh (4088 panels at 0.6 m).
+
+    Parameters
+    ----------
+    panel_size : float
+        Hull panel size [m].
+
+    Returns
+    -------
+    float
+        The panel size.
+    """
+    from ..errors import require_range
+    from ..vessel.particulars import WPC86
+    from .options import record_memory_limit
+
+    size, panels = REFERENCE_PANELS
+    smallest = size * (2 * 16 * panels**2 / record_memory_limit()) ** 0.25
+    return require_range("panel_size", panel_size, max(smallest, 0.05 * WPC86.draft), WPC86.lwl / 8.0, unit="m")
 
 
 @click.group()
@@ -37,15 +67,20 @@ def build(output: str, coarse: bool, panel_size: float | None, hull_interaction:
     from ..hydro.build import BuildSettings, build_hydro_dataset
     from ..hydro.dataset import save_hydro_dataset
 
+    from ..io import output_set
+
     settings = BuildSettings.coarse() if coarse else BuildSettings()
     if panel_size is not None:
+        check_panel_size(panel_size)
         settings = replace(settings, panel_size=panel_size)
     settings = replace(settings, hull_interaction=hull_interaction)
     command = "ridecontrol hydro build" + (" --coarse" if coarse else "") + (
         f" --panel-size {panel_size:g}" if panel_size is not None else "") + (
         " --hull-interaction" if hull_interaction else "")
-    ds = build_hydro_dataset(settings, progress_bar=not no_progress, command=command)
-    path = save_hydro_dataset(ds, output)
+    with output_set(Path(output).absolute().parent, [output]) as outputs:  # checked before the BEM solve
+        ds = build_hydro_dataset(settings, progress_bar=not no_progress, command=command)
+        save_hydro_dataset(ds, outputs.path(output))
+    path = Path(output)
     click.echo(f"wrote {path} ({ds.attrs['build_seconds']:.0f} s, {ds.attrs['mesh_hull_panels']} hull panels, "
                f"mesh displacement {ds.attrs['mesh_displacement_kg'] / 1e3:.1f} t)")
     click.echo(hydro_summary(ds))

@@ -1,13 +1,21 @@
 """The ``ridecontrol`` command-line tool: one subcommand per job.
 
 Each subcommand lives in its own module of :mod:`ridecontrol.cli` and is
-registered here. Errors raised as :class:`ridecontrol.errors.RideControlError`
-are printed as one line and exit with status 2.
+registered here. Exit statuses (docs/guarantees.md):
+
+* 0 — success; 1 — the run completed but found a failure it reports (e.g. an
+  unstable closed loop in ``robustness``);
+* 2 — refused: an error raised as :class:`ridecontrol.errors.RideControlError`
+  (bad input, a data file that fails validation) or an operating-system error
+  writing the outputs, printed as one ``error:`` line;
+* 130 — interrupted by SIGINT (Ctrl-C); 143 — terminated by SIGTERM. Both
+  unwind normally, so no partial output set is left.
 """
 
 from __future__ import annotations
 
 import os
+import signal
 import sys
 
 # The small dense problems of ridecontrol (SB10AD, 4-state updates) run ~15x slower with
@@ -19,15 +27,38 @@ import click
 from ..errors import RideControlError
 
 
+EXIT_REFUSED = 2
+EXIT_SIGINT = 128 + signal.SIGINT
+EXIT_SIGTERM = 128 + signal.SIGTERM
+
+
+class Terminated(BaseException):
+    """Raised in the main thread when SIGTERM arrives (see :func:`main`), so clean-up runs as for Ctrl-C."""
+
+
+def _raise_terminated(signum: int, frame) -> None:
+    raise Terminated()
+
+
 class _Group(click.Group):
-    """Click group that turns ridecontrol errors into one clear line and exit 2."""
+    """Click group that turns ridecontrol errors into one clear line and exit 2, signals into 130 / 143."""
 
     def invoke(self, ctx: click.Context):
         try:
             return super().invoke(ctx)
         except RideControlError as exc:
             click.echo(f"error: {exc}", err=True)
-            sys.exit(2)
+            sys.exit(EXIT_REFUSED)
+        except OSError as exc:
+            where = f": {exc.filename}" if exc.filename else ""
+            click.echo(f"error: output: {exc.strerror or exc}{where}", err=True)
+            sys.exit(EXIT_REFUSED)
+        except KeyboardInterrupt:
+            click.echo("interrupted (SIGINT); the run's output set was not written", err=True)
+            sys.exit(EXIT_SIGINT)
+        except Terminated:
+            click.echo("terminated (SIGTERM); the run's output set was not written", err=True)
+            sys.exit(EXIT_SIGTERM)
 
 
 @click.group(cls=_Group)
@@ -57,6 +88,11 @@ _SUBCOMMANDS: list[tuple[str, str]] = [
 
 
 def main() -> None:
-    """Entry point of the ``ridecontrol`` console script."""
+    """Entry point of the ``ridecontrol`` console script.
+
+    SIGTERM raises :class:`Terminated` in the main thread, so that a terminated
+    run unwinds like an interrupted one (its staging folder is removed).
+    """
     _register()
+    signal.signal(signal.SIGTERM, _raise_terminated)
     cli()

@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import math
+import os
+import tempfile
 from dataclasses import dataclass
+from pathlib import Path
 
 import click
 
@@ -98,3 +102,237 @@ def resolve_sea_input(vessel: Vessel, sea_state: int | None, hs: float | None, t
         raise InputError(label, f"{value:g} is outside the vessel data's range [{lo_v:.4g}, {hi_v:.4g}] "
                                 f"{'kn' if speed_ms is None else 'm/s'}{unit_scale}")
     return SeaInput(sea_state=sea, speed=min(scale.speed_to_full(speed_user), hi), scale=scale)
+
+
+# ------------------------------------------------------------------ limits of the numeric options
+SEED_MAX: int = 2**32 - 1
+"""Largest seed: numpy's legacy seeding range, which every seed of ridecontrol also fits in NetCDF."""
+
+MIN_PEAK_PERIODS: float = 10.0
+"""A record must span at least this many modal wave periods Tp for its statistics to mean anything."""
+
+BYTES_PER_SAMPLE: int = 256
+"""Memory per output sample of a run (measured peak 180-220 B in open and closed loop, rounded up)."""
+
+MEMORY_FRACTION: float = 0.5
+"""Share of the machine's physical memory a record may take."""
+
+MAX_JOBS: int = 256
+"""Most worker processes accepted by ``--jobs``."""
+
+
+def check_seed(field: str, seed: int) -> int:
+    """Raise unless ``0 <= seed <= SEED_MAX``.
+
+    Parameters
+    ----------
+    field : str
+        Option name for the message.
+    seed : int
+        The seed.
+
+    Returns
+    -------
+    int
+        The seed.
+    """
+    if not 0 <= int(seed) <= SEED_MAX:
+        raise InputError(field, f"{seed} is outside the allowed range [0, {SEED_MAX}] (whole numbers)")
+    return int(seed)
+
+
+def check_duration(duration: float, tp_full: float, scale: FroudeScale, field: str = "duration") -> float:
+    """Raise unless the record (user's scale) spans ``MIN_PEAK_PERIODS`` modal periods, and at most 48 h.
+
+    Parameters
+    ----------
+    duration : float
+        Record length at the user's scale [s].
+    tp_full : float
+        Modal period of the sea, full scale [s].
+    scale : FroudeScale
+        The user's scale.
+    field : str
+        Option name for the message.
+
+    Returns
+    -------
+    float
+        The duration, full scale [s].
+    """
+    low = MIN_PEAK_PERIODS * scale.time_to_model(tp_full)
+    high = scale.time_to_model(48 * 3600.0)
+    if not low <= duration <= high:
+        raise InputError(field, f"{duration:g} s is outside the allowed range [{low:.4g}, {high:.6g}] s "
+                                f"(at least {MIN_PEAK_PERIODS:g} modal wave periods Tp = "
+                                f"{scale.time_to_model(tp_full):.3g} s, at most 48 h)")
+    return scale.time_to_full(duration)
+
+
+def record_memory_limit() -> int:
+    """Bytes a record may take: ``MEMORY_FRACTION`` of the machine's physical memory.
+
+    Returns
+    -------
+    int
+        The limit [bytes].
+    """
+    try:
+        total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):
+        total = 8 * 2**30
+    return int(MEMORY_FRACTION * total)
+
+
+def check_time_step(dt: float, duration_full: float, highest_encounter: float, scale: FroudeScale) -> float:
+    """Raise unless dt resolves the highest encounter frequency and the record fits in memory.
+
+    Parameters
+    ----------
+    dt : float
+        Integration step at the user's scale [s].
+    duration_full : float
+        Record length, full scale [s].
+    highest_encounter : float
+        Highest encounter frequency of the wave components, full scale [rad/s].
+    scale : FroudeScale
+        The user's scale.
+
+    Returns
+    -------
+    float
+        The step, full scale [s].
+    """
+    high = min(1.0, math.pi / highest_encounter)  # Nyquist of the fastest wave component
+    high_user = scale.time_to_model(high)
+    if not 0.0 < dt < high_user:
+        raise InputError("dt", f"{dt:g} s is outside the allowed range (0, {high_user:.4g}) s (below the Nyquist "
+                               f"step pi/omega_e = {high_user:.4g} s of the highest encounter frequency "
+                               f"{highest_encounter:.4g} rad/s of the data, and at most 1 s full scale)")
+    dt_full = scale.time_to_full(dt)
+    samples = duration_full / dt_full
+    limit = record_memory_limit()
+    if samples * BYTES_PER_SAMPLE > limit:
+        smallest = scale.time_to_model(duration_full * BYTES_PER_SAMPLE / limit)
+        raise InputError("dt", f"{dt:g} s gives {samples:.3g} samples (~{samples * BYTES_PER_SAMPLE / 2**30:.3g} GiB); "
+                               f"the record must fit in {limit / 2**30:.3g} GiB (half the memory), so dt must be "
+                               f">= {smallest:.3g} s for this duration")
+    return dt_full
+
+
+def servo_nyquist_rate(scale: FroudeScale) -> float:
+    """Slowest control rate that still acts within the servo's bandwidth, at the user's scale [Hz].
+
+    The servo is a first-order lag of time constant T (0.15 s full scale,
+    :data:`ridecontrol.actuators.servo.DEFAULT_TIME_CONSTANT`), bandwidth
+    f_s = 1/(2πT) ≈ 1.06 Hz; a sampled controller must run at least at its
+    Nyquist rate 2 f_s = 1/(πT) ≈ 2.1 Hz to command motion inside that band.
+
+    Parameters
+    ----------
+    scale : FroudeScale
+        The user's scale (rates grow with √λ at model scale).
+
+    Returns
+    -------
+    float
+        The rate [Hz].
+    """
+    from ..actuators.servo import DEFAULT_TIME_CONSTANT
+
+    return 1.0 / (math.pi * scale.time_to_model(DEFAULT_TIME_CONSTANT))
+
+
+def check_control_rate(rate: float, dt: float, scale: FroudeScale) -> float:
+    """Raise unless the control rate is within [servo Nyquist rate, 1/dt] and 1/rate a whole number of steps.
+
+    Parameters
+    ----------
+    rate : float
+        Control rate at the user's scale [Hz].
+    dt : float
+        Integration step at the user's scale [s].
+    scale : FroudeScale
+        The user's scale.
+
+    Returns
+    -------
+    float
+        The control step, full scale [s].
+    """
+    low, high = servo_nyquist_rate(scale), 1.0 / dt
+    if not low <= rate <= high * (1 + 1e-9):
+        raise InputError("control_rate", f"{rate:g} Hz is outside the allowed range [{low:.3g}, {high:.4g}] Hz "
+                                         f"(at least the servo's Nyquist rate 1/(pi T), at most 1/dt)")
+    ratio = 1.0 / (rate * dt)
+    if abs(ratio - round(ratio)) > 1e-9 * ratio:
+        raise InputError("control_rate", f"1/{rate:g} Hz must be a whole multiple of dt = {dt:g} s")
+    return scale.time_to_full(1.0 / rate)
+
+
+def check_jobs(jobs: int) -> int:
+    """Raise unless ``1 <= jobs <= MAX_JOBS``.
+
+    Parameters
+    ----------
+    jobs : int
+        Number of worker processes.
+
+    Returns
+    -------
+    int
+        The number.
+    """
+    if not 1 <= jobs <= MAX_JOBS:
+        raise InputError("jobs", f"{jobs} is outside the allowed range [1, {MAX_JOBS}] worker processes")
+    return jobs
+
+
+def check_output_file(field: str, path: str) -> Path:
+    """Raise unless ``path`` can become an output file: not a folder, parent a writable folder (or creatable).
+
+    Parameters
+    ----------
+    field : str
+        Option name for the message.
+    path : str
+        The path.
+
+    Returns
+    -------
+    pathlib.Path
+        Absolute path.
+    """
+    target = Path(os.path.abspath(path))
+    if target.is_dir():
+        raise InputError(field, f"{path} is a folder; give a file path")
+    check_writable_folder(field, target.parent)
+    return target
+
+
+def check_writable_folder(field: str, folder: str | os.PathLike[str]) -> Path:
+    """Raise unless ``folder`` (or its nearest existing ancestor) is a folder this process can write in.
+
+    Parameters
+    ----------
+    field : str
+        Option name for the message.
+    folder : path-like
+        The folder (it need not exist yet).
+
+    Returns
+    -------
+    pathlib.Path
+        Absolute path of the folder.
+    """
+    path = Path(os.path.abspath(folder))
+    for candidate in (path, *path.parents):
+        if candidate.exists():
+            if not candidate.is_dir():
+                raise InputError(field, f"{candidate} is a file, not a folder")
+            try:  # a real probe: permission bits say nothing for root or read-only file systems
+                os.rmdir(tempfile.mkdtemp(prefix=".ridecontrol-probe-", dir=candidate))
+            except OSError as exc:
+                raise InputError(field, f"cannot write in {candidate}: {exc.strerror or exc}") from None
+            return path
+    return path

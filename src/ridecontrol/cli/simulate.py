@@ -11,7 +11,7 @@ import numpy as np
 from ..constants import KNOT
 from ..controller import load_controller
 from ..errors import InputError, require_range
-from ..io import save_figure, write_netcdf, write_text
+from ..io import output_set, save_figure, write_netcdf, write_text
 from ..metrics.summary import motion_statistics
 from ..metrics.tables import to_csv, to_markdown, to_text
 from ..plots.rao import plot_raos
@@ -23,7 +23,8 @@ from ..simulation.scenario import Scenario, design_coefficients
 from ..study.controllers import DesignPoint, cached_controllers
 from ..study.evaluation import ALLOCATORS, AllocatorChoice, run_controller
 from ..vessel.vessel import load_vessel
-from .options import resolve_sea_input, sea_options
+from .options import (check_control_rate, check_duration, check_seed, check_time_step,
+                      resolve_sea_input, sea_options)
 from .report import metrics_rows
 
 DEFAULT_CACHE = ".ridecontrol/controllers"
@@ -53,43 +54,35 @@ DEFAULT_CACHE = ".ridecontrol/controllers"
 def simulate(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model_scale, duration, dt, seed,
              controller_kind, controller_file, allocator_name, control_rate, sensor_noise, design_cache, output,
              plot_window, progress) -> None:
-    """Simulate the vessel in irregular head seas and print its motion statistics."""
+    """Simulate the vessel in irregular head seas and print its motion statistics.
+
+    Every option is checked before any work (docs/guarantees.md); the NetCDF,
+    the metrics tables and the figures appear together when the run succeeds.
+    """
     vessel = load_vessel(vessel_name)
     sea = resolve_sea_input(vessel, sea_state, hs, tp, speed_kn, speed_ms, model_scale)
-    require_range("duration", duration, 0.0, None, low_inclusive=False, unit="s")
-    require_range("dt", dt, 0.0, None, low_inclusive=False, unit="s")
-    require_range("control_rate", control_rate, 0.0, None, low_inclusive=False, unit="Hz")
-    scenario = Scenario(sea_state=sea.sea_state, speed=sea.speed, duration=sea.scale.time_to_full(duration),
-                        seed=seed, spectrum=spectrum, dt=sea.scale.time_to_full(dt))
-    settings = LoopSettings(control_dt=sea.scale.time_to_full(1.0 / control_rate), heave_noise=sensor_noise[0],
-                            pitch_noise=math.radians(sensor_noise[1]), noise_seed=seed)
-    controller = _controller(vessel, scenario, controller_kind, controller_file, design_cache, progress)
-    if controller is not None:
-        settings.steps_per_control(scenario.dt)
-    coeffs = design_coefficients(vessel, scenario)
-    run = run_controller(vessel, scenario, controller, AllocatorChoice(ALLOCATORS[allocator_name]), settings,
-                         coefficients=coeffs, show_progress=progress)
-    result = run.dataset
-    predicted = predicted_rms(vessel, scenario.wave_spectrum(), scenario.speed, coeffs) if controller is None else None
-    stats = motion_statistics(result)
-    headers, rows = metrics_rows(stats, predicted, sea.scale)
-    scaled = to_model_scale(result, sea.scale.ratio)
+    scenario, settings = _checked_run(vessel, sea, duration, dt, seed, spectrum, control_rate, sensor_noise,
+                                      controller_kind, controller_file)
+    require_range("plot_window", plot_window, 0.0, None, low_inclusive=False, unit="s")
     out = Path(output)
-    write_netcdf(scaled, out)
-    write_text(to_csv(headers, rows), out.with_name(out.stem + "_metrics.csv"))
-    write_text(to_markdown(headers, rows), out.with_name(out.stem + "_metrics.md"))
-    window = (0.0, min(duration, plot_window))
-    label = "uncontrolled" if controller is None else controller.name
-    title = _title(scenario, sea.scale)
-    save_figure(plot_panels({label: scaled}, MOTION_PANELS, window=window, title=title),
-                out.with_name(out.stem + "_motions.png"))
-    if controller is not None:
-        save_figure(plot_panels({label: scaled}, ACTUATOR_PANELS, window=window, title=title),
-                    out.with_name(out.stem + "_actuators.png"))
-    grid = np.linspace(*vessel.omega_range, 200)
-    raos = {"frequency-dependent": vessel.raos(grid, scenario.speed),
-            "constant coefficients": vessel.raos(grid, scenario.speed, coefficients=coeffs)}
-    save_figure(plot_raos(raos, lwl=vessel.lwl, title=title), out.with_name(out.stem + "_rao.png"))
+    files = output_files(out, closed_loop=controller_kind not in (None, "none") or controller_file is not None)
+    every = output_files(out, closed_loop=True)
+    with output_set(out.parent, every.values()) as outputs:
+        controller = _controller(vessel, scenario, controller_kind, controller_file, design_cache, progress)
+        coeffs = design_coefficients(vessel, scenario)
+        run = run_controller(vessel, scenario, controller, AllocatorChoice(ALLOCATORS[allocator_name]), settings,
+                             coefficients=coeffs, show_progress=progress)
+        result = run.dataset
+        predicted = (predicted_rms(vessel, scenario.wave_spectrum(), scenario.speed, coeffs)
+                     if controller is None else None)
+        headers, rows = metrics_rows(motion_statistics(result), predicted, sea.scale)
+        scaled = to_model_scale(result, sea.scale.ratio)
+        title = _title(scenario, sea.scale)
+        _write_outputs(outputs, files, vessel, scenario, coeffs, scaled, (headers, rows),
+                       "uncontrolled" if controller is None else controller.name,
+                       (0.0, min(duration, plot_window)), title)
+        if "actuators" not in files:  # an older closed-loop run's figure must not outlive its set
+            outputs.discard(every["actuators"])
     click.echo(title + ("" if controller is None else f"; controller {controller.name}, allocator {allocator_name}"))
     click.echo(to_text(headers, rows))
     if controller is not None:
@@ -97,6 +90,68 @@ def simulate(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model
                    f"unreachable demands {result.attrs['unreachable_steps']} of {result.attrs['allocation_calls']}; "
                    f"simulation {run.wall_seconds:.2f} s (allocation {run.allocation_seconds:.2f} s)")
     click.echo(f"wrote {out}")
+
+
+def output_files(out: Path, closed_loop: bool) -> dict[str, Path]:
+    """The files of one ``simulate`` run: NetCDF, metrics CSV and Markdown, figures.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The NetCDF result (``--output``).
+    closed_loop : bool
+        Whether the run has a controller (then the actuator figure is written too).
+
+    Returns
+    -------
+    dict
+        Role → path.
+    """
+    files = {"netcdf": out, "csv": out.with_name(out.stem + "_metrics.csv"),
+             "md": out.with_name(out.stem + "_metrics.md"), "motions": out.with_name(out.stem + "_motions.png"),
+             "rao": out.with_name(out.stem + "_rao.png")}
+    if closed_loop:
+        files["actuators"] = out.with_name(out.stem + "_actuators.png")
+    return files
+
+
+def _checked_run(vessel, sea, duration: float, dt: float, seed: int, spectrum: str, control_rate: float,
+                 sensor_noise: tuple[float, float], controller_kind: str | None,
+                 controller_file: str | None) -> tuple[Scenario, LoopSettings]:
+    """Scenario and loop settings from the options, each checked against its limit (docs/guarantees.md)."""
+    check_seed("seed", seed)
+    duration_full = check_duration(duration, sea.sea_state.tp, sea.scale)
+    w_hi = vessel.omega_range[1]
+    dt_full = check_time_step(dt, duration_full, w_hi + w_hi**2 * sea.speed / vessel.g, sea.scale)
+    require_range("sensor_noise", sensor_noise[0], 0.0, None, unit="m (heave std)")
+    require_range("sensor_noise", sensor_noise[1], 0.0, None, unit="deg (pitch std)")
+    closed_loop = controller_kind not in (None, "none") or controller_file is not None
+    control_dt = check_control_rate(control_rate, dt, sea.scale) if closed_loop else LoopSettings().control_dt
+    if controller_file is not None:
+        load_controller(controller_file)  # a bad file is refused before any work
+    scenario = Scenario(sea_state=sea.sea_state, speed=sea.speed, duration=duration_full, seed=seed,
+                        spectrum=spectrum, dt=dt_full)
+    settings = LoopSettings(control_dt=control_dt, heave_noise=sensor_noise[0],
+                            pitch_noise=math.radians(sensor_noise[1]), noise_seed=seed)
+    return scenario, settings
+
+
+def _write_outputs(outputs, files: dict[str, Path], vessel, scenario: Scenario, coeffs, scaled, table,
+                   label: str, window: tuple[float, float], title: str) -> None:
+    """Write the run's files into the staging folder of ``outputs``."""
+    headers, rows = table
+    write_netcdf(scaled, outputs.path(files["netcdf"]))
+    write_text(to_csv(headers, rows), outputs.path(files["csv"]))
+    write_text(to_markdown(headers, rows), outputs.path(files["md"]))
+    save_figure(plot_panels({label: scaled}, MOTION_PANELS, window=window, title=title),
+                outputs.path(files["motions"]))
+    if "actuators" in files:
+        save_figure(plot_panels({label: scaled}, ACTUATOR_PANELS, window=window, title=title),
+                    outputs.path(files["actuators"]))
+    grid = np.linspace(*vessel.omega_range, 200)
+    raos = {"frequency-dependent": vessel.raos(grid, scenario.speed),
+            "constant coefficients": vessel.raos(grid, scenario.speed, coefficients=coeffs)}
+    save_figure(plot_raos(raos, lwl=vessel.lwl, title=title), outputs.path(files["rao"]))
 
 
 def _controller(vessel, scenario: Scenario, kind: str | None, path: str | None, cache: str, progress: bool):

@@ -7,7 +7,7 @@ from pathlib import Path
 import click
 
 from ..constants import KNOT
-from ..errors import InputError
+from ..errors import InputError, require_range
 from ..io import write_netcdf, write_text
 from ..metrics.tables import to_csv, to_markdown, to_text
 from ..simulation.scenario import Scenario
@@ -18,7 +18,9 @@ from ..study.robustness import RobustnessSettings, monte_carlo, spread_rows
 from ..study.tables import grid_rows
 from ..vessel.particulars import WPC86_DESIGN_SPEED_KN
 from ..vessel.vessel import load_vessel
+from ..scaling import FroudeScale
 from ..waves.spectra import nato_sea_state
+from .options import check_duration, check_jobs, check_seed
 
 DESIGN_SEA_STATE = 5
 """Controllers are designed at SSN 5 for each speed and scheduled on speed only."""
@@ -46,7 +48,29 @@ def parse_cases(text: str | None) -> tuple[GridCase, ...]:
             cases.append(GridCase(int(ssn), float(kn)))
         except ValueError:
             raise InputError("cases", f"expected SSN:KN pairs like 5:41.0, got {item!r}") from None
+        if cases[-1] in cases[:-1]:
+            raise InputError("cases", f"{item.strip()!r} is given twice; each SSN:KN case at most once")
     return tuple(cases)
+
+
+def check_study_options(duration: float, tp: float, jobs: int, **seeds: int) -> None:
+    """Duration (>= 10 modal periods of the longest sea), jobs and seeds within their limits.
+
+    Parameters
+    ----------
+    duration : float
+        Record per case [s], full scale.
+    tp : float
+        Longest modal period of the study's seas [s].
+    jobs : int
+        Worker processes.
+    **seeds : int
+        Option name → seed.
+    """
+    check_duration(duration, tp, FroudeScale(1.0))
+    check_jobs(jobs)
+    for name, value in seeds.items():
+        check_seed(name, value)
 
 
 @click.command("table4")
@@ -68,6 +92,7 @@ def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, sch
     for case in grid_cases:
         nato_sea_state(case.sea_state)
         vessel.check_speed(case.speed, field="cases speed")
+    check_study_options(duration, max(nato_sea_state(c.sea_state).tp for c in grid_cases), jobs, seed=seed)
     design_sea = nato_sea_state(DESIGN_SEA_STATE)
 
     def controllers_for(case: GridCase) -> dict[str, str]:
@@ -105,6 +130,10 @@ def robustness(vessel_name, samples, seed, wave_seed, uncertainty, duration, spe
     """Monte Carlo over the ±uncertainty coefficient box, plus the μ-analysis worst case."""
     from ..study.worst_case import worst_case_delta
 
+    check_study_options(duration, nato_sea_state(sea_state).tp, jobs, seed=seed, wave_seed=wave_seed)
+    if samples < 1:
+        raise InputError("samples", f"{samples} is outside the allowed range [1, inf) samples")
+    require_range("uncertainty", uncertainty, 0.0, 1.0, high_inclusive=False)
     vessel = load_vessel(vessel_name)
     speed = vessel.check_speed(speed_kn * KNOT, field="speed_kn")
     sea = nato_sea_state(sea_state)

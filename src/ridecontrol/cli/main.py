@@ -49,6 +49,10 @@ class _Group(click.Group):
         except RideControlError as exc:
             click.echo(f"error: {exc}", err=True)
             sys.exit(EXIT_REFUSED)
+        except click.BadParameter as exc:  # click's own checks (types, choices): one line too
+            name = exc.param.name if exc.param is not None else "option"
+            click.echo(f"error: {name}: {exc.format_message()}", err=True)
+            sys.exit(EXIT_REFUSED)
         except OSError as exc:
             where = f": {exc.filename}" if exc.filename else ""
             click.echo(f"error: output: {exc.strerror or exc}{where}", err=True)

@@ -4,10 +4,7 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from dataclasses import dataclass
-from pathlib import Path
-
 import click
 
 from ..constants import KNOT
@@ -286,53 +283,3 @@ def check_jobs(jobs: int) -> int:
     if not 1 <= jobs <= MAX_JOBS:
         raise InputError("jobs", f"{jobs} is outside the allowed range [1, {MAX_JOBS}] worker processes")
     return jobs
-
-
-def check_output_file(field: str, path: str) -> Path:
-    """Raise unless ``path`` can become an output file: not a folder, parent a writable folder (or creatable).
-
-    Parameters
-    ----------
-    field : str
-        Option name for the message.
-    path : str
-        The path.
-
-    Returns
-    -------
-    pathlib.Path
-        Absolute path.
-    """
-    target = Path(os.path.abspath(path))
-    if target.is_dir():
-        raise InputError(field, f"{path} is a folder; give a file path")
-    check_writable_folder(field, target.parent)
-    return target
-
-
-def check_writable_folder(field: str, folder: str | os.PathLike[str]) -> Path:
-    """Raise unless ``folder`` (or its nearest existing ancestor) is a folder this process can write in.
-
-    Parameters
-    ----------
-    field : str
-        Option name for the message.
-    folder : path-like
-        The folder (it need not exist yet).
-
-    Returns
-    -------
-    pathlib.Path
-        Absolute path of the folder.
-    """
-    path = Path(os.path.abspath(folder))
-    for candidate in (path, *path.parents):
-        if candidate.exists():
-            if not candidate.is_dir():
-                raise InputError(field, f"{candidate} is a file, not a folder")
-            try:  # a real probe: permission bits say nothing for root or read-only file systems
-                os.rmdir(tempfile.mkdtemp(prefix=".ridecontrol-probe-", dir=candidate))
-            except OSError as exc:
-                raise InputError(field, f"cannot write in {candidate}: {exc.strerror or exc}") from None
-            return path
-    return path

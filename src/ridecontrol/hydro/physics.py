@@ -75,7 +75,8 @@ def check_vessel_name(name: object, source: str, field: str = "name") -> str:
     """
     text = str(name)
     if not isinstance(name, str) or not text or len(text) > MAX_NAME_LENGTH:
-        raise _fail(source, field, f"must be a text of 1 to {MAX_NAME_LENGTH} characters, got {name!r}")
+        raise _fail(source, field, f"must be a text of 1 to {MAX_NAME_LENGTH} characters, got "
+                                   f"{type(name).__name__} of length {len(text)}: {text[:40]!r}")
     if not text.isprintable() or "/" in text or "\\" in text or ".." in text or text.strip() != text:
         raise _fail(source, field, f"{text!r} is not a plain name (printable, no path separator, no '..', "
                                    "no leading or trailing space)")
@@ -136,7 +137,7 @@ def check_vessel_attributes(ds: xr.Dataset, source: str) -> dict[str, float]:
         if name in ds.attrs:
             raw = np.asarray(ds.attrs[name])
             if raw.size != 1 or raw.dtype.kind not in "iu" or int(raw.reshape(())) < 1:
-                raise _fail(source, name, f"must be a whole number >= 1, got {ds.attrs[name]!r}")
+                raise _fail(source, name, f"must be a whole number >= 1, got {raw.tolist()!r}")
     return values
 
 
@@ -168,7 +169,8 @@ def check_matrices(ds: xr.Dataset, source: str) -> tuple[np.ndarray, np.ndarray]
             if not matrix[i, i] > 0.0:
                 raise _fail(source, field, f"{label} (diagonal {i}) must be > 0, got {matrix[i, i]:.6g}")
         if not _positive_definite(matrix):
-            raise _fail(source, field, f"must be positive definite (M33 M55 > M35 M53), got {matrix.tolist()}")
+            raise _fail(source, field, f"must be positive definite (product of the diagonal terms > the off-diagonal "
+                                      f"product), got {matrix.tolist()}")
     if abs(inertia[0, 1] - inertia[1, 0]) > 1e-9 * math.sqrt(inertia[0, 0] * inertia[1, 1]):
         raise _fail(source, "inertia_matrix", f"must be symmetric, got {inertia.tolist()}")
     return inertia, stiffness
@@ -197,7 +199,7 @@ def check_damping(ds: xr.Dataset, source: str) -> None:
         for i, dof in enumerate(("Heave", "Pitch")):
             if not np.max(damping[s, :, i, i]) > 0.0:
                 raise _fail(source, "radiation_damping", f"{dof}-{dof} damping is zero at every frequency at "
-                                                         f"{u:g} m/s; a moving hull radiates waves (B > 0)")
+                                                         f"{u:g} m/s; an oscillating hull radiates waves (B > 0)")
         if u != 0.0:
             continue
         for w, b in zip(omega, damping[s]):

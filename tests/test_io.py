@@ -52,3 +52,46 @@ def test_stale_staging_of_a_dead_process_is_removed(tmp_path):
     live.mkdir()
     assert remove_stale_staging(tmp_path) == [stale]
     assert live.exists() and not stale.exists()
+
+
+def test_discarded_file_of_an_earlier_set_is_removed_on_commit(tmp_path):
+    """A file of an earlier, larger set that this run does not write is removed when the new set moves in."""
+    (tmp_path / "run_actuators.png").write_text("closed-loop run")
+    (tmp_path / "run.nc").write_text("closed-loop run")
+    with output_set(tmp_path) as outputs:
+        write_text("open-loop run", outputs.path(tmp_path / "run.nc"))
+        outputs.discard(tmp_path / "run_actuators.png")
+        assert (tmp_path / "run_actuators.png").exists()  # only on commit
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.nc"]
+    assert (tmp_path / "run.nc").read_text() == "open-loop run"
+
+
+def test_interrupt_during_the_moves_is_held_until_the_set_is_complete(tmp_path, monkeypatch):
+    """SIGINT arriving while the files move is delivered only after the last move: the set is complete."""
+    import signal
+
+    import ridecontrol.io as io
+
+    real_replace, sent = os.replace, []
+
+    def replace_and_interrupt(src, dst):
+        if not sent and STAGING_PREFIX in str(src) and os.path.dirname(dst) == str(tmp_path):  # a final move
+            sent.append(dst)
+            os.kill(os.getpid(), signal.SIGINT)
+        real_replace(src, dst)
+
+    monkeypatch.setattr(io.os, "replace", replace_and_interrupt)
+    with pytest.raises(KeyboardInterrupt):
+        with output_set(tmp_path) as outputs:
+            for name in ("a.csv", "b.csv", "c.csv"):
+                write_text(name, outputs.path(tmp_path / name))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.csv", "b.csv", "c.csv"]
+
+
+def test_errors_name_the_callers_option(tmp_path):
+    """output_set(field=...) names the user's option (e.g. outdir) in its errors."""
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(InputError) as err:
+        with output_set(tmp_path / "file" / "sub", field="outdir"):
+            pytest.fail("the block must not run")
+    assert err.value.field == "outdir"

@@ -49,7 +49,9 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
+        _fsync(tmp)  # the content is on disk before the name points at it
         os.replace(tmp, target)
+        _fsync(target.parent)
     finally:
         if tmp.exists():
             tmp.unlink()
@@ -205,6 +207,8 @@ class OutputSet:
                 target.parent.mkdir(parents=True, exist_ok=True)
                 os.replace(staged, target)
                 moved.append(target)
+            for folder in sorted({t.parent for t in moved}):
+                _fsync(folder)
         return moved
 
 
@@ -314,6 +318,20 @@ def remove_stale_staging(folder: Path) -> list[Path]:
             shutil.rmtree(candidate, ignore_errors=True)
             removed.append(candidate)
     return removed
+
+
+def _fsync(path: Path) -> None:
+    """Flush a file's or a folder's data to disk (best effort: some file systems refuse folders)."""
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
 
 
 def _staging_pid(name: str) -> int | None:

@@ -13,7 +13,7 @@ import pytest
 import xarray as xr
 
 from ridecontrol.controller import LinearController, load_controller
-from trust_support import assert_refused, invoke, snapshot
+from trust_support import assert_refused, empty_area, invoke, snapshot  # noqa: F401 (fixture)
 
 
 def _controller() -> LinearController:
@@ -74,11 +74,9 @@ CASES = [
 
 
 @pytest.fixture()
-def area(tmp_path, monkeypatch):
-    work = tmp_path / "work"
-    work.mkdir()
-    monkeypatch.chdir(work)
-    return work
+def area(empty_area):
+    """An empty working directory (the current directory of the command)."""
+    return empty_area
 
 
 def _write(ds, path):

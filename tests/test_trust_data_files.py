@@ -14,7 +14,7 @@ import pytest
 
 from ridecontrol.hydro.dataset import wpc86_data_path
 from ridecontrol.io import write_netcdf
-from trust_support import assert_refused, invoke, snapshot
+from trust_support import assert_refused, empty_area, invoke, snapshot  # noqa: F401 (fixture)
 
 # Indexing of the stored arrays: [forward_speed, omega, radiating j, influenced k]; speeds (0, 10, 21.1) m/s.
 
@@ -96,12 +96,9 @@ CASES = [
 
 
 @pytest.fixture()
-def area(tmp_path, monkeypatch):
+def area(empty_area):
     """An empty working directory (the current directory of the command)."""
-    work = tmp_path / "work"
-    work.mkdir()
-    monkeypatch.chdir(work)
-    return work
+    return empty_area
 
 
 def _bad_file(synthetic_hydro, mutate, folder):

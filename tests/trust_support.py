@@ -5,6 +5,7 @@ from __future__ import annotations
 import hashlib
 from pathlib import Path
 
+import pytest
 from click.testing import CliRunner
 
 from ridecontrol.cli.main import _register, cli
@@ -40,3 +41,12 @@ def assert_refused(result, field: str, before: dict[str, str], folder: Path) -> 
     assert len(lines) == 1 and lines[0].startswith("error:"), result.output
     assert f"{field}:" in lines[0], result.output  # "error: FIELD: ..." or "error: FILE:FIELD: ..."
     assert snapshot(folder) == before, "files changed: " + repr(set(snapshot(folder).items()) ^ set(before.items()))
+
+
+@pytest.fixture()
+def empty_area(tmp_path, monkeypatch):
+    """An empty working directory, made the current directory of the command."""
+    work = tmp_path / "work"
+    work.mkdir()
+    monkeypatch.chdir(work)
+    return work

@@ -258,23 +258,56 @@ def output_set(root: str | os.PathLike[str], planned: Iterable[str | os.PathLike
         If the output location cannot be written.
     """
     root_path = _absolute(root)
-    try:
-        for target in planned:
-            check_output_target(_absolute(target), root_path)
-        anchor = _existing_ancestor(root_path)
-    except InputError as exc:
-        raise InputError(field, exc.message) from None
+    anchor = _checked_anchor(root_path, planned, field)
     remove_stale_staging(anchor)
-    try:
-        staging = Path(tempfile.mkdtemp(prefix=f"{STAGING_PREFIX}{os.getpid()}-", dir=anchor))
-    except OSError as exc:
-        raise InputError(field, f"cannot write in {anchor}: {exc.strerror or exc}") from None
+    staging = _make_staging(anchor, field)
     try:
         outputs = OutputSet(root_path, staging)
         yield outputs
         outputs.commit()
     finally:
         shutil.rmtree(staging, ignore_errors=True)
+
+
+def check_output_location(root: str | os.PathLike[str], field: str = "output") -> Path:
+    """Raise :class:`InputError` unless files can be created in ``root`` (probed, not guessed).
+
+    For output locations written outside an :func:`output_set`, e.g. a cache
+    folder, so that an unwritable one is found before the work.
+
+    Parameters
+    ----------
+    root : path-like
+        Folder (need not exist; its nearest existing ancestor is probed).
+    field : str
+        Name of the user's option in the message.
+
+    Returns
+    -------
+    pathlib.Path
+        The absolute folder.
+    """
+    root_path = _absolute(root)
+    os.rmdir(_make_staging(_checked_anchor(root_path, (), field), field))
+    return root_path
+
+
+def _checked_anchor(root: Path, planned: Iterable[str | os.PathLike[str]], field: str) -> Path:
+    """Check the planned targets; the nearest existing folder of ``root`` (errors name ``field``)."""
+    try:
+        for target in planned:
+            check_output_target(_absolute(target), root)
+        return _existing_ancestor(root)
+    except InputError as exc:
+        raise InputError(field, exc.message) from None
+
+
+def _make_staging(anchor: Path, field: str) -> Path:
+    """Create this process's staging folder in ``anchor`` (a real write, so it proves the folder writable)."""
+    try:
+        return Path(tempfile.mkdtemp(prefix=f"{STAGING_PREFIX}{os.getpid()}-", dir=anchor))
+    except OSError as exc:
+        raise InputError(field, f"cannot write in {anchor}: {exc.strerror or exc}") from None
 
 
 def check_output_target(target: Path, root: Path) -> None:

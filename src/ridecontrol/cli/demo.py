@@ -10,7 +10,7 @@ import click
 from ..constants import KNOT
 from ..controller import load_controller
 from ..errors import InputError, require_range
-from ..io import output_set, save_figure, write_netcdf, write_text
+from ..io import check_output_location, output_set, save_figure, write_netcdf, write_text
 from ..metrics.tables import to_csv, to_markdown, to_text
 from ..plots.timeseries import ACTUATOR_PANELS, MOTION_PANELS, plot_panels
 from ..simulation.closedloop import LoopSettings
@@ -45,6 +45,7 @@ def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window) -> 
     speed = min(WPC86_DESIGN_SPEED_KN * KNOT, vessel.speed_range[1])
     sea = nato_sea_state(5)
     _check_demo_options(duration, seed, plot_window, sea.tp)
+    check_output_location(design_cache, field="design_cache")
     labels = ("none", "pd", "pd-rms", "mu") + (("mu+ga",) if ga else ())
     files = demo_files(out, labels)
     with output_set(out, files, field="outdir") as outputs:

@@ -75,6 +75,7 @@ def resolve_sea_input(vessel: Vessel, sea_state: int | None, hs: float | None, t
     SeaInput
         Full-scale sea state and speed.
     """
+    require_range("model_scale", model_scale, 1.0, 1000.0)  # 1 = full scale; tank models are 1:10-1:100
     scale = FroudeScale(model_scale)
     if hs is not None:
         require_range("hs", hs, 0.0, None, low_inclusive=False, unit="m")

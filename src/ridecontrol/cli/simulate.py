@@ -11,7 +11,7 @@ import numpy as np
 from ..constants import KNOT
 from ..controller import load_controller
 from ..errors import InputError, require_range
-from ..io import output_set, save_figure, write_netcdf, write_text
+from ..io import check_output_location, output_set, save_figure, write_netcdf, write_text
 from ..metrics.summary import motion_statistics
 from ..metrics.tables import to_csv, to_markdown, to_text
 from ..plots.rao import plot_raos
@@ -62,7 +62,7 @@ def simulate(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model
     vessel = load_vessel(vessel_name)
     sea = resolve_sea_input(vessel, sea_state, hs, tp, speed_kn, speed_ms, model_scale)
     scenario, settings = _checked_run(vessel, sea, duration, dt, seed, spectrum, control_rate, sensor_noise,
-                                      controller_kind, controller_file)
+                                      controller_kind, controller_file, design_cache)
     require_range("plot_window", plot_window, 0.0, None, low_inclusive=False, unit="s")
     out = Path(output)
     files = output_files(out, closed_loop=controller_kind not in (None, "none") or controller_file is not None)
@@ -117,7 +117,7 @@ def output_files(out: Path, closed_loop: bool) -> dict[str, Path]:
 
 def _checked_run(vessel, sea, duration: float, dt: float, seed: int, spectrum: str, control_rate: float,
                  sensor_noise: tuple[float, float], controller_kind: str | None,
-                 controller_file: str | None) -> tuple[Scenario, LoopSettings]:
+                 controller_file: str | None, design_cache: str) -> tuple[Scenario, LoopSettings]:
     """Scenario and loop settings from the options, each checked against its limit (docs/guarantees.md)."""
     check_seed("seed", seed)
     duration_full = check_duration(duration, sea.sea_state.tp, sea.scale)
@@ -129,6 +129,8 @@ def _checked_run(vessel, sea, duration: float, dt: float, seed: int, spectrum: s
     control_dt = check_control_rate(control_rate, dt, sea.scale) if closed_loop else LoopSettings().control_dt
     if controller_file is not None:
         load_controller(controller_file)  # a bad file is refused before any work
+    elif closed_loop:
+        check_output_location(design_cache, field="design_cache")  # before a design of minutes
     scenario = Scenario(sea_state=sea.sea_state, speed=sea.speed, duration=duration_full, seed=seed,
                         spectrum=spectrum, dt=dt_full)
     settings = LoopSettings(control_dt=control_dt, heave_noise=sensor_noise[0],

@@ -8,7 +8,7 @@ import click
 
 from ..constants import KNOT
 from ..errors import InputError, require_range
-from ..io import write_netcdf, write_text
+from ..io import check_output_location, write_netcdf, write_text
 from ..metrics.tables import to_csv, to_markdown, to_text
 from ..simulation.scenario import Scenario
 from ..study.controllers import DesignPoint, cached_controllers
@@ -53,8 +53,8 @@ def parse_cases(text: str | None) -> tuple[GridCase, ...]:
     return tuple(cases)
 
 
-def check_study_options(duration: float, tp: float, jobs: int, **seeds: int) -> None:
-    """Duration (>= 10 modal periods of the longest sea), jobs and seeds within their limits.
+def check_study_options(duration: float, tp: float, jobs: int, design_cache: str, **seeds: int) -> None:
+    """Duration (>= 10 modal periods of the longest sea), jobs, seeds and the cache folder, before any work.
 
     Parameters
     ----------
@@ -64,6 +64,8 @@ def check_study_options(duration: float, tp: float, jobs: int, **seeds: int) -> 
         Longest modal period of the study's seas [s].
     jobs : int
         Worker processes.
+    design_cache : str
+        Folder of designed controllers (must be writable).
     **seeds : int
         Option name → seed.
     """
@@ -71,6 +73,7 @@ def check_study_options(duration: float, tp: float, jobs: int, **seeds: int) -> 
     check_jobs(jobs)
     for name, value in seeds.items():
         check_seed(name, value)
+    check_output_location(design_cache, field="design_cache")
 
 
 @click.command("table4")
@@ -92,7 +95,8 @@ def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, sch
     for case in grid_cases:
         nato_sea_state(case.sea_state)
         vessel.check_speed(case.speed, field="cases speed")
-    check_study_options(duration, max(nato_sea_state(c.sea_state).tp for c in grid_cases), jobs, seed=seed)
+    check_study_options(duration, max(nato_sea_state(c.sea_state).tp for c in grid_cases), jobs, design_cache,
+                        seed=seed)
     design_sea = nato_sea_state(DESIGN_SEA_STATE)
 
     def controllers_for(case: GridCase) -> dict[str, str]:
@@ -130,7 +134,7 @@ def robustness(vessel_name, samples, seed, wave_seed, uncertainty, duration, spe
     """Monte Carlo over the ±uncertainty coefficient box, plus the μ-analysis worst case."""
     from ..study.worst_case import worst_case_delta
 
-    check_study_options(duration, nato_sea_state(sea_state).tp, jobs, seed=seed, wave_seed=wave_seed)
+    check_study_options(duration, nato_sea_state(sea_state).tp, jobs, design_cache, seed=seed, wave_seed=wave_seed)
     if samples < 1:
         raise InputError("samples", f"{samples} is outside the allowed range [1, inf) samples")
     require_range("uncertainty", uncertainty, 0.0, 1.0, high_inclusive=False)

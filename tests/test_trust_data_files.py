@@ -90,6 +90,8 @@ CASES = [
     ("backslash vessel name", _attr("name", "..\\evil"), "name", "not a plain name"),
     ("non-printable vessel name", _attr("name", "wpc\t86"), "name", "not a plain name"),
     ("overlong vessel name", _attr("name", "x" * 300), "name", "1 to 64"),
+    ("beam seas", _attr("wave_direction", 0.5 * np.pi), "wave_direction", "head seas"),
+    ("one wave frequency", lambda ds: ds.isel(omega=[5]), "omega", "at least 2"),
     ("NaN in excitation", _set("excitation_force", (1, 4, 0), np.nan), "excitation_force", "NaN"),
     ("infinite added mass", _set("added_mass", (2, 9, 1, 1), np.inf), "added_mass", "NaN or infinite"),
 ]
@@ -104,7 +106,7 @@ def area(empty_area):
 def _bad_file(synthetic_hydro, mutate, folder):
     ds = synthetic_hydro.copy(deep=True)
     ds.attrs = dict(synthetic_hydro.attrs)
-    mutate(ds)
+    ds = mutate(ds) or ds  # a mutation changes ds in place or returns a new dataset
     path = folder / "bad.nc"
     write_netcdf(ds, path)
     return path

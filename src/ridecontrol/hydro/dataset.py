@@ -318,6 +318,9 @@ def radiation_coefficients(ds: xr.Dataset, encounter_omega: float, forward_speed
     grid = np.asarray(ds["encounter_omega"].values, dtype=float)
     low = max(grid[lo, 0], grid[hi, 0])
     high = min(grid[lo, -1], grid[hi, -1])
+    if low > high and not extrapolate:
+        raise InputError("forward_speed", f"{float(forward_speed):g} m/s: the encounter frequencies of the stored "
+                         f"speeds around it do not overlap; the data need more frequencies")
     if (we < low or we > high) and not extrapolate:
         raise InputError("encounter_omega", f"{we:g} rad/s is outside the data range [{low:g}, {high:g}] rad/s "
                          f"at {float(forward_speed):g} m/s (pass extrapolate=True to clamp)")

@@ -7,6 +7,7 @@ and by ``ridecontrol hydro check``. Each rule raises one
 :class:`~ridecontrol.errors.DataFileError` naming the field, the speed and
 frequency where it fails, and the rule. The rules (docs/guarantees.md):
 
+* at least :data:`MIN_FREQUENCIES` wave frequencies; ``wave_direction`` = π (head seas);
 * the vessel name (``vessel_name`` / ``name``) is a plain name: printable, at
   most :data:`MAX_NAME_LENGTH` characters, no path separator, no ``..``;
 * every attribute the vessel model reads is present, a finite number, and
@@ -115,7 +116,10 @@ def check_vessel_attributes(ds: xr.Dataset, source: str) -> dict[str, float]:
     for key in ("vessel_name", "name"):
         if key in ds.attrs:
             check_vessel_name(ds.attrs[key], source, key)
-    values = {name: _attribute(ds, name, source) for name in ("rho", "g", *VESSEL_ATTRIBUTES)}
+    values = {name: _attribute(ds, name, source) for name in ("rho", "g", "wave_direction", *VESSEL_ATTRIBUTES)}
+    if abs(values["wave_direction"] - math.pi) > 1e-6:
+        raise _fail(source, "wave_direction", f"must be pi (head seas, the only heading ridecontrol models), "
+                                              f"got {values['wave_direction']:g}")
     for name in ("rho", "g"):
         if values[name] <= 0.0:
             raise _fail(source, name, f"must be > 0, got {values[name]:g}")
@@ -285,8 +289,6 @@ def check_open_loop_stability(ds: xr.Dataset, inertia: np.ndarray, stiffness: np
     encounter = np.asarray(ds["encounter_omega"].values, dtype=float)
     omega = np.asarray(ds["omega"].values, dtype=float)
     for s, u in enumerate(np.asarray(ds["forward_speed"].values, dtype=float)):
-        if omega.size == 1:
-            continue
         b_total = damping[s] + foil_damping[float(u)]
         lam = _state_eigenvalues(inertia + added[s], b_total, stiffness)
         for k in range(4):
@@ -326,6 +328,10 @@ def foil_damping_by_speed(ds: xr.Dataset, attributes: dict[str, float]) -> dict[
     return {float(u): vessel.appendage_damping(float(u)) for u in ds["forward_speed"].values}
 
 
+MIN_FREQUENCIES = 2
+"""Fewest wave frequencies a data file may have (interpolation and the stability check need a curve)."""
+
+
 def check_vessel_physics(ds: xr.Dataset, source: str) -> None:
     """Run every physical check of the module docstring, in order; raise on the first failure.
 
@@ -341,6 +347,8 @@ def check_vessel_physics(ds: xr.Dataset, source: str) -> None:
     DataFileError
         Naming ``source:field``, the speed/frequency and the rule.
     """
+    if ds.sizes["omega"] < MIN_FREQUENCIES:
+        raise _fail(source, "omega", f"has {ds.sizes['omega']} frequencies; at least {MIN_FREQUENCIES} are needed")
     attributes = check_vessel_attributes(ds, source)
     inertia, stiffness = check_matrices(ds, source)
     check_damping(ds, source)

@@ -95,6 +95,7 @@ def _check_interrupt_then_rerun(reference, tmp_path, signum: int, delay: float) 
     command = _command(reference["hydro"], reference["pd"], out)
     status = _interrupt(command, out, signum, delay)
     names = sorted(p.name for p in out.iterdir() if not p.name.startswith(STAGING_PREFIX))
+    print(f"signal {signum.name} after {delay:.2f} s: status {status}, {len(names)} output files")  # shown with -s
     if names:
         # The signal came after the set was moved in (signals are held during the moves; at interpreter
         # exit Python restores the default action, hence -signum): the set must then be complete.

@@ -57,6 +57,8 @@ SIMULATE_CASES = [
     ("output is a folder", ["--output", "{existing_folder}"], "output"),
     ("figure path is a folder", ["--output", "out/fig.nc", "--mkdir", "out/fig_motions.png"], "output"),
     ("output under a file", ["--output", "out/run.nc/x.nc"], "output"),
+    ("output empty", ["--output", ""], "output"),
+    ("output '..'", ["--output", "out/.."], "output"),
 ]
 
 
@@ -128,6 +130,7 @@ OTHER_CASES = [
     ("design hs negative", ["design", "--hs", "-1", "-o", "K.nc"], "hs"),
     ("design output is a folder", ["design", "-o", "existing_folder"], "output"),
     ("design output under a file", ["design", "-o", "pd.nc/K.nc"], "output"),
+    ("design output empty", ["design", "-o", ""], "output"),
     ("hydro build output under a file", ["hydro", "build", "--coarse", "-o", "pd.nc/h.nc"], "output"),
     ("hydro build output is a folder", ["hydro", "build", "--coarse", "-o", "existing_folder"], "output"),
     ("hydro build panel size 0.01 m", ["hydro", "build", "--panel-size", "0.01", "-o", "h.nc"], "panel_size"),

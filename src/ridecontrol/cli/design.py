@@ -83,7 +83,9 @@ def design(vessel_name: str, speed_kn: float | None, speed: float | None, sea_st
 
     t0 = time.perf_counter()
     _check_design_options(uncertainty, performance_target, authority_factor, max_iter, hs, tp)
-    out = Path(output)
+    from .options import output_file_path
+
+    out = output_file_path("output", output)
     png = out.with_name(out.stem + "_mu.png")
     with output_set(out.parent, [out, png]) as outputs:
         controller = _design(outputs, out, png, vessel_name, speed_kn, speed, sea_state, hs, tp, spectrum, kind,

@@ -77,6 +77,9 @@ def build(output: str, coarse: bool, panel_size: float | None, hull_interaction:
     command = "ridecontrol hydro build" + (" --coarse" if coarse else "") + (
         f" --panel-size {panel_size:g}" if panel_size is not None else "") + (
         " --hull-interaction" if hull_interaction else "")
+    from .options import output_file_path
+
+    output_file_path("output", output)
     with output_set(Path(output).absolute().parent, [output]) as outputs:  # checked before the BEM solve
         ds = build_hydro_dataset(settings, progress_bar=not no_progress, command=command)
         save_hydro_dataset(ds, outputs.path(output))

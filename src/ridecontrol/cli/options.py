@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass
+from pathlib import Path
+
 import click
 
 from ..constants import KNOT
@@ -284,3 +286,24 @@ def check_jobs(jobs: int) -> int:
     if not 1 <= jobs <= MAX_JOBS:
         raise InputError("jobs", f"{jobs} is outside the allowed range [1, {MAX_JOBS}] worker processes")
     return jobs
+
+
+def output_file_path(field: str, path: str) -> Path:
+    """``path`` as the output file of a run; raise unless it names a file (not empty, ``.`` or ``..``).
+
+    Parameters
+    ----------
+    field : str
+        Option name for the message.
+    path : str
+        The option's value.
+
+    Returns
+    -------
+    pathlib.Path
+        The path.
+    """
+    out = Path(path)
+    if not str(path).strip() or out.name in ("", ".", ".."):
+        raise InputError(field, f"{path!r} does not name a file; give e.g. run.nc")
+    return out

@@ -23,7 +23,7 @@ from ..simulation.scenario import Scenario, design_coefficients
 from ..study.controllers import DesignPoint, cached_controllers
 from ..study.evaluation import ALLOCATORS, AllocatorChoice, run_controller
 from ..vessel.vessel import load_vessel
-from .options import (check_control_rate, check_duration, check_seed, check_time_step,
+from .options import (check_control_rate, check_duration, check_seed, check_time_step, output_file_path,
                       resolve_sea_input, sea_options)
 from .report import metrics_rows
 
@@ -64,7 +64,7 @@ def simulate(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model
     scenario, settings = _checked_run(vessel, sea, duration, dt, seed, spectrum, control_rate, sensor_noise,
                                       controller_kind, controller_file, design_cache)
     require_range("plot_window", plot_window, 0.0, None, low_inclusive=False, unit="s")
-    out = Path(output)
+    out = output_file_path("output", output)
     files = output_files(out, closed_loop=controller_kind not in (None, "none") or controller_file is not None)
     every = output_files(out, closed_loop=True)
     with output_set(out.parent, every.values()) as outputs:

@@ -67,8 +67,10 @@ def test_discarded_file_of_an_earlier_set_is_removed_on_commit(tmp_path):
 
 
 def test_interrupt_during_the_moves_is_held_until_the_set_is_complete(tmp_path, monkeypatch):
-    """SIGINT arriving while the files move is delivered only after the last move: the set is complete."""
+    """SIGINT arriving while the files move is delivered only after the last move: the set is complete,
+    also when another thread exists (the kernel may then deliver the signal to that thread)."""
     import signal
+    import threading
 
     import ridecontrol.io as io
 
@@ -81,10 +83,14 @@ def test_interrupt_during_the_moves_is_held_until_the_set_is_complete(tmp_path, 
         real_replace(src, dst)
 
     monkeypatch.setattr(io.os, "replace", replace_and_interrupt)
+    stop = threading.Event()
+    other = threading.Thread(target=stop.wait, daemon=True)
+    other.start()
     with pytest.raises(KeyboardInterrupt):
         with output_set(tmp_path) as outputs:
             for name in ("a.csv", "b.csv", "c.csv"):
                 write_text(name, outputs.path(tmp_path / name))
+    stop.set()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.csv", "b.csv", "c.csv"]
 
 

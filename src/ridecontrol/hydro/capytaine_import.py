@@ -76,7 +76,10 @@ def from_capytaine(datasets: Sequence[xr.Dataset], attrs: Mapping[str, object],
     ------
     InputError
         Missing dofs, excitation or head-sea direction, mismatched frequencies, or
-        a result that fails :func:`ridecontrol.hydro.dataset.validate_hydro_dataset`.
+        a result that fails :func:`ridecontrol.hydro.dataset.validate_hydro_dataset`
+        (which includes the physics of :mod:`ridecontrol.hydro.physics`: the
+        attributes named above, positive mass, inertia and restoring, PSD
+        zero-speed damping, positive definite M + A, a stable uncontrolled vessel).
     """
     if not datasets:
         raise InputError("datasets", "give at least one Capytaine dataset")

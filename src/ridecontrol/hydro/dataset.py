@@ -22,7 +22,7 @@ from ..constants import GRAVITY
 from ..errors import DataFileError, InputError
 from ..io import write_netcdf
 from ..waves.encounter import encounter_frequency
-from .physics import check_vessel_physics
+from .physics import check_vessel_physics, file_error as _fail
 
 DOF_NAMES: tuple[str, str] = ("Heave", "Pitch")
 
@@ -119,10 +119,6 @@ def make_hydro_dataset(forward_speed: np.ndarray, omega: np.ndarray, added_mass:
     ds.attrs.update({"rho": float(rho), "g": float(g), "wave_direction": float(np.pi)})
     ds.attrs.update(attrs or {})
     return ds
-
-
-def _fail(source: str, field: str, message: str) -> DataFileError:
-    return DataFileError(f"{source}:{field}", message)
 
 
 def _check_axis(ds: xr.Dataset, source: str, name: str, low: float, low_inclusive: bool) -> None:

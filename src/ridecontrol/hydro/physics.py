@@ -53,7 +53,23 @@ VESSEL_ATTRIBUTES: dict[str, str] = {
 _COUNT_ATTRIBUTES: tuple[str, ...] = ("n_tfoils", "n_tabs")
 
 
-def _fail(source: str, field: str, message: str) -> DataFileError:
+def file_error(source: str, field: str, message: str) -> DataFileError:
+    """The error of a data file's field: its ``field`` is ``source:field``.
+
+    Parameters
+    ----------
+    source : str
+        File name (or other label).
+    field : str
+        Variable or attribute.
+    message : str
+        What is wrong, with the rule.
+
+    Returns
+    -------
+    DataFileError
+        The error (to raise).
+    """
     return DataFileError(f"{source}:{field}", message)
 
 
@@ -76,10 +92,10 @@ def check_vessel_name(name: object, source: str, field: str = "name") -> str:
     """
     text = str(name)
     if not isinstance(name, str) or not text or len(text) > MAX_NAME_LENGTH:
-        raise _fail(source, field, f"must be a text of 1 to {MAX_NAME_LENGTH} characters, got "
+        raise file_error(source, field, f"must be a text of 1 to {MAX_NAME_LENGTH} characters, got "
                                    f"{type(name).__name__} of length {len(text)}: {text[:40]!r}")
     if not text.isprintable() or "/" in text or "\\" in text or ".." in text or text.strip() != text:
-        raise _fail(source, field, f"{text!r} is not a plain name (printable, no path separator, no '..', "
+        raise file_error(source, field, f"{text!r} is not a plain name (printable, no path separator, no '..', "
                                    "no leading or trailing space)")
     return text
 
@@ -90,12 +106,12 @@ def _attribute(ds: xr.Dataset, name: str, source: str) -> float:
         if key in ds.attrs:
             raw = np.asarray(ds.attrs[key])
             if raw.size != 1 or raw.dtype.kind not in "iuf":
-                raise _fail(source, key, f"must be one number, got {ds.attrs[key]!r}")
+                raise file_error(source, key, f"must be one number, got {ds.attrs[key]!r}")
             value = float(raw.reshape(()))
             if not math.isfinite(value):
-                raise _fail(source, key, f"must be finite, got {value!r}")
+                raise file_error(source, key, f"must be finite, got {value!r}")
             return value
-    raise _fail(source, name, "required global attribute is missing (the vessel model reads it)")
+    raise file_error(source, name, "required global attribute is missing (the vessel model reads it)")
 
 
 def check_vessel_attributes(ds: xr.Dataset, source: str) -> dict[str, float]:
@@ -118,30 +134,30 @@ def check_vessel_attributes(ds: xr.Dataset, source: str) -> dict[str, float]:
             check_vessel_name(ds.attrs[key], source, key)
     values = {name: _attribute(ds, name, source) for name in ("rho", "g", "wave_direction", *VESSEL_ATTRIBUTES)}
     if abs(values["wave_direction"] - math.pi) > 1e-6:
-        raise _fail(source, "wave_direction", f"must be pi (head seas, the only heading ridecontrol models), "
+        raise file_error(source, "wave_direction", f"must be pi (head seas, the only heading ridecontrol models), "
                                               f"got {values['wave_direction']:g}")
     for name in ("rho", "g"):
         if values[name] <= 0.0:
-            raise _fail(source, name, f"must be > 0, got {values[name]:g}")
+            raise file_error(source, name, f"must be > 0, got {values[name]:g}")
     lwl, lcg = values["lwl"], values["lcg_from_transom"]
     if lwl <= 0.0:
-        raise _fail(source, "lwl", f"must be > 0 m, got {lwl:g}")
+        raise file_error(source, "lwl", f"must be > 0 m, got {lwl:g}")
     if not 0.0 < lcg < lwl:
-        raise _fail(source, "lcg_from_transom", f"must lie in (0, lwl = {lwl:g}) m, got {lcg:g}")
+        raise file_error(source, "lcg_from_transom", f"must lie in (0, lwl = {lwl:g}) m, got {lcg:g}")
     x_transom, x_bow = -lcg, lwl - lcg
     for name in ("tfoil_x", "tab_x"):
         if not x_transom - 1e-9 <= values[name] <= x_bow + 1e-9:
-            raise _fail(source, name, f"must lie between the transom ({x_transom:g} m) and the bow ({x_bow:g} m), "
+            raise file_error(source, name, f"must lie between the transom ({x_transom:g} m) and the bow ({x_bow:g} m), "
                                       f"got {values[name]:g}")
     if values["tfoil_z"] >= 0.0:
-        raise _fail(source, "tfoil_z", f"must be < 0 m (a submerged foil), got {values['tfoil_z']:g}")
+        raise file_error(source, "tfoil_z", f"must be < 0 m (a submerged foil), got {values['tfoil_z']:g}")
     if values["tab_z"] > 0.0:
-        raise _fail(source, "tab_z", f"must be <= 0 m, got {values['tab_z']:g}")
+        raise file_error(source, "tab_z", f"must be <= 0 m, got {values['tab_z']:g}")
     for name in _COUNT_ATTRIBUTES:
         if name in ds.attrs:
             raw = np.asarray(ds.attrs[name])
             if raw.size != 1 or raw.dtype.kind not in "iu" or int(raw.reshape(())) < 1:
-                raise _fail(source, name, f"must be a whole number >= 1, got {raw.tolist()!r}")
+                raise file_error(source, name, f"must be a whole number >= 1, got {raw.tolist()!r}")
     return values
 
 
@@ -171,12 +187,12 @@ def check_matrices(ds: xr.Dataset, source: str) -> tuple[np.ndarray, np.ndarray]
                                   (stiffness, "hydrostatic_stiffness", ("C33", "C55"))):
         for i, label in enumerate(labels):
             if not matrix[i, i] > 0.0:
-                raise _fail(source, field, f"{label} (diagonal {i}) must be > 0, got {matrix[i, i]:.6g}")
+                raise file_error(source, field, f"{label} (diagonal {i}) must be > 0, got {matrix[i, i]:.6g}")
         if not _positive_definite(matrix):
-            raise _fail(source, field, f"must be positive definite (product of the diagonal terms > the off-diagonal "
+            raise file_error(source, field, f"must be positive definite (product of the diagonal terms > the off-diagonal "
                                       f"product), got {matrix.tolist()}")
     if abs(inertia[0, 1] - inertia[1, 0]) > 1e-9 * math.sqrt(inertia[0, 0] * inertia[1, 1]):
-        raise _fail(source, "inertia_matrix", f"must be symmetric, got {inertia.tolist()}")
+        raise file_error(source, "inertia_matrix", f"must be symmetric, got {inertia.tolist()}")
     return inertia, stiffness
 
 
@@ -202,7 +218,7 @@ def check_damping(ds: xr.Dataset, source: str) -> None:
     for s, u in enumerate(speeds):
         for i, dof in enumerate(("Heave", "Pitch")):
             if not np.max(damping[s, :, i, i]) > 0.0:
-                raise _fail(source, "radiation_damping", f"{dof}-{dof} damping is zero at every frequency at "
+                raise file_error(source, "radiation_damping", f"{dof}-{dof} damping is zero at every frequency at "
                                                          f"{u:g} m/s; an oscillating hull radiates waves (B > 0)")
         if u != 0.0:
             continue
@@ -211,7 +227,7 @@ def check_damping(ds: xr.Dataset, source: str) -> None:
             scale = np.sqrt(np.maximum(np.abs(np.diag(sym)), 1e-300))
             smallest = float(np.linalg.eigvalsh(sym / np.outer(scale, scale))[0])
             if smallest < -PSD_TOLERANCE:
-                raise _fail(source, "radiation_damping",
+                raise file_error(source, "radiation_damping",
                             f"zero-speed damping matrix is not positive semi-definite at omega = {w:g} rad/s "
                             f"(smallest eigenvalue of the normalised matrix {smallest:.3g} < -{PSD_TOLERANCE:g}; "
                             f"B35^2 must not exceed B33 B55)")
@@ -233,7 +249,7 @@ def check_total_inertia(ds: xr.Dataset, inertia: np.ndarray, source: str) -> Non
     for s, u in enumerate(ds["forward_speed"].values):
         for i, w in enumerate(ds["omega"].values):
             if not _positive_definite(total[s, i]):
-                raise _fail(source, "added_mass", f"M + A is not positive definite at {float(u):g} m/s, "
+                raise file_error(source, "added_mass", f"M + A is not positive definite at {float(u):g} m/s, "
                                                   f"omega = {float(w):g} rad/s: {total[s, i].tolist()}")
 
 
@@ -300,7 +316,7 @@ def check_open_loop_stability(ds: xr.Dataset, inertia: np.ndarray, stiffness: np
                 if ratio < MIN_DAMPING_RATIO:
                     w_e = (1 - t) * encounter[s, i] + t * encounter[s, i + 1]
                     w = (1 - t) * omega[i] + t * omega[i + 1]
-                    raise _fail(source, "stability",
+                    raise file_error(source, "stability",
                                 f"the uncontrolled vessel is unstable at {u:g} m/s: a mode at "
                                 f"{abs(value):.4g} rad/s (coefficients at omega = {w:.4g} rad/s, encounter "
                                 f"{w_e:.4g} rad/s, foils held still) has damping ratio {ratio:.3g}; "
@@ -348,7 +364,7 @@ def check_vessel_physics(ds: xr.Dataset, source: str) -> None:
         Naming ``source:field``, the speed/frequency and the rule.
     """
     if ds.sizes["omega"] < MIN_FREQUENCIES:
-        raise _fail(source, "omega", f"has {ds.sizes['omega']} frequencies; at least {MIN_FREQUENCIES} are needed")
+        raise file_error(source, "omega", f"has {ds.sizes['omega']} frequencies; at least {MIN_FREQUENCIES} are needed")
     attributes = check_vessel_attributes(ds, source)
     inertia, stiffness = check_matrices(ds, source)
     check_damping(ds, source)

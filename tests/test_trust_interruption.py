@@ -71,8 +71,8 @@ def reference(tmp_path_factory, synthetic_hydro_file):
             "hydro": synthetic_hydro_file}
 
 
-def _interrupt(command: list[str], out: Path, signum: int, delay: float) -> int:
-    """Start the run, wait for its staging folder, wait ``delay`` s more, send ``signum``; return the status."""
+def _interrupt(command: list[str], out: Path, signum: int, delay: float) -> tuple[int, str]:
+    """Start the run, wait for its staging folder, wait ``delay`` s more, send ``signum``; status and stderr."""
     proc = subprocess.Popen(command, env=_env(), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     try:
         deadline = time.monotonic() + 120
@@ -82,7 +82,8 @@ def _interrupt(command: list[str], out: Path, signum: int, delay: float) -> int:
             time.sleep(0.005)
         time.sleep(delay)
         proc.send_signal(signum)
-        return proc.wait(timeout=120)
+        status = proc.wait(timeout=120)
+        return status, proc.stderr.read().decode(errors="replace")
     finally:
         if proc.poll() is None:
             proc.kill()
@@ -93,16 +94,16 @@ def _check_interrupt_then_rerun(reference, tmp_path, signum: int, delay: float) 
     out = tmp_path / "out"
     out.mkdir()
     command = _command(reference["hydro"], reference["pd"], out)
-    status = _interrupt(command, out, signum, delay)
+    status, stderr = _interrupt(command, out, signum, delay)
     names = sorted(p.name for p in out.iterdir() if not p.name.startswith(STAGING_PREFIX))
     print(f"signal {signum.name} after {delay:.2f} s: status {status}, {len(names)} output files")  # shown with -s
     if names:
         # The signal came after the set was moved in (signals are held during the moves; at interpreter
         # exit Python restores the default action, hence -signum): the set must then be complete.
         assert names == RUN_FILES, f"partial output after signal {signum} (status {status}): {names}"
-        assert status in (0, EXPECTED_STATUS[signum], -signum)
+        assert status in (0, EXPECTED_STATUS[signum], -signum), stderr
     else:
-        assert status == EXPECTED_STATUS[signum]
+        assert status == EXPECTED_STATUS[signum], stderr
     if signum != signal.SIGKILL:
         assert _leftovers(tmp_path) == []
     proc = subprocess.run(command, env=_env(), capture_output=True, text=True, timeout=300)

@@ -36,8 +36,23 @@ class Terminated(BaseException):
     """Raised in the main thread when SIGTERM arrives (see :func:`main`), so clean-up runs as for Ctrl-C."""
 
 
+class Interrupted(KeyboardInterrupt):
+    """Raised in the main thread when SIGINT arrives (see :func:`main`).
+
+    A subclass, not ``KeyboardInterrupt`` itself: CPython marks the process as
+    ended by an unhandled Ctrl-C (and kills itself with SIGINT at exit, status
+    −2) whenever a plain ``KeyboardInterrupt`` passes through code run by
+    ``exec`` of a string (dataclass creation during a lazy import), even when
+    the CLI catches it later; the marker compares the exact type.
+    """
+
+
 def _raise_terminated(signum: int, frame) -> None:
     raise Terminated()
+
+
+def _raise_interrupted(signum: int, frame) -> None:
+    raise Interrupted()
 
 
 class _Group(click.Group):
@@ -94,9 +109,11 @@ _SUBCOMMANDS: list[tuple[str, str]] = [
 def main() -> None:
     """Entry point of the ``ridecontrol`` console script.
 
-    SIGTERM raises :class:`Terminated` in the main thread, so that a terminated
-    run unwinds like an interrupted one (its staging folder is removed).
+    SIGTERM raises :class:`Terminated` and SIGINT :class:`Interrupted` in the
+    main thread, so that a stopped run unwinds (its staging folder is removed)
+    and exits with 143 / 130.
     """
     _register()
     signal.signal(signal.SIGTERM, _raise_terminated)
+    signal.signal(signal.SIGINT, _raise_interrupted)
     cli()

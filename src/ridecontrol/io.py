@@ -12,7 +12,9 @@ from __future__ import annotations
 import contextlib
 import os
 import shutil
+import signal
 import tempfile
+import threading
 from collections.abc import Iterable, Iterator
 from pathlib import Path
 
@@ -48,7 +50,9 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
+        _fsync(tmp)  # the content is on disk before the name points at it
         os.replace(tmp, target)
+        _fsync(target.parent)
     finally:
         if tmp.exists():
             tmp.unlink()
@@ -144,6 +148,7 @@ class OutputSet:
         self.root = root
         self.staging = staging
         self._targets: dict[Path, Path] = {}
+        self._obsolete: set[Path] = set()
 
     def path(self, final: str | os.PathLike[str]) -> Path:
         """Staging path to write the output ``final`` to.
@@ -165,8 +170,27 @@ class OutputSet:
         self._targets[target] = staged
         return staged
 
+    def discard(self, final: str | os.PathLike[str]) -> None:
+        """Mark a file of an earlier run's set that this run does not write: it is removed on commit.
+
+        Without this, a set written over an older, larger one (e.g. an
+        open-loop run over a closed-loop one) would leave the older run's
+        extra file beside the new set.
+
+        Parameters
+        ----------
+        final : path-like
+            Final path inside ``root``.
+        """
+        target = _absolute(final)
+        check_output_target(target, self.root)
+        self._obsolete.add(target)
+
     def commit(self) -> list[Path]:
         """Move every staged file into place (each move an atomic rename).
+
+        SIGINT and SIGTERM are held while the files move (a few renames), so an
+        interrupt cannot split the set; a held signal is delivered afterwards.
 
         Returns
         -------
@@ -174,17 +198,57 @@ class OutputSet:
             The final paths, in the order they were moved.
         """
         moved = []
-        for target, staged in sorted(self._targets.items()):
-            if not staged.exists():
-                continue
-            target.parent.mkdir(parents=True, exist_ok=True)
-            os.replace(staged, target)
-            moved.append(target)
+        with _signals_held():
+            for target in sorted(self._obsolete - set(self._targets)):
+                if target.is_file() or target.is_symlink():
+                    target.unlink()
+            for target, staged in sorted(self._targets.items()):
+                if not staged.exists():
+                    continue
+                target.parent.mkdir(parents=True, exist_ok=True)
+                os.replace(staged, target)
+                moved.append(target)
+            for folder in sorted({t.parent for t in moved}):
+                _fsync(folder)
         return moved
 
 
 @contextlib.contextmanager
-def output_set(root: str | os.PathLike[str], planned: Iterable[str | os.PathLike[str]] = ()) -> Iterator[OutputSet]:
+def _signals_held() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM for the duration of the block; then act on any that arrived.
+
+    The Python-level handlers are swapped for one that only records the
+    signal (a signal mask would not do: the kernel may deliver the signal to
+    another thread, and Python then runs the handler in the main thread at
+    once). Outside the main thread, where handlers cannot be set, the block
+    runs unprotected.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    pending: list[int] = []
+    previous = {s: signal.signal(s, lambda signum, _frame: pending.append(signum))
+                for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+        for signum in pending:
+            _deliver(signum, previous[signum])
+
+
+def _deliver(signum: int, handler) -> None:
+    """Act on a held signal as its own handler would have."""
+    if callable(handler):
+        handler(signum, None)
+    elif handler != signal.SIG_IGN:
+        signal.raise_signal(signum)
+
+
+@contextlib.contextmanager
+def output_set(root: str | os.PathLike[str], planned: Iterable[str | os.PathLike[str]] = (), *,
+               field: str = "output") -> Iterator[OutputSet]:
     """Stage a run's outputs; move them into ``root`` together on success.
 
     The location is checked before any work starts: ``root`` (or its nearest
@@ -199,6 +263,8 @@ def output_set(root: str | os.PathLike[str], planned: Iterable[str | os.PathLike
         Output folder of the run; created only when the outputs are moved in.
     planned : iterable of path-like
         Final paths known in advance, checked now rather than after the work.
+    field : str
+        Name of the user's option in error messages (e.g. ``"outdir"``).
 
     Yields
     ------
@@ -211,20 +277,56 @@ def output_set(root: str | os.PathLike[str], planned: Iterable[str | os.PathLike
         If the output location cannot be written.
     """
     root_path = _absolute(root)
-    for target in planned:
-        check_output_target(_absolute(target), root_path)
-    anchor = _existing_ancestor(root_path)
+    anchor = _checked_anchor(root_path, planned, field)
     remove_stale_staging(anchor)
-    try:
-        staging = Path(tempfile.mkdtemp(prefix=f"{STAGING_PREFIX}{os.getpid()}-", dir=anchor))
-    except OSError as exc:
-        raise InputError("output", f"cannot write in {anchor}: {exc.strerror or exc}") from None
+    staging = _make_staging(anchor, field)
     try:
         outputs = OutputSet(root_path, staging)
         yield outputs
         outputs.commit()
     finally:
         shutil.rmtree(staging, ignore_errors=True)
+
+
+def check_output_location(root: str | os.PathLike[str], field: str = "output") -> Path:
+    """Raise :class:`InputError` unless files can be created in ``root`` (probed, not guessed).
+
+    For output locations written outside an :func:`output_set`, e.g. a cache
+    folder, so that an unwritable one is found before the work.
+
+    Parameters
+    ----------
+    root : path-like
+        Folder (need not exist; its nearest existing ancestor is probed).
+    field : str
+        Name of the user's option in the message.
+
+    Returns
+    -------
+    pathlib.Path
+        The absolute folder.
+    """
+    root_path = _absolute(root)
+    os.rmdir(_make_staging(_checked_anchor(root_path, (), field), field))
+    return root_path
+
+
+def _checked_anchor(root: Path, planned: Iterable[str | os.PathLike[str]], field: str) -> Path:
+    """Check the planned targets; the nearest existing folder of ``root`` (errors name ``field``)."""
+    try:
+        for target in planned:
+            check_output_target(_absolute(target), root)
+        return _existing_ancestor(root)
+    except InputError as exc:
+        raise InputError(field, exc.message) from None
+
+
+def _make_staging(anchor: Path, field: str) -> Path:
+    """Create this process's staging folder in ``anchor`` (a real write, so it proves the folder writable)."""
+    try:
+        return Path(tempfile.mkdtemp(prefix=f"{STAGING_PREFIX}{os.getpid()}-", dir=anchor))
+    except OSError as exc:
+        raise InputError(field, f"cannot write in {anchor}: {exc.strerror or exc}") from None
 
 
 def check_output_target(target: Path, root: Path) -> None:
@@ -268,6 +370,20 @@ def remove_stale_staging(folder: Path) -> list[Path]:
             shutil.rmtree(candidate, ignore_errors=True)
             removed.append(candidate)
     return removed
+
+
+def _fsync(path: Path) -> None:
+    """Flush a file's or a folder's data to disk (best effort: some file systems refuse folders)."""
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
 
 
 def _staging_pid(name: str) -> int | None:

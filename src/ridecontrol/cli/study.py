@@ -21,8 +21,8 @@ from pathlib import Path
 import click
 
 from ..constants import KNOT
-from ..errors import InputError
-from ..io import check_output_target, output_set, write_netcdf, write_text
+from ..errors import InputError, require_range
+from ..io import check_output_location, check_output_target, output_set, write_netcdf, write_text
 from ..metrics.tables import to_csv, to_markdown, to_text
 from ..simulation.scenario import Scenario
 from ..study.cache import prepare_folder
@@ -33,7 +33,9 @@ from ..study.robustness import RobustnessSettings, monte_carlo, spread_rows
 from ..study.tables import grid_rows
 from ..vessel.particulars import WPC86_DESIGN_SPEED_KN
 from ..vessel.vessel import load_vessel
+from ..scaling import FroudeScale
 from ..waves.spectra import nato_sea_state
+from .options import check_duration, check_jobs, check_seed
 
 DESIGN_SEA_STATE = 5
 """Controllers are designed at SSN 5 for each speed and scheduled on speed only."""
@@ -116,9 +118,27 @@ def _prepare_outdir(out: Path, names: list[Path], units: str) -> None:
     prepare_folder(out / units, field="outdir")
 
 
-def _check_jobs(jobs: int) -> None:
-    if jobs < 1:
-        raise InputError("jobs", f"{jobs} worker processes: give at least 1")
+def check_study_options(duration: float, tp: float, jobs: int, design_cache: str, **seeds: int) -> None:
+    """Duration (>= 10 modal periods of the longest sea), jobs, seeds and the cache folder, before any work.
+
+    Parameters
+    ----------
+    duration : float
+        Record per case [s], full scale.
+    tp : float
+        Longest modal period of the study's seas [s].
+    jobs : int
+        Worker processes.
+    design_cache : str
+        Folder of designed controllers (must be writable).
+    **seeds : int
+        Option name → seed.
+    """
+    check_duration(duration, tp, FroudeScale(1.0))
+    check_jobs(jobs)
+    for name, value in seeds.items():
+        check_seed(name, value)
+    check_output_location(design_cache, field="design_cache")
 
 
 @click.command("table4")
@@ -136,12 +156,14 @@ def _check_jobs(jobs: int) -> None:
               show_default=True)
 def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, scheduler, design_cache) -> None:
     """Vertical motions over a grid of sea states × speeds: uncontrolled, PD and μ (resumable)."""
-    _check_jobs(jobs)
+    check_jobs(jobs)
     vessel = load_vessel(vessel_name)
     grid_cases = parse_cases(cases)
     for case in grid_cases:
         nato_sea_state(case.sea_state)
         vessel.check_speed(case.speed, field="cases speed")
+    check_study_options(duration, max(nato_sea_state(c.sea_state).tp for c in grid_cases), jobs, design_cache,
+                        seed=seed)
     design_sea = nato_sea_state(DESIGN_SEA_STATE)
     out = Path(outdir)
     names = [out / f"table4.{ext}" for ext in ("nc", "csv", "md")]
@@ -188,7 +210,10 @@ def robustness(vessel_name, samples, seed, wave_seed, uncertainty, duration, spe
     """Monte Carlo over the ±uncertainty coefficient box, plus the μ-analysis worst case."""
     from ..study.worst_case import worst_case_delta
 
-    _check_jobs(jobs)
+    check_study_options(duration, nato_sea_state(sea_state).tp, jobs, design_cache, seed=seed, wave_seed=wave_seed)
+    if samples < 1:
+        raise InputError("samples", f"{samples} is outside the allowed range [1, inf) samples")
+    require_range("uncertainty", uncertainty, 0.0, 1.0, high_inclusive=False)
     vessel = load_vessel(vessel_name)
     speed = vessel.check_speed(speed_kn * KNOT, field="speed_kn")
     sea = nato_sea_state(sea_state)

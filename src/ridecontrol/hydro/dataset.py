@@ -22,6 +22,7 @@ from ..constants import GRAVITY
 from ..errors import DataFileError, InputError
 from ..io import write_netcdf
 from ..waves.encounter import encounter_frequency
+from .physics import check_vessel_physics, file_error as _fail
 
 DOF_NAMES: tuple[str, str] = ("Heave", "Pitch")
 
@@ -120,10 +121,6 @@ def make_hydro_dataset(forward_speed: np.ndarray, omega: np.ndarray, added_mass:
     return ds
 
 
-def _fail(source: str, field: str, message: str) -> DataFileError:
-    return DataFileError(f"{source}:{field}", message)
-
-
 def _check_axis(ds: xr.Dataset, source: str, name: str, low: float, low_inclusive: bool) -> None:
     values = np.asarray(ds[name].values, dtype=float)
     if values.ndim != 1 or values.size == 0:
@@ -144,7 +141,10 @@ def validate_hydro_dataset(ds: xr.Dataset, source: str = "<memory>") -> xr.Datas
     coordinates, strictly increasing ``omega`` (> 0) and ``forward_speed`` (≥ 0),
     2×2 matrices, every value finite, diagonal damping ≥ 0, the encounter
     frequency equal to ω + ω²U/g, a ``units`` attribute on every variable and the
-    global attributes ``rho``, ``g``, ``wave_direction``, ``source``, ``history``.
+    global attributes ``rho``, ``g``, ``wave_direction``, ``source``, ``history``;
+    then the physics the solvers rely on (:func:`ridecontrol.hydro.physics.check_vessel_physics`:
+    a safe vessel name, the vessel attributes, positive mass, inertia and restoring,
+    PSD zero-speed damping, positive definite M + A, a stable uncontrolled vessel).
 
     Parameters
     ----------
@@ -197,6 +197,7 @@ def validate_hydro_dataset(ds: xr.Dataset, source: str = "<memory>") -> xr.Datas
     expected = np.stack([encounter_frequency(ds["omega"].values, u, g) for u in ds["forward_speed"].values])
     if not np.allclose(ds["encounter_omega"].values, expected, rtol=1e-6, atol=0.0):
         raise _fail(source, "encounter_omega", "must equal omega + omega^2 U / g (head seas)")
+    check_vessel_physics(ds, source)
     return ds
 
 
@@ -313,6 +314,9 @@ def radiation_coefficients(ds: xr.Dataset, encounter_omega: float, forward_speed
     grid = np.asarray(ds["encounter_omega"].values, dtype=float)
     low = max(grid[lo, 0], grid[hi, 0])
     high = min(grid[lo, -1], grid[hi, -1])
+    if low > high and not extrapolate:
+        raise InputError("forward_speed", f"{float(forward_speed):g} m/s: the encounter frequencies of the stored "
+                         f"speeds around it do not overlap; the data need more frequencies")
     if (we < low or we > high) and not extrapolate:
         raise InputError("encounter_omega", f"{we:g} rad/s is outside the data range [{low:g}, {high:g}] rad/s "
                          f"at {float(forward_speed):g} m/s (pass extrapolate=True to clamp)")

@@ -77,7 +77,9 @@ def test_synthetic_structure_becomes_a_valid_dataset():
     # The dataset validates and stores A at ω_e = ω + ω²U/g: for constant coefficients inside the grid A is
     # unchanged (1e-12); above the grid's top (1.2 rad/s) B decays as (ω_max/ω_e)².
     data = heave_pitch_from_mss(_synthetic())
-    ds = to_hydro_dataset(data, {"lwl": 100.0, "lcg_from_transom": 48.0, "source": "test", "history": "test"})
+    layout = {"tfoil_x": 40.0, "tfoil_z": -3.0, "tab_x": -48.0, "tab_z": -2.0, "n_tfoils": 2, "n_tabs": 2}
+    ds = to_hydro_dataset(data, {"name": "synthetic", "lwl": 100.0, "lcg_from_transom": 48.0, **layout,
+                                 "source": "test", "history": "test"})
     a33 = ds["added_mass"].sel(radiating_dof="Heave", influenced_dof="Heave").values
     np.testing.assert_allclose(a33, 5e5, rtol=1e-12)
     we = ds["encounter_omega"].values[1]

@@ -464,7 +464,6 @@ S175_KG: float = 9.55
 S175_ACTUATORS: dict[str, float | int] = {
     "tfoil_x": 72.553,  # station 18 of 20 (0.9 Lpp forward of the AP), 70 m forward of Lpp/2
     "tfoil_z": -9.0,    # 0.5 m above the keel line: fins out of the forebody near the bilge
-    "tab_x": -84.953,   # the aft perpendicular (the stern end of the waterline)
     "tab_z": -5.0,      # stern flaps half-way down the afterbody at the AP
     "n_tfoils": 4,      # two pairs of the paper's 8.8 m² T-foil: 35.2 m² of fin
     "n_tabs": 4,        # four of the paper's 4.8 m x 1.1 m tabs: 19.2 m of the 25.4 m beam
@@ -521,6 +520,7 @@ def s175_attributes(data: MssHeavePitch, vessel: object, mat_path: str | os.Path
         "lcg_from_transom": lcg_from_ap, "kg": S175_KG, "z_cg": S175_KG - float(main.T),
         "pitch_inertia": float(data.inertia[1, 1]), "pitch_gyradius": float(np.sqrt(data.inertia[1, 1] / mass)),
         **S175_ACTUATORS,
+        "tab_x": -lcg_from_ap,  # the tabs at the aft perpendicular (the stern end of the waterline)
         "actuators_source": "ridecontrol's own choice (not published): positions and counts in S175_ACTUATORS, "
                             "sizes and limits the wpc86 defaults",
         "mss_cg_from_origin_x": data.cg_forward_of_origin,

@@ -58,7 +58,7 @@ def study(tmp_path_factory) -> Path:
         LinearController(damper, f"{key}-{kind}", "pd", {"tuning": "test damper u = -k s y"}).save(
             cache / f"{key}-{kind}.nc")
     out = root / "out"
-    common = ("--duration", "45", "--outdir", str(out), "--design-cache", str(cache))
+    common = ("--duration", "100", "--outdir", str(out), "--design-cache", str(cache))
     said = run_cli("demo", "--no-ga", "--plot-window", "30", "45", *common)
     # The demo writes its report itself (the report fixture below writes it again for the whole folder).
     assert f"wrote {out / 'report.html'}" in said and "<section id=\"comparison\">" in (out / "report.html").read_text()
@@ -77,7 +77,7 @@ def write_robustness(out: Path, files: dict[str, str]) -> None:
     from ridecontrol.study.evaluation import AllocatorChoice
     from ridecontrol.study.robustness import RobustnessSettings, monte_carlo, spread_rows
 
-    settings = RobustnessSettings(vessel="wpc86", scenario=Scenario(nato_sea_state(5), 41.0 * KNOT, duration=45.0,
+    settings = RobustnessSettings(vessel="wpc86", scenario=Scenario(nato_sea_state(5), 41.0 * KNOT, duration=100.0,
                                                                     seed=1, dt=0.01),
                                   uncertainty=0.2, allocator=AllocatorChoice(ExactAllocator))
     mc = monte_carlo(files, settings, n_samples=2, seed=0, extra_points={"nominal": [0.0] * 8}, n_jobs=1,
@@ -229,7 +229,7 @@ def test_missing_and_corrupt_files_are_named_and_the_rest_renders(study, tmp_pat
 
 def test_simulate_file_report_and_bad_path(tmp_path):
     out = tmp_path / "sim.nc"
-    run_cli("simulate", "--sea-state", "5", "--speed-kn", "41", "--duration", "40", "--dt", "0.02",
+    run_cli("simulate", "--sea-state", "5", "--speed-kn", "41", "--duration", "100", "--dt", "0.02",
             "--output", str(out), "--no-progress")
     run_cli("report", str(out))
     page = parse((tmp_path / "sim_report.html").read_text())
@@ -432,7 +432,7 @@ def test_report_with_a_corrupt_file_in_chromium(browser, study, tmp_path):
 def test_demo_writes_a_report_that_renders_in_chromium(browser, tmp_path):
     """End to end with a real μ design (about a minute): the demo's own report.html, μ peaks from the design."""
     out = tmp_path / "demo"
-    run_cli("demo", "--duration", "60", "--no-ga", "--plot-window", "30", "60", "--outdir", str(out),
+    run_cli("demo", "--duration", "100", "--no-ga", "--plot-window", "30", "60", "--outdir", str(out),
             "--design-cache", str(tmp_path / "cache"))
     state = load_page(browser, out / "report.html")
     assert state["problems"] == []
@@ -451,4 +451,5 @@ def test_demo_writes_a_report_that_renders_in_chromium(browser, tmp_path):
 def load_controller_metadata(folder: Path, name: str) -> dict:
     from ridecontrol.controller import load_controller
 
-    return load_controller(folder / f"{name}.nc").metadata
+    (path,) = folder.glob(f"{name}-*.nc")  # the design cache adds a content key to the name
+    return load_controller(path).metadata

@@ -217,7 +217,7 @@ def controller_names(data: StudyData, vessel) -> list[str]:
         File stems, without duplicates, in the order found.
     """
     from ..constants import KNOT
-    from ..study.controllers import DesignPoint
+    from ..study.controllers import DesignPoint, controller_entry
     from ..waves.spectra import SeaState, nato_sea_state
 
     names = [str(ds.attrs["controller"]) for ds in data.runs.values()
@@ -232,7 +232,8 @@ def controller_names(data: StudyData, vessel) -> list[str]:
         for kn in sorted(set(float(v) for v in data.grid["speed_kn"].values)):
             points.append(DesignPoint(kn * KNOT, nato_sea_state(5)))
     if vessel is not None:
-        names += [f"{p.key(vessel)}-{kind}" for p in points for kind in ("pd", "pd-rms", "mu")]
+        # The cache names each file by its point and a content key of the vessel data and design options.
+        names += [controller_entry(vessel, p, kind, ".")[0].stem for p in points for kind in ("pd", "pd-rms", "mu")]
     return list(dict.fromkeys(names))
 
 
@@ -251,7 +252,7 @@ def find_controllers(data: StudyData, names: list[str], search: list[Path]) -> N
     from .folder import sha256_of
 
     for name in names:
-        path = next((d / f"{name}.nc" for d in search if (d / f"{name}.nc").is_file()), None)
+        path = next((found for d in search if (found := _controller_file(d, name)) is not None), None)
         if path is None:
             where = ", ".join(str(d) for d in search)
             data.folder.problems.append(Problem(f"{name}.nc", f"controller file not found (looked in {where}); "
@@ -263,6 +264,15 @@ def find_controllers(data: StudyData, names: list[str], search: list[Path]) -> N
             data.folder.problems.append(Problem(str(path), f"unreadable controller file ({exc})"))
             continue
         data.controllers[name] = ControllerFile(path, controller, sha256_of(path))
+
+
+def _controller_file(folder: Path, name: str) -> Path | None:
+    """``folder/name.nc``, else the newest design-cache entry ``name-<16 hex key>.nc`` of that name."""
+    exact = folder / f"{name}.nc"
+    if exact.is_file():
+        return exact
+    keyed = sorted(folder.glob(f"{name}-" + "[0-9a-f]" * 16 + ".nc"), key=lambda p: p.stat().st_mtime)
+    return keyed[-1] if keyed else None
 
 
 def load_study(path: str | Path) -> StudyData:

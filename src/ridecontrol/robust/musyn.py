@@ -57,11 +57,14 @@ from ridecontrol.errors import InputError, UnstableSystemError
 from ridecontrol.robust.dfit import DScaleFit, fit_dscale, minimum_phase_phase
 from ridecontrol.robust.hinf import closed_loop_spectral_abscissa, hinf_synthesis, lower_lft
 from ridecontrol.robust.lft import block_diagonal, freqresp, scale_plant
-from ridecontrol.robust.mussv import mussv
+from ridecontrol.robust.dgk import GTransform, g_transform, scalar_real_blocks, transformed_plant
+from ridecontrol.robust.mussv import MuResult, mussv
 
 __all__ = ["MusynIteration", "MusynResult", "musyn", "normalise_blocks", "default_frequency_grid", "scaled_peak"]
 
 _REAL_MODES = ("complex-cover", "mixed")
+#: Factors tried on the fitted disc centres in the D–G step (1 = the fit, smaller = nearer the complex cover).
+_G_SHRINK = (1.0, 0.5, 0.25)
 
 
 @dataclass(frozen=True)
@@ -89,6 +92,9 @@ class MusynIteration:
         Whether the closed loop is internally stable.
     wall_time : float
         Seconds spent on this iteration (K-step, analysis and D fit).
+    g_scaled : bool
+        Whether the K-step used the D–G (real-as-real) scalings of the previous
+        iterate (``real="mixed"``) rather than the complex-cover D scalings.
     """
 
     iteration: int
@@ -101,6 +107,7 @@ class MusynIteration:
     spectral_abscissa: float
     stable: bool
     wall_time: float
+    g_scaled: bool = False
 
 
 @dataclass(frozen=True)
@@ -313,6 +320,40 @@ def _select_block_scales(omega: np.ndarray, dscales: np.ndarray, mu_curve: np.nd
     return best[1], best[0]
 
 
+@dataclass(frozen=True)
+class _DStep:
+    """Scalings for the next K-step: D fits, and the D–G loop change if used."""
+
+    fits: tuple[DScaleFit, ...]
+    predicted: float             # scaled peak the current K reaches on the next K-step's plant
+    transform: GTransform | None = None
+    warm: MuResult | None = None  # complex-cover analysis of the transformed loop
+
+
+def _dgk_step(ana: _Analysis, N_omega: np.ndarray, N_dense: np.ndarray, grid: np.ndarray, dense: np.ndarray,
+              cover: np.ndarray, rows: np.ndarray, cols: np.ndarray, max_order: int, tol: float,
+              weight_power: float, warm: MuResult | None) -> _DStep:
+    """D–G step: fit the real blocks' disc centres and radii, then D scales of the transformed loop.
+
+    The transformed loop ``N'`` (:mod:`ridecontrol.robust.dgk`) is normalised by the
+    current mixed-μ peak β, so its scaled peak is about 1 for the current
+    controller and ``predicted`` is in those units (β × it compares with a
+    complex-cover prediction).
+    """
+    best: _DStep | None = None
+    for shrink in _G_SHRINK:
+        transform = g_transform(ana.mixed, ana.upper, grid, dense, shrink=shrink)
+        Np = transform.response(N_omega, grid)
+        res = _mussv(Np, cover, warm, lower=False)
+        dscales = np.clip(np.nan_to_num(np.asarray(res.block_scalings(), dtype=float), nan=1.0), 1e-6, 1e6)
+        fits, predicted = _select_block_scales(grid, dscales, np.asarray(res.upper, dtype=float), Np, dense,
+                                               transform.response(N_dense, dense), rows, cols, max_order, tol,
+                                               weight_power)
+        if best is None or predicted < best.predicted:
+            best = _DStep(fits=fits, predicted=predicted, transform=transform, warm=res)
+    return best
+
+
 def _fit_columns(omega: np.ndarray, dscales: np.ndarray, weight: np.ndarray, order: int,
                  phases: Sequence[np.ndarray]) -> tuple[DScaleFit, ...]:
     """One fit per column; identical columns (symmetric blocks) share one fit."""
@@ -349,6 +390,7 @@ class _Analysis:
     upper_complex: np.ndarray  # complex cover, every frequency
     dscales: np.ndarray        # (k, n_blocks) complex-cover block scalings
     warm: tuple                # mussv results to warm-start the next analysis
+    mixed: MuResult | None = None  # mixed-structure result with its D–G certificates
 
 
 def _analyse(N_omega: np.ndarray, cover: np.ndarray, blk: np.ndarray, evaluate_mixed: bool,
@@ -360,7 +402,8 @@ def _analyse(N_omega: np.ndarray, cover: np.ndarray, blk: np.ndarray, evaluate_m
     dscales = np.clip(np.nan_to_num(np.asarray(res_c.block_scalings(), dtype=float), nan=1.0), 1e-6, 1e6)
     return _Analysis(upper=np.asarray(res_e.upper, dtype=float), upper_complex=np.asarray(res_c.upper, dtype=float),
                      dscales=dscales,
-                     warm=(res_c, res_e if evaluate_mixed else None))
+                     warm=(res_c, res_e if evaluate_mixed else None, None if len(warm) < 3 else warm[2]),
+                     mixed=res_e if evaluate_mixed else None)
 
 
 def _mussv(M: np.ndarray, blocks: np.ndarray, warm_start, *, lower: bool):
@@ -466,6 +509,7 @@ def musyn(P: control.StateSpace, nmeas: int, ncon: int, blocks: Sequence[Sequenc
     rows, cols = _block_dims(blk)
     cover = _complex_cover(blk)
     evaluate_mixed = real == "mixed" and bool(np.any(blk[:, 0] < 0))
+    use_g = evaluate_mixed and bool(np.any(blk[:, 0] == -1))
     dense = _check_grid(grid)
 
     fits: tuple[DScaleFit, ...] = tuple(_identity_fit() for _ in range(blk.shape[0]))
@@ -475,14 +519,17 @@ def musyn(P: control.StateSpace, nmeas: int, ncon: int, blocks: Sequence[Sequenc
     best: dict | None = None
     previous_d: np.ndarray | None = None
     last_mu_c = np.inf
-    warm: tuple = (None, None)
+    warm: tuple = (None, None, None)
+    transform: GTransform | None = None
     stale = 0
     for it in range(1, max_iter + 1):
         t0 = time.perf_counter()
         left, right_inv = _scalings(fits, rows, cols)
         used_orders = tuple(f.order for f in fits)
+        plant_k = P if transform is None else transformed_plant(P, nmeas, ncon, transform)
+        g_scaled = transform is not None
         try:
-            hres = hinf_synthesis(scale_plant(P, left, right_inv, nmeas, ncon), nmeas, ncon,
+            hres = hinf_synthesis(scale_plant(plant_k, left, right_inv, nmeas, ncon), nmeas, ncon,
                                   gamma_start=gamma_guess, gamma_lower_guess=0.9 * gamma_guess if it > 1 else None,
                                   gamma_tol=gamma_tol)
         except (UnstableSystemError, InputError) as err:
@@ -510,20 +557,30 @@ def musyn(P: control.StateSpace, nmeas: int, ncon: int, blocks: Sequence[Sequenc
                                      N_omega, grid, rows, cols, mu_c, relaxation_slack)
             last_mu_c = mu_c
             previous_d = ana.dscales
-            fits, predicted = _select_block_scales(grid, target, ana.upper_complex, N_omega, dense,
-                                                   freqresp(N, dense),
+            N_dense = freqresp(N, dense)
+            fits, predicted = _select_block_scales(grid, target, ana.upper_complex, N_omega, dense, N_dense,
                                                    rows, cols, max_dscale_order, dscale_tol, weight_power)
+            transform, predicted_cc = None, predicted
+            if use_g:
+                step = _dgk_step(ana, N_omega, N_dense, grid, dense, cover, rows, cols, max_dscale_order,
+                                 dscale_tol, weight_power, warm[2])
+                warm = warm[:2] + (step.warm,)
+                fits, predicted, transform = step.fits, step.predicted, step.transform
+                if verbose:
+                    print(f"musyn: D-G step at level {transform.beta:.4f}: current K reaches {predicted:.4f} "
+                          f"on the next scaled plant (complex-cover D step alone: {predicted_cc:.4f})",
+                          file=sys.stderr)
             # The current K achieves about the predicted norm on the new scaled plant.
             gamma_guess = 1.02 * predicted
         record = MusynIteration(
             iteration=it, gamma=hres.gamma, mu_upper=mu_peak, mu_lower=float("nan"),
             mu_upper_complex=float(ana.upper_complex.max()), controller_order=hres.K.nstates,
             dscale_orders=used_orders,
-            spectral_abscissa=alpha, stable=stable, wall_time=time.perf_counter() - t0)
+            spectral_abscissa=alpha, stable=stable, wall_time=time.perf_counter() - t0, g_scaled=g_scaled)
         history.append(record)
         if verbose:
             print(f"musyn: iteration {it}: gamma={record.gamma:.4f} mu upper={record.mu_upper:.4f} "
-                  f"order={record.controller_order} "
+                  f"order={record.controller_order}{' D-G' if g_scaled else ''} "
                   f"{'stable' if stable else 'UNSTABLE'} {record.wall_time:.2f}s", file=sys.stderr)
         if stale >= patience:
             break

@@ -1,0 +1,415 @@
+"""The G-step of D–G–K μ-synthesis: real parameters as real in the K-step.
+
+Why a disc
+----------
+For a real scalar block ``δ ∈ [−1, 1]`` the Fan–Tits–Doyle certificate of
+:mod:`ridecontrol.robust.mu_upper` at level β, in its scaled coordinates
+``A = T M T⁻¹/β`` and ``g = Ĝ_ii/β``, says exactly that ``I − A Δ`` stays
+invertible for every ``δ`` in the complex disc with centre ``j g`` and radius
+``√(1 + g²)`` — a disc through ±1, i.e. a tighter cover of the interval than the
+unit disc of the complex cover (``g = 0``). Substituting ``δ = c + r δ'`` with
+``|δ'| ≤ 1`` turns the mixed problem into a complex one (Young 1996, *Controller
+design with real parametric uncertainty*, Int. J. Control 65(3), 469–509, where the
+same D–G scalings are absorbed into the K-step; the MATLAB ``musyn`` documentation
+describes the same D–G–K loop)::
+
+    N' = R (I − (N/β) C)⁻¹ (N/β),   C = diag(c_i) on the real channels, R = diag(r_i).
+
+Any disc that contains ``[−1, 1]`` gives a valid cover, so the centre ``c_i(s)`` may
+be **any** stable real-rational function: it is fitted to ``j g_i(ω)`` by linear least
+squares over fixed real poles, and the radius is then the exact
+``r_i(ω) = max |1 ± c_i(jω)|`` of that fit, realised by a stable minimum-phase
+``R_i(s)`` raised until ``|R_i(jω)| ≥ r_i(ω)`` on a dense check grid. With ``C(s)`` and
+``R(s)`` in the loop (:func:`transformed_plant`) the K-step's scaled plant is an
+ordinary complex-μ problem whose H∞ norm < 1 certifies mixed μ(N) < β at every
+frequency of the check grid; every iterate is re-analysed by the true mixed μ anyway.
+
+Repeated real blocks (``[-k, 0]``, k > 1) keep the unit disc (``c = 0``, ``r = 1``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from .blocks import BlockStructure
+from .dfit import DScaleFit, fit_dscale
+from .hinf import lower_lft
+from .lft import block_diagonal, scale_plant
+from .mu_upper import build_scalings, scaling_layout
+from .mussv import MuResult
+
+__all__ = ["CentreFit", "GTransform", "disc_centres", "fit_centres", "transform_response", "transformed_plant",
+           "g_transform"]
+
+#: Number of fixed real poles of each centre fit (log-spaced over the band where μ is near its peak).
+CENTRE_POLES: int = 3
+#: Certified centre heights are clipped to ±G_MAX (a larger |g| means the block hardly matters).
+G_MAX: float = 2.0
+#: Weight of "centre 0" (the complex cover) relative to the peak weight, at every frequency.
+_ZERO_WEIGHT = 0.05
+#: Ridge weight on the centre coefficients (relative to the weighted basis energy).
+_RIDGE = 1e-2
+
+
+def scalar_real_blocks(structure: BlockStructure) -> tuple:
+    """The 1×1 real blocks of ``structure`` (the ones the G-step treats).
+
+    Parameters
+    ----------
+    structure : BlockStructure
+        Parsed block structure.
+
+    Returns
+    -------
+    tuple of Block
+        Real scalar blocks in structure order.
+    """
+    return tuple(b for b in structure.real_blocks if b.rows == 1)
+
+
+def disc_centres(result: MuResult, beta: float) -> np.ndarray:
+    """Imaginary parts ``g_i(ω)`` of the certified disc centres ``j g_i`` at level β.
+
+    Parameters
+    ----------
+    result : MuResult
+        Mixed-μ upper bounds (``mussv``) of a stack of matrices, shape (k, n, m).
+    beta : float
+        Common level, at least every ``result.upper`` (the certificate at level
+        β(ω) holds at any larger level).
+
+    Returns
+    -------
+    numpy.ndarray, shape (k, n_real)
+        ``g_i = Ĝ_ii / β`` per frequency and real scalar block.
+    """
+    structure = result.structure
+    sc = build_scalings(np.asarray(result.scaling_params), scaling_layout(structure))
+    cols = [sc.G[:, b.col_start, b.row_start].real for b in scalar_real_blocks(structure)]
+    return np.stack(cols, axis=1) / beta
+
+
+@dataclass(frozen=True)
+class CentreFit:
+    """Stable real-rational disc centres ``c_i(s) = θ_i0 + Σ_k θ_ik a_k/(s + a_k)``.
+
+    Attributes
+    ----------
+    poles : numpy.ndarray, shape (p,)
+        Pole magnitudes ``a_k > 0``, rad/s.
+    coef : numpy.ndarray, shape (n_real, p + 1)
+        Real coefficients, constant term first.
+    """
+
+    poles: np.ndarray
+    coef: np.ndarray
+
+    def response(self, omega: np.ndarray) -> np.ndarray:
+        """``c_i(jω)`` for every frequency and block, shape (k, n_real).
+
+        Parameters
+        ----------
+        omega : numpy.ndarray
+            Frequencies, rad/s.
+
+        Returns
+        -------
+        numpy.ndarray
+            Complex centres.
+        """
+        return _basis(np.asarray(omega, dtype=float), self.poles) @ self.coef.T
+
+    def block_system(self, i: int) -> control.StateSpace:
+        """SISO ``c_i(s)`` in state space (one state per pole).
+
+        Parameters
+        ----------
+        i : int
+            Index of the real scalar block.
+
+        Returns
+        -------
+        control.StateSpace
+            The centre of block ``i``.
+        """
+        a = self.poles
+        return control.ss(-np.diag(a), a[:, None], self.coef[i, 1:][None, :], [[self.coef[i, 0]]])
+
+
+def _basis(omega: np.ndarray, poles: np.ndarray) -> np.ndarray:
+    """Columns ``1, a_k/(jω + a_k)``, shape (k, p + 1)."""
+    s = 1j * omega[:, None]
+    return np.hstack([np.ones((omega.size, 1)), poles[None, :] / (s + poles[None, :])])
+
+
+def centre_poles(omega: np.ndarray, mu_curve: np.ndarray, count: int = CENTRE_POLES,
+                 level: float = 0.8) -> np.ndarray:
+    """Log-spaced pole magnitudes over the band where μ ≥ ``level`` × its peak (at least a decade).
+
+    Parameters
+    ----------
+    omega : numpy.ndarray
+        Frequencies, rad/s.
+    mu_curve : numpy.ndarray
+        μ upper bound at each frequency.
+    count : int
+        Number of poles.
+    level : float
+        Fraction of the peak that defines the band.
+
+    Returns
+    -------
+    numpy.ndarray
+        Pole magnitudes, rad/s.
+    """
+    near = omega[mu_curve >= level * mu_curve.max()]
+    lo, hi = np.log10(near.min()), np.log10(near.max())
+    mid = 0.5 * (lo + hi)
+    half = max(0.5 * (hi - lo), 0.5)
+    return np.logspace(mid - half, mid + half, count)
+
+
+def fit_centres(omega: np.ndarray, g: np.ndarray, weight: np.ndarray, poles: np.ndarray) -> CentreFit:
+    """Least-squares fit of ``c_i(jω) ≈ j g_i(ω)`` with fixed real poles.
+
+    Besides the weighted data error, every frequency pulls the centre towards 0 (the
+    complex cover) with weight ``_ZERO_WEIGHT``, since a centre far from both ``j g``
+    and 0 inflates the disc there.
+
+    Parameters
+    ----------
+    omega : numpy.ndarray, shape (k,)
+        Frequencies, rad/s.
+    g : numpy.ndarray, shape (k, n_real)
+        Certified centre heights (:func:`disc_centres`).
+    weight : numpy.ndarray, shape (k,)
+        Non-negative weights of the squared error (e.g. the μ curve to a power).
+    poles : numpy.ndarray
+        Pole magnitudes, rad/s (:func:`centre_poles`).
+
+    Returns
+    -------
+    CentreFit
+        Real coefficients per block.
+    """
+    poles = np.asarray(poles, dtype=float)
+    basis = _basis(omega, poles)
+    Phi = basis * np.sqrt(weight)[:, None]
+    Z = basis * np.sqrt(_ZERO_WEIGHT)
+    A = np.vstack([Phi.real, Phi.imag, Z.real, Z.imag])
+    ridge = _RIDGE * max(float(np.sum(np.abs(Phi) ** 2)) / Phi.shape[1], 1e-300)
+    lhs = A.T @ A + ridge * np.eye(A.shape[1])
+    zeros = np.zeros(2 * omega.size)
+    coef = np.empty((g.shape[1], poles.size + 1))
+    for i in range(g.shape[1]):
+        target = 1j * np.clip(g[:, i], -G_MAX, G_MAX) * np.sqrt(weight)
+        coef[i] = np.linalg.solve(lhs, A.T @ np.concatenate([target.real, target.imag, zeros]))
+    return CentreFit(poles=poles, coef=coef)
+
+
+def disc_radius(c: np.ndarray) -> np.ndarray:
+    """Smallest radius of a disc with centre ``c`` that contains ``[−1, 1]``: ``max |1 ± c|``.
+
+    Parameters
+    ----------
+    c : numpy.ndarray
+        Complex centres.
+
+    Returns
+    -------
+    numpy.ndarray
+        Radii (≥ 1, same shape).
+    """
+    return np.maximum(np.abs(1.0 - c), np.abs(1.0 + c))
+
+
+def _upper_radius_fit(dense: np.ndarray, r: np.ndarray, weight: np.ndarray, max_order: int) -> DScaleFit:
+    """Stable minimum-phase ``R(s)`` with ``|R(jω)| ≥ r(ω)`` on ``dense``.
+
+    Each order up to ``max_order`` is fitted (log error weighted by ``weight``) and
+    raised by its largest shortfall anywhere on ``dense``; the one with the smallest
+    weighted mean log excess over ``r`` is returned.
+    """
+    best: tuple[float, DScaleFit] | None = None
+    for order in range(max_order + 1):
+        fit = fit_dscale(dense, r, order=order, weight=weight)
+        factor = max(float(np.max(r / fit.magnitude(dense))), 1.0)
+        raised = DScaleFit(order=fit.order, error=fit.error, gain=fit.gain * factor, zeros=fit.zeros,
+                           poles=fit.poles)
+        excess = float(np.average(np.log(raised.magnitude(dense) / r), weights=weight))
+        if best is None or excess < best[0]:
+            best = (excess, raised)
+    return best[1]
+
+
+@dataclass(frozen=True)
+class GTransform:
+    """The loop change ``δ = c + r δ'`` of the real scalar blocks at level β.
+
+    Attributes
+    ----------
+    structure : BlockStructure
+        The true (mixed) structure.
+    beta : float
+        Level the Δ channels are normalised by.
+    centres : CentreFit
+        ``c_i(s)``.
+    radii : tuple of DScaleFit
+        ``R_i(s)``, one per real scalar block, ``|R_i| ≥ max|1 ± c_i|``.
+    """
+
+    structure: BlockStructure
+    beta: float
+    centres: CentreFit
+    radii: tuple[DScaleFit, ...]
+
+    def response(self, N_omega: np.ndarray, omega: np.ndarray) -> np.ndarray:
+        """Transformed closed loop ``N'(jω)`` from ``N(jω)`` (see module docs).
+
+        Parameters
+        ----------
+        N_omega : numpy.ndarray, shape (k, n, m)
+            Closed-loop response (inputs ``w``, outputs ``z``, Δ is m×n).
+        omega : numpy.ndarray, shape (k,)
+            Frequencies, rad/s.
+
+        Returns
+        -------
+        numpy.ndarray, shape (k, n, m)
+            ``N'(jω)``, to be analysed with the complex cover of the structure.
+        """
+        r = np.stack([f.magnitude(omega) for f in self.radii], axis=1)
+        return transform_response(N_omega, self.structure, self.beta, self.centres.response(omega), r)
+
+
+def transform_response(N_omega: np.ndarray, structure: BlockStructure, beta: float, c: np.ndarray,
+                       r: np.ndarray) -> np.ndarray:
+    """``R (I − (N/β) C)⁻¹ (N/β)`` at each frequency.
+
+    Parameters
+    ----------
+    N_omega : numpy.ndarray, shape (k, n, m)
+        Closed-loop response.
+    structure : BlockStructure
+        Block structure (the real scalar blocks get ``c`` and ``r``).
+    beta : float
+        Normalising level.
+    c, r : numpy.ndarray, shape (k, n_real)
+        Disc centres and radii per frequency and real scalar block.
+
+    Returns
+    -------
+    numpy.ndarray, shape (k, n, m)
+        Transformed response.
+    """
+    k, n, m = N_omega.shape
+    A = N_omega / beta
+    Cd = np.zeros((k, m, n), dtype=complex)
+    rows = np.ones((k, n))
+    for i, b in enumerate(scalar_real_blocks(structure)):
+        Cd[:, b.row_start, b.col_start] = c[:, i]
+        rows[:, b.col_start] = r[:, i]
+    return rows[:, :, None] * np.linalg.solve(np.eye(n) - A @ Cd, A)
+
+
+def transformed_plant(P: control.StateSpace, nmeas: int, ncon: int, transform: GTransform) -> control.StateSpace:
+    """Generalised plant whose closed loop with any K is ``N'`` of that K.
+
+    The ``[z_Δ, z]`` outputs are divided by β, the real channels closed through
+    ``w_i = c_i(s) z_i/β + v_i`` and their outputs multiplied by ``R_i(s)``.
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalised plant, inputs ``[w, u]``, outputs ``[z, y]``.
+    nmeas, ncon : int
+        Numbers of measurements and control inputs.
+    transform : GTransform
+        The loop change.
+
+    Returns
+    -------
+    control.StateSpace
+        Plant with inputs ``[v, u]`` and outputs ``[z', y]`` (same sizes as ``P``).
+    """
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (P.A, P.B, P.C, P.D))
+    nw, nz = B.shape[1] - ncon, C.shape[0] - nmeas
+    C = C.copy()
+    D = D.copy()
+    C[:nz] /= transform.beta
+    D[:nz] /= transform.beta
+    # Q: inputs [v, u, u_c], outputs [z, y, y_c = z]; w = v + u_c and u_c = C(s) y_c closes the loop.
+    Bq = np.hstack([B, B[:, :nw]])
+    Cq = np.vstack([C, C[:nz]])
+    Dq = np.vstack([np.hstack([D, D[:, :nw]]), np.hstack([D[:nz], D[:nz, :nw]])])
+    closed = lower_lft(control.ss(A, Bq, Cq, Dq), _centre_system(transform, nz, nw), nz, nw)
+    return scale_plant(closed, _radius_system(transform, nz), _identity(nw), nmeas, ncon)
+
+
+def _identity(n: int) -> control.StateSpace:
+    return control.StateSpace(np.zeros((0, 0)), np.zeros((0, n)), np.zeros((n, 0)), np.eye(n))
+
+
+def _centre_system(transform: GTransform, nz: int, nw: int) -> control.StateSpace:
+    """``C(s)`` from ``z`` (nz) to ``w`` (nw): ``c_i`` at (row_start_i, col_start_i)."""
+    blocks = scalar_real_blocks(transform.structure)
+    parts = [transform.centres.block_system(i) for i in range(len(blocks))]
+    diag = block_diagonal(parts)
+    B = np.zeros((diag.nstates, nz))
+    Cm = np.zeros((nw, diag.nstates))
+    Dm = np.zeros((nw, nz))
+    Bd, Cd, Dd = (np.asarray(M, dtype=float) for M in (diag.B, diag.C, diag.D))
+    for i, b in enumerate(blocks):
+        B[:, b.col_start] = Bd[:, i]
+        Cm[b.row_start] = Cd[i]
+        Dm[b.row_start, b.col_start] = Dd[i, i]
+    return control.StateSpace(np.asarray(diag.A, dtype=float).reshape(diag.nstates, diag.nstates), B, Cm, Dm)
+
+
+def _radius_system(transform: GTransform, nz: int) -> control.StateSpace:
+    """``diag(R_i(s))`` on the real channels' outputs, identity elsewhere."""
+    blocks = {b.col_start: i for i, b in enumerate(scalar_real_blocks(transform.structure))}
+    one = _identity(1)
+    return block_diagonal([transform.radii[blocks[j]].system if j in blocks else one for j in range(nz)])
+
+
+def g_transform(result: MuResult, mu_curve: np.ndarray, omega: np.ndarray, dense: np.ndarray, *,
+                weight_power: float = 4.0, radius_order: int = 4, shrink: float = 1.0) -> GTransform:
+    """Fit the loop change from a mixed-μ analysis of the current closed loop.
+
+    Parameters
+    ----------
+    result : MuResult
+        Mixed-μ upper bounds of ``N(jω)`` on ``omega`` (with their certificates).
+    mu_curve : numpy.ndarray, shape (k,)
+        The upper bound curve (``result.upper``); its peak is the level β.
+    omega : numpy.ndarray, shape (k,)
+        Frequencies of ``result``, rad/s.
+    dense : numpy.ndarray
+        Denser, wider grid on which ``|R_i| ≥ max|1 ± c_i|`` is enforced.
+    weight_power : float
+        The centre fit weights the squared error by ``(μ(ω)/β)^weight_power``.
+    radius_order : int
+        Highest order tried for each ``R_i`` fit.
+    shrink : float
+        Factor in (0, 1] on the fitted centres (towards the complex cover).
+
+    Returns
+    -------
+    GTransform
+        Centres, radii and level.
+    """
+    beta = float(np.max(mu_curve))
+    g = disc_centres(result, beta)
+    weight = (np.maximum(mu_curve, 0.0) / beta) ** weight_power
+    fit = fit_centres(omega, g, weight, centre_poles(omega, mu_curve))
+    centres = CentreFit(poles=fit.poles, coef=shrink * fit.coef)
+    r_dense = disc_radius(centres.response(dense))
+    mu_dense = np.interp(np.log(dense), np.log(omega), mu_curve / beta)
+    w_dense = np.maximum(mu_dense, 0.0) ** weight_power + _ZERO_WEIGHT
+    radii = tuple(_upper_radius_fit(dense, r_dense[:, i], w_dense, radius_order) for i in range(r_dense.shape[1]))
+    return GTransform(structure=result.structure, beta=beta, centres=centres, radii=radii)

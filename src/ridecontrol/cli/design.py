@@ -73,15 +73,20 @@ def _print_rms(case, K, authority) -> None:
 @click.option("--authority-factor", type=float, default=1.5, show_default=True,
               help="Multiplier on the simultaneous force/moment authority in Wr.")
 @click.option("--max-iter", type=int, default=3, show_default=True, help="Maximum D-K iterations.")
+@click.option("--real", "real", type=click.Choice(["complex-cover", "mixed"]), default="complex-cover",
+              show_default=True,
+              help="mu only. complex-cover: D-K with the eight real coefficients covered by complex scalars; "
+                   "mixed: D-G-K with them real (mixed-mu G scalings) and a low-frequency roll-off that keeps "
+                   "the static gains below 10 % of C33/C55 (docs/mu-synthesis.md).")
 @click.option("--output", "-o", type=click.Path(dir_okay=False), required=True, help="Controller NetCDF file.")
 @click.option("--plot/--no-plot", default=True, show_default=True, help="Write the mu plot beside the output.")
 def design(vessel_name: str, speed_kn: float | None, speed: float | None, sea_state: int, hs: float | None,
            tp: float | None, spectrum: str, kind: str, uncertainty: float, performance_target: float,
-           authority_factor: float, max_iter: int, output: str, plot: bool) -> None:
+           authority_factor: float, max_iter: int, real: str, output: str, plot: bool) -> None:
     """Design the ride controller (mu-synthesis) or a PD/PID baseline and save it."""
     from ..errors import InputError, require_range
-    from ..robust.design import (design_frequency_grid, design_mu_controller, mu_analysis, vertex_check,
-                                 weighted_generalised_plant)
+    from ..robust.design import (default_rolloff, design_frequency_grid, design_mu_controller, mu_analysis,
+                                 static_gain_check, vertex_check, weighted_generalised_plant)
     from ..uncertainty import uncertain_plant
 
     t0 = time.perf_counter()
@@ -96,7 +101,8 @@ def design(vessel_name: str, speed_kn: float | None, speed: float | None, sea_st
     out = Path(output)
     if kind == "mu":
         res = design_mu_controller(case, uncertainty=uncertainty, performance_target=performance_target,
-                                   authority_factor=factor, max_iter=max_iter,
+                                   authority_factor=factor, max_iter=max_iter, real=real,
+                                   rolloff=default_rolloff(case) if real == "mixed" else None,
                                    name=f"{d['vessel']}-{d['speed_ms']:.2f}ms-mu", progress=_echo)
         controller, mu, vertices, gp = res.controller, res.mu, res.vertices, res.generalised_plant
     else:
@@ -115,7 +121,7 @@ def design(vessel_name: str, speed_kn: float | None, speed: float | None, sea_st
         peaks = {k: float(mu[k].max()) for k in mu.data_vars}
         meta = {**tuned.controller.metadata, **d, "uncertainty": uncertainty, "weights": weights.parameters,
                 "performance_scale": gp.performance_scale,
-                "mu_peaks": peaks, "vertex_check": {"n_vertices": len(vertices.vertices),
+                "mu_peaks": peaks, "static_gain": static_gain_check(tuned.controller.system, case.coefficients), "vertex_check": {"n_vertices": len(vertices.vertices),
                                                     "n_unstable": vertices.n_unstable,
                                                     "worst_spectral_abscissa": vertices.worst}}
         controller = LinearController(tuned.controller.system, name=tuned.controller.name, kind=kind,
@@ -129,6 +135,10 @@ def design(vessel_name: str, speed_kn: float | None, speed: float | None, sea_st
     click.echo(f"  robust performance  mu peak: upper {peaks['rp_upper']:.4f}  lower {peaks['rp_lower']:.4f}")
     click.echo(f"  vertex check: {len(vertices.vertices) - vertices.n_unstable}/{len(vertices.vertices)} vertices "
                f"stable (worst closed-loop max Re = {vertices.worst:.4g} 1/s)")
+    static = controller.metadata["static_gain"]
+    click.echo(f"  static stability: K(0) heave {100 * static['heave_fraction']:+.1f} % of C33, pitch "
+               f"{100 * static['pitch_fraction']:+.1f} % of C55 (limit +-{100 * static['limit']:.0f} %: "
+               f"{'passed' if static['passed'] else 'FAILED'})")
     _print_rms(case, controller.system, case.authority)
     controller.save(out)
     click.echo(f"saved {out}")

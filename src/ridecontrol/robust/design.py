@@ -52,10 +52,13 @@ __all__ = [
     "closed_loop_rms",
     "design_case",
     "design_frequency_grid",
+    "default_rolloff",
     "design_mu_controller",
     "generalised_plant",
     "mu_analysis",
     "reduce_controller",
+    "static_gain_check",
+    "static_rolloff",
     "vertex_check",
     "weighted_generalised_plant",
 ]
@@ -661,6 +664,7 @@ def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
                          max_dscale_order: int = 2, real: str = "complex-cover",
                          performance_scale: float | None = None, performance_margin: float = 1.3,
                          disturbance_floor: float = 0.5, omega: np.ndarray | None = None, name: str | None = None,
+                         rolloff: tuple[float, float] | None = None,
                          progress: Callable[[str], None] | None = None) -> MuDesign:
     """Design the WPC ride controller by D–K μ-synthesis and analyse it.
 
@@ -693,7 +697,13 @@ def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
         Highest order of each D-scale fit (low orders keep the K-step plant small and
         the design inside the two-minute budget).
     real : {"mixed", "complex-cover"}
-        How D–K treats the real blocks (:func:`ridecontrol.robust.musyn.musyn`).
+        How the real blocks are treated: ``"complex-cover"`` D–K, or ``"mixed"`` D–G–K
+        (:func:`ridecontrol.robust.musyn.musyn`).
+    rolloff : (float, float), optional
+        ``(corner, floor)`` of :func:`static_rolloff`, designed for: the plant's control
+        inputs pass through it during synthesis and the controller includes it, so
+        the zero-frequency gain is ``floor`` × the synthesised one. Default: none
+        (the historical design). :func:`static_gain_check` is reported either way.
     omega : ndarray, optional
         Frequency grid [rad/s] (default: :func:`design_frequency_grid`).
     name : str, optional
@@ -716,13 +726,17 @@ def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
                                     disturbance_floor=disturbance_floor, progress=say)
     plant, weights, alpha = uncertain_plant(gp.box), gp.weights, gp.performance_scale
     grid = design_frequency_grid(case.coefficients, case.band) if omega is None else np.asarray(omega, float)
-    say(f"generalised plant: {gp.P.nstates} states; D-K iteration (max {max_iter})")
-    result = musyn(gp.P, N_MEAS, N_CON, gp.blocks_rp, grid, max_iter=max_iter, real=real,
+    H = None if rolloff is None else static_rolloff(*rolloff)
+    P_design = gp.P if H is None else _with_rolloff(gp.P, H)
+    say(f"generalised plant: {P_design.nstates} states; {'D-G-K' if real == 'mixed' else 'D-K'} iteration "
+        f"(max {max_iter})")
+    result = musyn(P_design, N_MEAS, N_CON, gp.blocks_rp, grid, max_iter=max_iter, real=real,
                    max_dscale_order=max_dscale_order, patience=2, verbose=progress is not None)
     history = [_history_row(h) for h in result.history]
     say(f"best iterate: {result.best_iteration} (peak mu upper {result.mu:.4g})")
-    K_scaled = reduce_controller(result.K, grid)
-    say(f"controller order {result.K.nstates} -> {K_scaled.nstates} by balanced truncation")
+    K_full = result.K if H is None else control.series(result.K, H)
+    K_scaled = reduce_controller(K_full, grid)
+    say(f"controller order {K_full.nstates} -> {K_scaled.nstates} by balanced truncation")
     K_phys = gp.physical_controller(K_scaled)
     say("mu analysis of the (reduced) controller: real uncertainty as real (mixed mu)")
     mu = mu_analysis(gp, K_scaled, grid)
@@ -730,6 +744,10 @@ def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
     if not vertices.all_stable:
         say(f"WARNING: {vertices.n_unstable} of 256 vertex closed loops are unstable")
     peaks = {k: float(mu[k].max()) for k in mu.data_vars}
+    static = static_gain_check(K_phys, case.coefficients)
+    say(f"static stability: K(0) heave {100 * static['heave_fraction']:.1f} % of C33, pitch "
+        f"{100 * static['pitch_fraction']:.1f} % of C55 ({'within' if static['passed'] else 'OUTSIDE'} "
+        f"+-{100 * static['limit']:.0f} %)")
     metadata = {
         **case.description,
         "uncertainty": float(uncertainty),
@@ -743,11 +761,106 @@ def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
         "dk_peak_mu_upper": float(result.mu),
         "best_iteration": int(result.best_iteration),
         "real_blocks": real,
+        "static_gain": static,
+        "rolloff": None if rolloff is None else {"corner_rad_s": float(rolloff[0]), "floor": float(rolloff[1])},
     }
     label = name or f"{case.description.get('vessel', 'vessel')}-mu"
     controller = LinearController(K_phys, name=label, kind="mu", metadata=metadata)
     return MuDesign(controller=controller, mu=mu, vertices=vertices, history=history, generalised_plant=gp,
                     plant=plant, case=case, wall_time=time.perf_counter() - t0)
+
+
+#: Limit of the static stability rule: |K(0)| on heave/pitch below this fraction of C33/C55.
+STATIC_GAIN_LIMIT: float = 0.1
+
+
+def static_gain_check(K: control.StateSpace, coefficients: HeavePitchCoefficients,
+                      limit: float = STATIC_GAIN_LIMIT) -> dict:
+    """The controller's zero-frequency heave and pitch gains against the hydrostatic stiffness.
+
+    With ``u = K y`` a positive ``K(0)[0, 0]`` (N/m) removes that much of C33 and a
+    positive ``K(0)[1, 1]`` (N m/rad) that much of C55 from the ship's restoring; the
+    rule (the paper's: ride control must not undo static stability) is
+    ``|K(0)[i, i]| < limit × C_ii``.
+
+    Parameters
+    ----------
+    K : control.StateSpace
+        Controller in physical units, ``[heave m, pitch rad] → [F_u N, M_u N m]``.
+    coefficients : HeavePitchCoefficients
+        Its ``stiffness`` gives C33 and C55.
+    limit : float
+        Allowed fraction.
+
+    Returns
+    -------
+    dict
+        ``heave_fraction``, ``pitch_fraction`` (signed K(0)_ii / C_ii; positive softens),
+        ``limit``, ``passed`` and ``dc_gain`` (the 2×2 K(0) as nested lists).
+    """
+    a, b, c, d = (np.asarray(m, dtype=float) for m in (K.A, K.B, K.C, K.D))
+    n = a.shape[0]
+    dc = d.reshape(2, 2) - (c.reshape(2, n) @ np.linalg.solve(a.reshape(n, n), b.reshape(n, 2)) if n else 0.0)
+    stiff = np.diag(np.asarray(coefficients.stiffness, dtype=float))
+    frac = np.diag(dc) / stiff
+    return {"heave_fraction": float(frac[0]), "pitch_fraction": float(frac[1]), "limit": float(limit),
+            "passed": bool(np.all(np.abs(frac) < limit)), "dc_gain": dc.tolist()}
+
+
+def static_rolloff(corner: float, floor: float) -> control.StateSpace:
+    """Integral-free low-frequency roll-off ``(s + floor·a)/(s + a)`` on each control input.
+
+    Put in series with the controller (and, in the design, with the plant's control
+    inputs so that D–K designs for it), it scales the zero-frequency gain by
+    ``floor`` and leaves frequencies well above ``a`` unchanged.
+
+    Parameters
+    ----------
+    corner : float
+        ``a`` [rad/s] (> 0).
+    floor : float
+        Zero-frequency gain, in (0, 1].
+
+    Returns
+    -------
+    control.StateSpace
+        2×2 diagonal filter.
+    """
+    corner = require_positive("corner", corner)
+    if not 0.0 < floor <= 1.0:
+        raise InputError("floor", f"must be in (0, 1], got {floor!r}")
+    a = corner * np.eye(2)
+    return control.ss(-a, (floor - 1.0) * a, np.eye(2), np.eye(2))
+
+
+def default_rolloff(case: DesignCase, corner_fraction: float = 0.2, floor: float = 0.05) -> tuple[float, float]:
+    """Roll-off of :func:`static_rolloff` for a design case: a fifth of the lower wave-band centre, floor 5 %.
+
+    Parameters
+    ----------
+    case : DesignCase
+        Design case (its disturbance band sets the corner).
+    corner_fraction : float
+        Corner as a fraction of the lower of the heave/pitch band centres.
+    floor : float
+        Zero-frequency gain of the roll-off.
+
+    Returns
+    -------
+    (float, float)
+        ``(corner rad/s, floor)``.
+    """
+    return float(corner_fraction * np.min(case.band.centre)), float(floor)
+
+
+def _with_rolloff(P: control.StateSpace, H: control.StateSpace) -> control.StateSpace:
+    """``P`` with ``H`` in series on its last two (control) inputs."""
+    from .lft import block_diagonal
+
+    nw = P.ninputs - N_CON
+    eye = control.StateSpace(np.zeros((0, 0)), np.zeros((0, nw)), np.zeros((nw, 0)), np.eye(nw))
+    pre = block_diagonal([eye, H])
+    return control.series(pre, P)
 
 
 def _history_row(h) -> dict:

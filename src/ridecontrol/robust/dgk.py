@@ -53,6 +53,9 @@ G_MAX: float = 2.0
 _ZERO_WEIGHT = 0.05
 #: Ridge weight on the centre coefficients (relative to the weighted basis energy).
 _RIDGE = 1e-2
+#: Extra weight of the real part of the centre error: Re c inflates the disc (r² = 1 + |c|² + 2|Re c|),
+#: a wrong Im c only moves it.
+REAL_PART_WEIGHT: float = 3.0
 
 
 def scalar_real_blocks(structure: BlockStructure) -> tuple:
@@ -200,14 +203,14 @@ def fit_centres(omega: np.ndarray, g: np.ndarray, weight: np.ndarray, poles: np.
     basis = _basis(omega, poles)
     Phi = basis * np.sqrt(weight)[:, None]
     Z = basis * np.sqrt(_ZERO_WEIGHT)
-    A = np.vstack([Phi.real, Phi.imag, Z.real, Z.imag])
+    A = np.vstack([REAL_PART_WEIGHT * Phi.real, Phi.imag, Z.real, Z.imag])
     ridge = _RIDGE * max(float(np.sum(np.abs(Phi) ** 2)) / Phi.shape[1], 1e-300)
     lhs = A.T @ A + ridge * np.eye(A.shape[1])
     zeros = np.zeros(2 * omega.size)
     coef = np.empty((g.shape[1], poles.size + 1))
     for i in range(g.shape[1]):
         target = 1j * np.clip(g[:, i], -G_MAX, G_MAX) * np.sqrt(weight)
-        coef[i] = np.linalg.solve(lhs, A.T @ np.concatenate([target.real, target.imag, zeros]))
+        coef[i] = np.linalg.solve(lhs, A.T @ np.concatenate([REAL_PART_WEIGHT * target.real, target.imag, zeros]))
     return CentreFit(poles=poles, coef=coef)
 
 

@@ -1,0 +1,133 @@
+"""Tests of the D–G step of D–G–K μ-synthesis (ridecontrol.robust.dgk, musyn(real="mixed")).
+
+The certificate tests use seeded random complex matrices with three real scalars and a
+2×2 full complex block; the synthesis tests reuse the S&P distillation plant of
+tests/test_musyn.py on its coarse grid.
+"""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+import pytest
+from test_musyn import GRID, distillation_plant
+
+from ridecontrol.robust.blocks import parse_blocks
+from ridecontrol.robust.dfit import DScaleFit
+from ridecontrol.robust.dgk import (CentreFit, GTransform, disc_centres, disc_radius, transform_response,
+                                    transformed_plant)
+from ridecontrol.robust.hinf import lower_lft
+from ridecontrol.robust.lft import freqresp
+from ridecontrol.robust.musyn import musyn
+from ridecontrol.robust.mussv import mussv
+
+MIXED = [[-1, 0], [-1, 0], [-1, 0], [2, 2]]
+COVER = [[1, 0], [1, 0], [1, 0], [2, 2]]
+
+
+@pytest.fixture(scope="module")
+def certified():
+    rng = np.random.default_rng(14)
+    M = rng.standard_normal((6, 5, 5)) + 1j * rng.standard_normal((6, 5, 5))
+    return M, mussv(M, MIXED, lower=True)
+
+
+def _random_delta(rng: np.random.Generator, reals: np.ndarray) -> np.ndarray:
+    """Δ = diag(δ1, δ2, δ3, Δ_c) with the given real (or complex) scalars and σ̄(Δ_c) = 1."""
+    Q, _ = np.linalg.qr(rng.standard_normal((2, 2)) + 1j * rng.standard_normal((2, 2)))
+    D = np.zeros((5, 5), dtype=complex)
+    D[[0, 1, 2], [0, 1, 2]] = reals
+    D[3:, 3:] = Q
+    return D
+
+
+def test_g_certificate_bounds_mixed_mu_by_definition(certified) -> None:
+    """μ ≤ β by its definition: I − (M/β)Δ stays nonsingular (σ_min > 1e-6) for 3000 sampled Δ
+    of the structure per matrix — real δ_i in [−1, 1] (vertices included) and also complex δ_i
+    anywhere in the certified disc (centre j g_i, radius √(1 + g_i²)) — while the mussv lower
+    bound's Δ (σ̄ = 1/lower ≥ 1/β) makes it singular; and the complex cover is ≥ 1 % higher on
+    some matrix, so the real treatment is tested where it matters."""
+    M, res = certified
+    rng = np.random.default_rng(1)
+    for f in range(M.shape[0]):
+        beta = float(res.upper[f])
+        A = M[f] / beta
+        g = disc_centres(res, beta)[f : f + 1]
+        radius = np.sqrt(1.0 + g[0] ** 2)
+        smallest = np.inf
+        for trial in range(3000):
+            if trial % 3 == 0:
+                reals = rng.choice([-1.0, 1.0], size=3) * (1.0 - 1e-9)
+            elif trial % 3 == 1:
+                reals = rng.uniform(-1.0, 1.0, size=3)
+            else:  # anywhere in the certified disc (which contains [-1, 1])
+                z = np.sqrt(rng.uniform(0, 1, 3)) * np.exp(2j * np.pi * rng.uniform(0, 1, 3))
+                reals = 1j * g[0] + radius * z * (1.0 - 1e-9)
+            D = _random_delta(rng, reals)
+            smallest = min(smallest, np.linalg.svd(np.eye(5) - A @ D, compute_uv=False)[-1])
+        assert smallest > 1e-6
+        assert res.lower[f] <= beta * (1 + 1e-9)
+    cover = mussv(M, COVER, lower=False)
+    assert np.max(cover.upper / res.upper) > 1.01
+
+
+def test_transformed_matrix_has_complex_mu_one(certified) -> None:
+    """The disc change δ = j g + √(1 + g²) δ' with the certificate's own g makes the complex-cover
+    μ of the transformed matrix ≤ 1 (+1e-6): the G scaling and the complex problem are the same."""
+    M, res = certified
+    beta = float(np.max(res.upper))
+    g = disc_centres(res, beta)
+    Np = transform_response(M, res.structure, beta, 1j * g, np.sqrt(1.0 + g ** 2))
+    assert np.max(mussv(Np, COVER, lower=False).upper) <= 1.0 + 1e-6
+
+
+def test_disc_radius_covers_the_interval() -> None:
+    """max|1 ± c| is the smallest radius about c reaching both ±1 (checked on 200 random centres)."""
+    c = np.random.default_rng(3).standard_normal(200) + 1j * np.random.default_rng(4).standard_normal(200)
+    r = disc_radius(c)
+    assert np.all(np.abs(1 - c) <= r + 1e-15) and np.all(np.abs(-1 - c) <= r + 1e-15)
+    assert np.allclose(r, np.maximum(np.abs(1 - c), np.abs(1 + c)))
+
+
+def test_transformed_plant_realises_the_transformed_loop() -> None:
+    """Closing the state-space transformed plant with K gives N' of the frequency-domain formula
+    (relative error ≤ 1e-8 on the grid) — the K-step designs on exactly the analysed loop."""
+    P = distillation_plant()
+    blocks = [[-1, 0], [-1, 0], [2, 2]]
+    structure = parse_blocks(blocks)
+    K = control.ss([[-1.0]], [[0.3, -0.2]], [[0.1], [0.05]], [[0.02, 0.0], [0.0, -0.02]])
+    centres = CentreFit(poles=np.array([0.5, 5.0]), coef=np.array([[0.1, -0.3, 0.2], [-0.05, 0.4, 0.1]]))
+    radii = tuple(DScaleFit(order=1, error=0.0, gain=1.5, zeros=np.array([-2.0 + 0j]), poles=np.array([-1.0 + 0j]))
+                  for _ in range(2))
+    T = GTransform(structure=structure, beta=1.3, centres=centres, radii=radii)
+    N = freqresp(lower_lft(P, K, 2, 2), GRID)
+    Np_formula = T.response(N, GRID)
+    Np_state = freqresp(lower_lft(transformed_plant(P, 2, 2, T), K, 2, 2), GRID)
+    # R_i(s) contributes phase in the state-space loop, |R_i| in the formula: compare magnitudes row-wise
+    assert np.allclose(np.abs(Np_state), np.abs(Np_formula), rtol=1e-8, atol=1e-12)
+
+
+def test_all_complex_dgk_equals_dk() -> None:
+    """With every block complex there are no G scalings: real="mixed" and "complex-cover" give the
+    same iterates (μ history equal to 1e-12, same controller matrices)."""
+    P = distillation_plant()
+    blocks = [[1, 1], [1, 1], [2, 2]]
+    a = musyn(P, 2, 2, blocks, GRID, max_iter=2, real="mixed")
+    b = musyn(P, 2, 2, blocks, GRID, max_iter=2, real="complex-cover")
+    assert np.allclose([h.mu_upper for h in a.history], [h.mu_upper for h in b.history], rtol=1e-12)
+    assert not any(h.g_scaled for h in a.history)
+    for m in ("A", "B", "C", "D"):
+        assert np.array_equal(np.asarray(getattr(a.K, m)), np.asarray(getattr(b.K, m)))
+
+
+def test_dgk_iterates_use_g_and_are_checked() -> None:
+    """With real blocks, real="mixed" runs D–G–K: the K-steps after the first use G scalings, every
+    iterate records its stability, and the returned μ is the best stable iterate's mixed μ."""
+    res = musyn(distillation_plant(), 2, 2, [[-1, 0], [-1, 0], [2, 2]], GRID, max_iter=3, patience=3,
+                real="mixed")
+    assert not res.history[0].g_scaled
+    assert all(h.g_scaled for h in res.history[1:])
+    stable = [h.mu_upper for h in res.history if h.stable]
+    assert res.mu == pytest.approx(min(stable))
+    for h in res.history:
+        assert h.mu_upper <= h.mu_upper_complex * (1 + 1e-3)

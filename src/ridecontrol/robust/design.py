@@ -664,7 +664,7 @@ def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
                          max_dscale_order: int = 2, real: str = "complex-cover",
                          performance_scale: float | None = None, performance_margin: float = 1.3,
                          disturbance_floor: float = 0.5, omega: np.ndarray | None = None, name: str | None = None,
-                         rolloff: tuple[float, float] | None = None,
+                         rolloff: tuple[float, float] | None = None, g_candidates: int = 3,
                          progress: Callable[[str], None] | None = None) -> MuDesign:
     """Design the WPC ride controller by D–K μ-synthesis and analyse it.
 
@@ -704,6 +704,9 @@ def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
         inputs pass through it during synthesis and the controller includes it, so
         the zero-frequency gain is ``floor`` × the synthesised one. Default: none
         (the historical design). :func:`static_gain_check` is reported either way.
+    g_candidates : int
+        D–G–K only (``real="mixed"``): K-steps per iteration on alternative D–G
+        scalings, the best loop kept (:func:`ridecontrol.robust.musyn.musyn`).
     omega : ndarray, optional
         Frequency grid [rad/s] (default: :func:`design_frequency_grid`).
     name : str, optional
@@ -731,7 +734,8 @@ def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
     say(f"generalised plant: {P_design.nstates} states; {'D-G-K' if real == 'mixed' else 'D-K'} iteration "
         f"(max {max_iter})")
     result = musyn(P_design, N_MEAS, N_CON, gp.blocks_rp, grid, max_iter=max_iter, real=real,
-                   max_dscale_order=max_dscale_order, patience=2, verbose=progress is not None)
+                   max_dscale_order=max_dscale_order, patience=2, g_candidates=g_candidates,
+                   verbose=progress is not None)
     history = [_history_row(h) for h in result.history]
     say(f"best iterate: {result.best_iteration} (peak mu upper {result.mu:.4g})")
     K_full = result.K if H is None else control.series(result.K, H)

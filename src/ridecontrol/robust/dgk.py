@@ -55,7 +55,7 @@ _ZERO_WEIGHT = 0.05
 _RIDGE = 1e-2
 #: Extra weight of the real part of the centre error: Re c inflates the disc (r² = 1 + |c|² + 2|Re c|),
 #: a wrong Im c only moves it.
-REAL_PART_WEIGHT: float = 3.0
+REAL_PART_WEIGHT: float = 1.0
 
 
 def scalar_real_blocks(structure: BlockStructure) -> tuple:

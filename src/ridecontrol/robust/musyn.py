@@ -57,12 +57,14 @@ from ridecontrol.errors import InputError, UnstableSystemError
 from ridecontrol.robust.dfit import DScaleFit, fit_dscale, minimum_phase_phase
 from ridecontrol.robust.hinf import closed_loop_spectral_abscissa, hinf_synthesis, lower_lft
 from ridecontrol.robust.lft import block_diagonal, freqresp, scale_plant
-from ridecontrol.robust.dgk import GTransform, g_transform, scalar_real_blocks, transformed_plant
+from ridecontrol.robust.dgk import GTransform, g_transform, transformed_plant
 from ridecontrol.robust.mussv import MuResult, mussv
 
 __all__ = ["MusynIteration", "MusynResult", "musyn", "normalise_blocks", "default_frequency_grid", "scaled_peak"]
 
 _REAL_MODES = ("complex-cover", "mixed")
+#: γ the first (unscaled) K-step's bisection starts from.
+_FIRST_GAMMA = 10.0
 #: Factors tried on the fitted disc centres in the D–G step (1 = the fit, smaller = nearer the complex cover).
 _G_SHRINK = (1.0, 0.5, 0.25)
 
@@ -330,17 +332,19 @@ class _DStep:
     warm: MuResult | None = None  # complex-cover analysis of the transformed loop
 
 
-def _dgk_step(ana: _Analysis, N_omega: np.ndarray, N_dense: np.ndarray, grid: np.ndarray, dense: np.ndarray,
+def _dgk_steps(ana: _Analysis, N_omega: np.ndarray, N_dense: np.ndarray, grid: np.ndarray, dense: np.ndarray,
               cover: np.ndarray, rows: np.ndarray, cols: np.ndarray, max_order: int, tol: float,
-              weight_power: float, warm: MuResult | None) -> _DStep:
-    """D–G step: fit the real blocks' disc centres and radii, then D scales of the transformed loop.
+              weight_power: float, warm: MuResult | None) -> list[_DStep]:
+    """D–G steps: fit the real blocks' disc centres and radii, then D scales of the transformed loop.
+
+    One candidate per centre shrink factor (``_G_SHRINK``), sorted by ``predicted``.
 
     The transformed loop ``N'`` (:mod:`ridecontrol.robust.dgk`) is normalised by the
     current mixed-μ peak β, so its scaled peak is about 1 for the current
     controller and ``predicted`` is in those units (β × it compares with a
     complex-cover prediction).
     """
-    best: _DStep | None = None
+    steps: list[_DStep] = []
     for shrink in _G_SHRINK:
         transform = g_transform(ana.mixed, ana.upper, grid, dense, shrink=shrink)
         Np = transform.response(N_omega, grid)
@@ -349,9 +353,58 @@ def _dgk_step(ana: _Analysis, N_omega: np.ndarray, N_dense: np.ndarray, grid: np
         fits, predicted = _select_block_scales(grid, dscales, np.asarray(res.upper, dtype=float), Np, dense,
                                                transform.response(N_dense, dense), rows, cols, max_order, tol,
                                                weight_power)
-        if best is None or predicted < best.predicted:
-            best = _DStep(fits=fits, predicted=predicted, transform=transform, warm=res)
+        steps.append(_DStep(fits=fits, predicted=predicted, transform=transform, warm=res))
+    return sorted(steps, key=lambda st: st.predicted)
+
+
+@dataclass(frozen=True)
+class _Trial:
+    """One K-step and the analysis of its closed loop."""
+
+    step: _DStep
+    hres: object
+    N: control.StateSpace
+    N_omega: np.ndarray
+    ana: _Analysis
+    alpha: float
+
+
+def _best_k_step(P: control.StateSpace, nmeas: int, ncon: int, candidates: Sequence[_DStep], it: int,
+                 gamma_tol: float, grid: np.ndarray, cover: np.ndarray, blk: np.ndarray, evaluate_mixed: bool,
+                 warm: tuple, rows: np.ndarray, cols: np.ndarray) -> _Trial:
+    """K-step on each candidate scaling; the internally stable loop of lowest peak μ wins.
+
+    Raises the last K-step error if every candidate fails.
+    """
+    best: _Trial | None = None
+    error: Exception | None = None
+    for step in candidates:
+        left, right_inv = _scalings(step.fits, rows, cols)
+        plant = P if step.transform is None else transformed_plant(P, nmeas, ncon, step.transform)
+        # The current K achieves about the predicted norm on the new scaled plant.
+        guess = _FIRST_GAMMA if it == 1 else 1.02 * step.predicted
+        try:
+            hres = hinf_synthesis(scale_plant(plant, left, right_inv, nmeas, ncon), nmeas, ncon,
+                                  gamma_start=guess, gamma_lower_guess=0.9 * guess if it > 1 else None,
+                                  gamma_tol=gamma_tol)
+        except (UnstableSystemError, InputError) as err:
+            error = err
+            continue
+        N = lower_lft(P, hres.K, nmeas, ncon)
+        N_omega = freqresp(N, grid)
+        trial = _Trial(step=step, hres=hres, N=N, N_omega=N_omega,
+                       ana=_analyse(N_omega, cover, blk, evaluate_mixed, warm),
+                       alpha=closed_loop_spectral_abscissa(N))
+        if best is None or _rank(trial) < _rank(best):
+            best = trial
+    if best is None:
+        raise error
     return best
+
+
+def _rank(trial: _Trial) -> tuple[bool, float]:
+    """Stable loops first, then lower peak μ."""
+    return (not trial.alpha < 0.0, float(trial.ana.upper.max()))
 
 
 def _fit_columns(omega: np.ndarray, dscales: np.ndarray, weight: np.ndarray, order: int,
@@ -437,7 +490,8 @@ def musyn(P: control.StateSpace, nmeas: int, ncon: int, blocks: Sequence[Sequenc
           max_dscale_order: int = 4, dscale_tol: float = 0.01, relaxation: float = 0.7,
           relaxation_slack: float = 0.1,
           patience: int = 4, rel_improvement: float = 1e-3, gamma_tol: float = 1e-3,
-          weight_power: float = 1.0, lower_points: int = 3, verbose: bool = False) -> MusynResult:
+          weight_power: float = 1.0, lower_points: int = 3, g_candidates: int = 1,
+          verbose: bool = False) -> MusynResult:
     """μ-synthesis by D–K iteration, returning the best internally stable iterate.
 
     Parameters
@@ -479,6 +533,10 @@ def musyn(P: control.StateSpace, nmeas: int, ncon: int, blocks: Sequence[Sequenc
         Relative tolerance of the γ bisection in the K-step.
     weight_power : float
         The D fits weight the log-magnitude error by ``(μ(ω)/max μ)^weight_power``.
+    g_candidates : int
+        D–G–K only: number of D–G scalings (centre shrink factors, best predicted
+        first) on which a K-step is run each iteration; the loop of lowest mixed μ
+        is kept (1 = plain D–G–K).
     lower_points : int
         Number of frequencies (those of highest upper bound) at which each
         iterate's lower bound is computed (all iterates in one batch at the end);
@@ -506,50 +564,43 @@ def musyn(P: control.StateSpace, nmeas: int, ncon: int, blocks: Sequence[Sequenc
         raise InputError("relaxation", f"must be >= 0, got {relaxation}")
     if lower_points < 1:
         raise InputError("lower_points", f"must be >= 1, got {lower_points}")
+    if g_candidates < 1:
+        raise InputError("g_candidates", f"must be >= 1, got {g_candidates}")
     rows, cols = _block_dims(blk)
     cover = _complex_cover(blk)
     evaluate_mixed = real == "mixed" and bool(np.any(blk[:, 0] < 0))
     use_g = evaluate_mixed and bool(np.any(blk[:, 0] == -1))
     dense = _check_grid(grid)
 
-    fits: tuple[DScaleFit, ...] = tuple(_identity_fit() for _ in range(blk.shape[0]))
-    gamma_guess = 10.0
+    candidates = [_DStep(fits=tuple(_identity_fit() for _ in range(blk.shape[0])), predicted=_FIRST_GAMMA)]
     history: list[MusynIteration] = []
     near_peak: list[np.ndarray] = []
     best: dict | None = None
     previous_d: np.ndarray | None = None
     last_mu_c = np.inf
     warm: tuple = (None, None, None)
-    transform: GTransform | None = None
     stale = 0
     for it in range(1, max_iter + 1):
         t0 = time.perf_counter()
-        left, right_inv = _scalings(fits, rows, cols)
-        used_orders = tuple(f.order for f in fits)
-        plant_k = P if transform is None else transformed_plant(P, nmeas, ncon, transform)
-        g_scaled = transform is not None
         try:
-            hres = hinf_synthesis(scale_plant(plant_k, left, right_inv, nmeas, ncon), nmeas, ncon,
-                                  gamma_start=gamma_guess, gamma_lower_guess=0.9 * gamma_guess if it > 1 else None,
-                                  gamma_tol=gamma_tol)
+            trial = _best_k_step(P, nmeas, ncon, candidates, it, gamma_tol, grid, cover, blk, evaluate_mixed, warm,
+                                 rows, cols)
         except (UnstableSystemError, InputError) as err:
             if it == 1:
                 raise
             if verbose:
                 print(f"musyn: iteration {it}: K-step failed ({err}); stopping", file=sys.stderr)
             break
-        N = lower_lft(P, hres.K, nmeas, ncon)
-        alpha = closed_loop_spectral_abscissa(N)
+        hres, N, N_omega, ana, alpha = trial.hres, trial.N, trial.N_omega, trial.ana, trial.alpha
         stable = alpha < 0.0
-        N_omega = freqresp(N, grid)
-        ana = _analyse(N_omega, cover, blk, evaluate_mixed, warm)
         warm = ana.warm
         mu_peak = float(ana.upper.max())
         # Lower bounds are computed for all iterates at once at the end, where the upper is highest.
         near_peak.append(N_omega[np.argsort(ana.upper)[-lower_points:]])
         improved = stable and (best is None or mu_peak < best["mu"] * (1.0 - rel_improvement))
         if stable and (best is None or mu_peak < best["mu"]):
-            best = {"iteration": it, "mu": mu_peak, "K": hres.K, "N": N, "fits": fits, "upper": ana.upper}
+            best = {"iteration": it, "mu": mu_peak, "K": hres.K, "N": N, "fits": trial.step.fits,
+                    "upper": ana.upper}
         stale = 0 if improved else stale + 1
         if it < max_iter and stale < patience:
             mu_c = float(ana.upper_complex.max())
@@ -560,27 +611,27 @@ def musyn(P: control.StateSpace, nmeas: int, ncon: int, blocks: Sequence[Sequenc
             N_dense = freqresp(N, dense)
             fits, predicted = _select_block_scales(grid, target, ana.upper_complex, N_omega, dense, N_dense,
                                                    rows, cols, max_dscale_order, dscale_tol, weight_power)
-            transform, predicted_cc = None, predicted
+            candidates = [_DStep(fits=fits, predicted=predicted)]
             if use_g:
-                step = _dgk_step(ana, N_omega, N_dense, grid, dense, cover, rows, cols, max_dscale_order,
-                                 dscale_tol, weight_power, warm[2])
-                warm = warm[:2] + (step.warm,)
-                fits, predicted, transform = step.fits, step.predicted, step.transform
+                steps = _dgk_steps(ana, N_omega, N_dense, grid, dense, cover, rows, cols, max_dscale_order,
+                                   dscale_tol, weight_power, warm[2])
+                warm = warm[:2] + (steps[0].warm,)
+                candidates = steps[:g_candidates]
                 if verbose:
-                    print(f"musyn: D-G step at level {transform.beta:.4f}: current K reaches {predicted:.4f} "
-                          f"on the next scaled plant (complex-cover D step alone: {predicted_cc:.4f})",
+                    print(f"musyn: D-G step at level {steps[0].transform.beta:.4f}: current K reaches "
+                          + ", ".join(f"{c.predicted:.4f}" for c in candidates)
+                          + f" on the next scaled plants (complex-cover D step alone: {predicted:.4f})",
                           file=sys.stderr)
-            # The current K achieves about the predicted norm on the new scaled plant.
-            gamma_guess = 1.02 * predicted
         record = MusynIteration(
             iteration=it, gamma=hres.gamma, mu_upper=mu_peak, mu_lower=float("nan"),
             mu_upper_complex=float(ana.upper_complex.max()), controller_order=hres.K.nstates,
-            dscale_orders=used_orders,
-            spectral_abscissa=alpha, stable=stable, wall_time=time.perf_counter() - t0, g_scaled=g_scaled)
+            dscale_orders=tuple(f.order for f in trial.step.fits),
+            spectral_abscissa=alpha, stable=stable, wall_time=time.perf_counter() - t0,
+            g_scaled=trial.step.transform is not None)
         history.append(record)
         if verbose:
             print(f"musyn: iteration {it}: gamma={record.gamma:.4f} mu upper={record.mu_upper:.4f} "
-                  f"order={record.controller_order}{' D-G' if g_scaled else ''} "
+                  f"order={record.controller_order}{' D-G' if record.g_scaled else ''} "
                   f"{'stable' if stable else 'UNSTABLE'} {record.wall_time:.2f}s", file=sys.stderr)
         if stale >= patience:
             break

@@ -131,3 +131,61 @@ def test_dgk_iterates_use_g_and_are_checked() -> None:
     assert res.mu == pytest.approx(min(stable))
     for h in res.history:
         assert h.mu_upper <= h.mu_upper_complex * (1 + 1e-3)
+
+
+def test_static_gain_check_reads_k0_against_stiffness() -> None:
+    """K(0) of a first-order controller is D − C A⁻¹ B; the check divides its diagonal by C33/C55
+    (exact to 1e-12) and passes only if both |fractions| < 10 %."""
+    from ridecontrol.robust.design import static_gain_check
+    from ridecontrol.vessel.statespace import HeavePitchCoefficients
+
+    coeffs = HeavePitchCoefficients(mass_matrix=np.eye(2), added_mass=np.zeros((2, 2)), damping=np.eye(2),
+                                    stiffness=np.diag([1.0e6, 1.0e8]), encounter_omega=1.0, speed=10.0)
+    K = control.ss([[-2.0]], [[1.0, 0.0]], [[1.0e5], [0.0]], [[0.0, 0.0], [0.0, 5.0e6]])  # K(0) = diag(5e4, 5e6)
+    res = static_gain_check(K, coeffs)
+    assert res["heave_fraction"] == pytest.approx(0.05, rel=1e-12)
+    assert res["pitch_fraction"] == pytest.approx(0.05, rel=1e-12)
+    assert res["passed"]
+    K_soft = control.ss([[-2.0]], [[1.0, 0.0]], [[4.0e5], [0.0]], [[0.0, 0.0], [0.0, 0.0]])  # heave 20 %
+    assert not static_gain_check(K_soft, coeffs)["passed"]
+
+
+def test_static_rolloff_removes_the_static_gain_only() -> None:
+    """The washout s/(s + a) has zero gain at ω = 0 (to 1e-15) and is within 1 % of unity above 10 a."""
+    from ridecontrol.robust.design import static_rolloff
+
+    H = static_rolloff(0.1, 0.0)
+    assert np.max(np.abs(H(0.0))) < 1e-15
+    assert np.allclose(np.abs(np.diag(H(1j * 1.0))), 1.0, rtol=1e-2)
+
+
+def test_msi_weight_is_iso_band_and_strictly_proper() -> None:
+    """s²·Wf (ISO 2631-1 Wf) peaks inside the motion-sickness band 0.08–0.63 Hz and is strictly
+    proper (D = 0, so it can weigh a displacement); gain scales it linearly (1e-12)."""
+    from ridecontrol.robust.weights import msi_weight
+
+    W = msi_weight(1.0)
+    f = np.logspace(-2, 1, 400)
+    mag = np.abs(np.squeeze(W(2j * np.pi * f))) / (2 * np.pi * f) ** 2   # Wf itself
+    assert 0.08 < f[np.argmax(mag)] < 0.63
+    assert np.all(np.asarray(W.D) == 0.0)
+    assert abs(complex(np.squeeze(msi_weight(3.0)(1j)))) == pytest.approx(
+        3.0 * abs(complex(np.squeeze(W(1j)))), rel=1e-12)
+
+
+def test_objective_needs_a_point() -> None:
+    """bow-msi without a point, or an unknown objective, is one InputError naming the field."""
+    from ridecontrol.errors import InputError
+    from ridecontrol.robust.weights import DisturbanceBand, objective_weight
+
+    band = DisturbanceBand(centre=np.array([1.4, 1.5]), damping=np.array([0.3, 0.3]),
+                           amplitude=np.array([0.7, 0.03]))
+    wp = control.ss(-np.eye(2), np.eye(2), np.eye(2), np.zeros((2, 2)))
+    with pytest.raises(InputError) as err:
+        objective_weight("bow-msi", wp, band, None, 0.5)
+    assert err.value.field == "x_point"
+    with pytest.raises(InputError) as err:
+        objective_weight("sway", wp, band, 40.0, 0.5)
+    assert err.value.field == "objective"
+    W, S = objective_weight("blend", wp, band, 40.0, 0.5)
+    assert W.noutputs == 3 and np.array_equal(S[2], [1.0, -40.0])

@@ -78,11 +78,18 @@ def _print_rms(case, K, authority) -> None:
               help="mu only. complex-cover: D-K with the eight real coefficients covered by complex scalars; "
                    "mixed: D-G-K with them real (mixed-mu G scalings) and a low-frequency roll-off that keeps "
                    "the static gains below 10 % of C33/C55 (docs/mu-synthesis.md).")
+@click.option("--objective", type=click.Choice(["motions", "bow-msi", "blend"]), default="motions",
+              show_default=True,
+              help="mu only. Performance channel: heave and pitch; the ISO 2631-1 motion-sickness weighted "
+                   "vertical acceleration at --x-point; or both (docs/robust-design.md).")
+@click.option("--x-point", type=float, default=None,
+              help="Longitudinal position [m, forward of the CG] of the MSI channel (default: the bow).")
 @click.option("--output", "-o", type=click.Path(dir_okay=False), required=True, help="Controller NetCDF file.")
 @click.option("--plot/--no-plot", default=True, show_default=True, help="Write the mu plot beside the output.")
 def design(vessel_name: str, speed_kn: float | None, speed: float | None, sea_state: int, hs: float | None,
            tp: float | None, spectrum: str, kind: str, uncertainty: float, performance_target: float,
-           authority_factor: float, max_iter: int, real: str, output: str, plot: bool) -> None:
+           authority_factor: float, max_iter: int, real: str, objective: str, x_point: float | None, output: str,
+           plot: bool) -> None:
     """Design the ride controller (mu-synthesis) or a PD/PID baseline and save it."""
     from ..errors import InputError, require_range
     from ..robust.design import (default_rolloff, design_frequency_grid, design_mu_controller, mu_analysis,
@@ -100,9 +107,14 @@ def design(vessel_name: str, speed_kn: float | None, speed: float | None, sea_st
     factor = (authority_factor, authority_factor)
     out = Path(output)
     if kind == "mu":
+        if objective != "motions" and x_point is None:
+            from .. import load_vessel
+
+            x_point = float(load_vessel(vessel_name).x_bow)
         res = design_mu_controller(case, uncertainty=uncertainty, performance_target=performance_target,
                                    authority_factor=factor, max_iter=max_iter, real=real,
                                    rolloff=default_rolloff(case) if real == "mixed" else None,
+                                   objective=objective, x_point=x_point,
                                    name=f"{d['vessel']}-{d['speed_ms']:.2f}ms-mu", progress=_echo)
         controller, mu, vertices, gp = res.controller, res.mu, res.vertices, res.generalised_plant
     else:

@@ -41,7 +41,7 @@ from ..errors import InputError, UnstableSystemError
 from ..uncertainty.lft import N_DELTA, ParameterBox, UncertainPlant, parameter_box, uncertain_plant
 from ..vessel.statespace import HeavePitchCoefficients
 from .weights import (ActuatorAuthority, DesignWeights, DisturbanceBand, actuator_authority, design_weights,
-                      disturbance_band)
+                      disturbance_band, objective_weight)
 
 __all__ = [
     "DesignCase",
@@ -180,6 +180,10 @@ class GeneralisedPlant:
         The weights used.
     performance_scale : float
         α the performance outputs were divided by.
+    n_performance : int
+        Number of weighted-motion outputs ``e_p`` (2 heave/pitch, 1 point MSI, 3 blend).
+    objective : str
+        The design objective (:func:`ridecontrol.robust.weights.objective_weight`).
     """
 
     P: control.StateSpace
@@ -188,6 +192,8 @@ class GeneralisedPlant:
     box: ParameterBox
     weights: DesignWeights
     performance_scale: float = 1.0
+    n_performance: int = 2
+    objective: str = "motions"
 
     @property
     def nominal(self) -> control.StateSpace:
@@ -203,8 +209,8 @@ class GeneralisedPlant:
 
     @property
     def blocks_rp(self) -> list[list[int]]:
-        """Robust-performance structure: eight real scalars and the 4×4 performance block."""
-        return [[-1, 0]] * N_DELTA + [[N_PERF_IN, N_PERF_OUT]]
+        """Robust-performance structure: eight real scalars and the 4×(e_p + 2) performance block."""
+        return [[-1, 0]] * N_DELTA + [[N_PERF_IN, self.n_performance + 2]]
 
     def physical_controller(self, K_scaled: control.StateSpace) -> control.StateSpace:
         """Controller in physical units from one designed on the scaled plant: ``U K̃ Y⁻¹``."""
@@ -221,7 +227,8 @@ class GeneralisedPlant:
 
 
 def generalised_plant(plant: UncertainPlant, weights: DesignWeights, band: DisturbanceBand,
-                      authority: ActuatorAuthority, performance_scale: float = 1.0) -> GeneralisedPlant:
+                      authority: ActuatorAuthority, performance_scale: float = 1.0,
+                      performance: tuple[control.StateSpace, np.ndarray, str] | None = None) -> GeneralisedPlant:
     """Assemble the scaled generalised plant of the module docstring.
 
     Parameters
@@ -239,6 +246,9 @@ def generalised_plant(plant: UncertainPlant, weights: DesignWeights, band: Distu
         Scaling both performance weights together leaves the nominal H∞ problem's
         optimal controller unchanged and only sets how performance trades against the
         Δ channels in robust performance (see :func:`design_mu_controller`).
+    performance : (control.StateSpace, numpy.ndarray, str), optional
+        ``(W, S, objective)``: performance weight acting on ``S [heave, pitch]``
+        (:func:`ridecontrol.robust.weights.objective_weight`) in place of ``weights.Wp``.
 
     Returns
     -------
@@ -269,12 +279,14 @@ def generalised_plant(plant: UncertainPlant, weights: DesignWeights, band: Distu
     dg_zu = dg_zu / c[:, None]
     dg_zw = dg_zw * c[None, :] / c[:, None]
 
-    wd, wp, wr = weights.Wd, weights.Wp, weights.Wr
+    wd, wr = weights.Wd, weights.Wr
+    wp, select, objective = (weights.Wp, np.eye(2), "motions") if performance is None else performance
+    ne = int(wp.noutputs)
     ad, bd, cd = (np.asarray(m, dtype=float) for m in (wd.A, wd.B, wd.C))
     ap, bp, cp = (np.asarray(m, dtype=float) for m in (wp.A, wp.B, wp.C))
     ar, br, cr, dr = (np.asarray(m, dtype=float) for m in (wr.A, wr.B, wr.C, wr.D))
     cd = cd / y_scale[:, None]   # disturbance in units of the scaled motion
-    bp = bp * y_scale[None, :]   # W_p acts on the physical motion
+    bp = (bp @ select) * y_scale[None, :]   # W_p acts on (a combination of) the physical motion
     # W_r acts on the physical u = diag(u_scale) ũ; keep its realisation balanced.
     br = br * np.sqrt(u_scale)[None, :]
     cr = cr * np.sqrt(u_scale)[None, :]
@@ -286,12 +298,12 @@ def generalised_plant(plant: UncertainPlant, weights: DesignWeights, band: Distu
     ig, idd, ip, ir = (slice(0, ng), slice(ng, ng + nwd), slice(ng + nwd, ng + nwd + nwp),
                        slice(ng + nwd + nwp, n))
     iw, idh, inh, iu = slice(0, nd), slice(nd, nd + 2), slice(nd + 2, nd + 4), slice(nd + 4, nd + 6)
-    oz, oe, ou, oy = slice(0, nd), slice(nd, nd + 2), slice(nd + 2, nd + 4), slice(nd + 4, nd + 6)
+    oz, oe, ou, oy = slice(0, nd), slice(nd, nd + ne), slice(nd + ne, nd + ne + 2), slice(nd + ne + 2, nd + ne + 4)
 
     A = np.zeros((n, n))
     B = np.zeros((n, nd + 6))
-    C = np.zeros((nd + 6, n))
-    D = np.zeros((nd + 6, nd + 6))
+    C = np.zeros((nd + ne + 4, n))
+    D = np.zeros((nd + ne + 4, nd + 6))
     A[ig, ig] = ag
     A[idd, idd] = ad
     A[ip, ig] = bp @ cg_y
@@ -316,7 +328,7 @@ def generalised_plant(plant: UncertainPlant, weights: DesignWeights, band: Distu
     D[ou] /= performance_scale
     P = control.ss(A, B, C, D)
     return GeneralisedPlant(P=P, u_scale=u_scale, y_scale=y_scale, box=plant.box, weights=weights,
-                            performance_scale=performance_scale)
+                            performance_scale=performance_scale, n_performance=ne, objective=objective)
 
 
 def design_frequency_grid(coefficients: HeavePitchCoefficients, band: DisturbanceBand, n_wide: int = 40,
@@ -571,7 +583,7 @@ def mu_analysis(gp: GeneralisedPlant, K_scaled: control.StateSpace, omega: np.nd
         },
         coords={"omega": ("omega", w, {"units": "rad/s", "long_name": "encounter frequency"})},
         attrs={"rs_structure": "8 real scalars (A33..B55)",
-               "rp_structure": "8 real scalars + 4x4 complex performance block",
+               "rp_structure": f"8 real scalars + 4x{gp.n_performance + 2} complex performance block",
                "spectral_abscissa": abscissa},
     )
     for v in ds.data_vars:
@@ -583,7 +595,8 @@ def weighted_generalised_plant(case: DesignCase, *, uncertainty: float = 0.2,
                                performance_target: float | tuple[float, float] = 0.5,
                                authority_factor: tuple[float, float] = (1.5, 1.5),
                                performance_scale: float | None = None, performance_margin: float = 1.3,
-                               disturbance_floor: float = 0.5,
+                               disturbance_floor: float = 0.5, objective: str = "motions",
+                               x_point: float | None = None,
                                progress: Callable[[str], None] | None = None) -> GeneralisedPlant:
     """The generalised plant of a design case, with its performance scaling α.
 
@@ -595,6 +608,10 @@ def weighted_generalised_plant(case: DesignCase, *, uncertainty: float = 0.2,
         As :func:`design_mu_controller`.
     disturbance_floor : float
         ε of :func:`ridecontrol.robust.weights.band_pass` (low-frequency floor of W_d).
+    objective : {"motions", "bow-msi", "blend"}
+        Performance channel (:func:`ridecontrol.robust.weights.objective_weight`).
+    x_point : float, optional
+        Point [m, forward] of the MSI channel (needed unless ``objective="motions"``).
     progress : callable, optional
         Receives one line about α.
 
@@ -607,7 +624,10 @@ def weighted_generalised_plant(case: DesignCase, *, uncertainty: float = 0.2,
     plant = uncertain_plant(box)
     weights = design_weights(case.band, case.authority, performance_target=performance_target,
                              authority_factor=authority_factor, disturbance_floor=disturbance_floor)
-    gp = generalised_plant(plant, weights, case.band, case.authority)
+    weight, select = objective_weight(objective, weights.Wp, case.band, x_point,
+                                      float(np.mean(np.broadcast_to(performance_target, (2,)))))
+    performance = (weight, select, objective)
+    gp = generalised_plant(plant, weights, case.band, case.authority, performance=performance)
     if performance_scale is None:
         from .hinf import hinf_synthesis
 
@@ -617,7 +637,8 @@ def weighted_generalised_plant(case: DesignCase, *, uncertainty: float = 0.2,
             progress(f"nominal H-infinity level {gamma_nominal:.4g}: performance weights scaled by 1/{alpha:.4g}")
     else:
         alpha = require_positive("performance_scale", performance_scale)
-    return generalised_plant(plant, weights, case.band, case.authority, performance_scale=alpha)
+    return generalised_plant(plant, weights, case.band, case.authority, performance_scale=alpha,
+                             performance=performance)
 
 
 @dataclass(frozen=True)
@@ -665,6 +686,7 @@ def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
                          performance_scale: float | None = None, performance_margin: float = 1.3,
                          disturbance_floor: float = 0.5, omega: np.ndarray | None = None, name: str | None = None,
                          rolloff: tuple[float, float] | None = None, g_candidates: int = 3,
+                         objective: str = "motions", x_point: float | None = None,
                          progress: Callable[[str], None] | None = None) -> MuDesign:
     """Design the WPC ride controller by D–K μ-synthesis and analyse it.
 
@@ -700,13 +722,20 @@ def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
         How the real blocks are treated: ``"complex-cover"`` D–K, or ``"mixed"`` D–G–K
         (:func:`ridecontrol.robust.musyn.musyn`).
     rolloff : (float, float), optional
-        ``(corner, floor)`` of :func:`static_rolloff`, designed for: the plant's control
-        inputs pass through it during synthesis and the controller includes it, so
-        the zero-frequency gain is ``floor`` × the synthesised one. Default: none
-        (the historical design). :func:`static_gain_check` is reported either way.
+        ``(corner, floor)`` of :func:`static_rolloff`, put in series with the
+        synthesised controller (before order reduction), so that its zero-frequency
+        gain is ``floor`` × the synthesised one; all reported μ figures and the vertex
+        check include it. (Designing *for* it — the filter in the plant's control
+        path during synthesis — does not work: the K-step raises its own
+        low-frequency gain to undo it.) Default: none (the historical design).
+        :func:`static_gain_check` is reported either way.
     g_candidates : int
         D–G–K only (``real="mixed"``): K-steps per iteration on alternative D–G
         scalings, the best loop kept (:func:`ridecontrol.robust.musyn.musyn`).
+    objective, x_point
+        Performance channel: heave/pitch (``"motions"``, the historical design), the
+        ISO 2631-1 motion-sickness weighted vertical acceleration at ``x_point``
+        (``"bow-msi"``) or both (``"blend"``); see :func:`weighted_generalised_plant`.
     omega : ndarray, optional
         Frequency grid [rad/s] (default: :func:`design_frequency_grid`).
     name : str, optional
@@ -726,19 +755,19 @@ def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
     gp = weighted_generalised_plant(case, uncertainty=uncertainty, performance_target=performance_target,
                                     authority_factor=authority_factor, performance_scale=performance_scale,
                                     performance_margin=performance_margin,
-                                    disturbance_floor=disturbance_floor, progress=say)
+                                    disturbance_floor=disturbance_floor, objective=objective, x_point=x_point,
+                                    progress=say)
     plant, weights, alpha = uncertain_plant(gp.box), gp.weights, gp.performance_scale
     grid = design_frequency_grid(case.coefficients, case.band) if omega is None else np.asarray(omega, float)
     H = None if rolloff is None else static_rolloff(*rolloff)
-    P_design = gp.P if H is None else _with_rolloff(gp.P, H)
-    say(f"generalised plant: {P_design.nstates} states; {'D-G-K' if real == 'mixed' else 'D-K'} iteration "
+    say(f"generalised plant: {gp.P.nstates} states; {'D-G-K' if real == 'mixed' else 'D-K'} iteration "
         f"(max {max_iter})")
-    result = musyn(P_design, N_MEAS, N_CON, gp.blocks_rp, grid, max_iter=max_iter, real=real,
+    result = musyn(gp.P, N_MEAS, N_CON, gp.blocks_rp, grid, max_iter=max_iter, real=real,
                    max_dscale_order=max_dscale_order, patience=2, g_candidates=g_candidates,
                    verbose=progress is not None)
     history = [_history_row(h) for h in result.history]
     say(f"best iterate: {result.best_iteration} (peak mu upper {result.mu:.4g})")
-    K_full = result.K if H is None else control.series(result.K, H)
+    K_full = result.K if H is None else control.series(result.K, H)  # washout after the controller
     K_scaled = reduce_controller(K_full, grid)
     say(f"controller order {K_full.nstates} -> {K_scaled.nstates} by balanced truncation")
     K_phys = gp.physical_controller(K_scaled)
@@ -765,6 +794,8 @@ def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
         "dk_peak_mu_upper": float(result.mu),
         "best_iteration": int(result.best_iteration),
         "real_blocks": real,
+        "objective": objective,
+        "x_point_m": None if x_point is None else float(x_point),
         "static_gain": static,
         "rolloff": None if rolloff is None else {"corner_rad_s": float(rolloff[0]), "floor": float(rolloff[1])},
     }
@@ -812,18 +843,18 @@ def static_gain_check(K: control.StateSpace, coefficients: HeavePitchCoefficient
 
 
 def static_rolloff(corner: float, floor: float) -> control.StateSpace:
-    """Integral-free low-frequency roll-off ``(s + floor·a)/(s + a)`` on each control input.
+    """Integral-free low-frequency roll-off (washout) ``(s + floor·a)/(s + a)`` on each control input.
 
-    Put in series with the controller (and, in the design, with the plant's control
-    inputs so that D–K designs for it), it scales the zero-frequency gain by
-    ``floor`` and leaves frequencies well above ``a`` unchanged.
+    In series with the controller it scales the zero-frequency gain by ``floor``
+    (``floor = 0``: a washout ``s/(s + a)``, no static gain at all) and leaves
+    frequencies well above ``a`` nearly unchanged (phase lead ≈ a/ω rad).
 
     Parameters
     ----------
     corner : float
         ``a`` [rad/s] (> 0).
     floor : float
-        Zero-frequency gain, in (0, 1].
+        Zero-frequency gain, in [0, 1].
 
     Returns
     -------
@@ -831,14 +862,14 @@ def static_rolloff(corner: float, floor: float) -> control.StateSpace:
         2×2 diagonal filter.
     """
     corner = require_positive("corner", corner)
-    if not 0.0 < floor <= 1.0:
-        raise InputError("floor", f"must be in (0, 1], got {floor!r}")
+    if not 0.0 <= floor <= 1.0:
+        raise InputError("floor", f"must be in [0, 1], got {floor!r}")
     a = corner * np.eye(2)
     return control.ss(-a, (floor - 1.0) * a, np.eye(2), np.eye(2))
 
 
-def default_rolloff(case: DesignCase, corner_fraction: float = 0.2, floor: float = 0.05) -> tuple[float, float]:
-    """Roll-off of :func:`static_rolloff` for a design case: a fifth of the lower wave-band centre, floor 5 %.
+def default_rolloff(case: DesignCase, corner_fraction: float = 0.1, floor: float = 0.0) -> tuple[float, float]:
+    """Roll-off of :func:`static_rolloff` for a design case: a tenth of the lower wave-band centre, floor 0.
 
     Parameters
     ----------
@@ -855,16 +886,6 @@ def default_rolloff(case: DesignCase, corner_fraction: float = 0.2, floor: float
         ``(corner rad/s, floor)``.
     """
     return float(corner_fraction * np.min(case.band.centre)), float(floor)
-
-
-def _with_rolloff(P: control.StateSpace, H: control.StateSpace) -> control.StateSpace:
-    """``P`` with ``H`` in series on its last two (control) inputs."""
-    from .lft import block_diagonal
-
-    nw = P.ninputs - N_CON
-    eye = control.StateSpace(np.zeros((0, 0)), np.zeros((0, nw)), np.zeros((nw, 0)), np.eye(nw))
-    pre = block_diagonal([eye, H])
-    return control.series(pre, P)
 
 
 def _history_row(h) -> dict:

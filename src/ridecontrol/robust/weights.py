@@ -68,7 +68,15 @@ __all__ = [
     "design_weights",
     "disturbance_band",
     "helmbold_lift_slope",
+    "msi_weight",
+    "objective_weight",
 ]
+
+#: ISO 2631-1:1997 Table 3, weighting Wf (motion sickness, vertical): band limits f1, f2 [Hz],
+#: a–v transition f4 [Hz], Q4, upward step f5, Q5, f6, Q6 (f3 = ∞).
+ISO_WF = {"f1": 0.08, "f2": 0.63, "f4": 0.25, "q4": 0.86, "f5": 0.0625, "q5": 0.80, "f6": 0.1, "q6": 0.80}
+#: Design objectives: heave/pitch motions, weighted vertical acceleration at a point, or both.
+OBJECTIVES: tuple[str, ...] = ("motions", "bow-msi", "blend")
 
 NACA2412_LIFT_SLOPE_PER_RAD: float = 0.105 * 180.0 / math.pi
 """2-D lift slope of NACA 2412, 0.105 /deg (Abbott & von Doenhoff 1959), per radian."""
@@ -405,3 +413,82 @@ def _lead(gain: float, zero: float, pole: float) -> control.StateSpace:
     residue = gain * (1.0 - d) * pole
     b = math.sqrt(abs(residue))
     return control.ss(-pole, b, residue / b, gain * d)
+
+
+def _second_order(num: tuple[float, float, float], den: tuple[float, float, float]) -> control.StateSpace:
+    return control.ss(control.tf(list(num), list(den)))
+
+
+def msi_weight(gain: float = 1.0) -> control.StateSpace:
+    """``gain · s² · W_f(s)``: ISO 2631-1 motion-sickness weighted acceleration of a displacement.
+
+    ``W_f`` is the ISO 2631-1:1997 frequency weighting for motion sickness (band
+    limits 0.08–0.63 Hz, 2nd-order Butterworth each; a–v transition at 0.25 Hz,
+    Q 0.86; upward step 0.0625/0.1 Hz, Q 0.8) — the band of O'Hanlon & McCauley's
+    (1974) sickness incidence, which peaks near 0.17 Hz. Applied to a vertical
+    displacement it gives the weighted vertical acceleration; relative degree 2
+    (strictly proper), 8 states.
+
+    Parameters
+    ----------
+    gain : float
+        Overall gain (> 0).
+
+    Returns
+    -------
+    control.StateSpace
+        SISO weight, displacement [m] → weighted acceleration [gain · m/s²].
+    """
+    require_range("gain", gain, 0.0, None, low_inclusive=False)
+    w = {k: 2.0 * math.pi * v for k, v in ISO_WF.items() if k.startswith("f")}
+    high = _second_order((1.0, 0.0, 0.0), (1.0, math.sqrt(2.0) * w["f1"], w["f1"] ** 2))
+    # s² times the low-pass band limit: biproper, so every section is proper.
+    accel_low = _second_order((w["f2"] ** 2, 0.0, 0.0), (1.0, math.sqrt(2.0) * w["f2"], w["f2"] ** 2))
+    transition = _second_order((0.0, 0.0, w["f4"] ** 2), (1.0, w["f4"] / ISO_WF["q4"], w["f4"] ** 2))
+    step = _second_order((w["f6"] ** 2 / w["f5"] ** 2, w["f6"] ** 2 / (w["f5"] * ISO_WF["q5"]), w["f6"] ** 2),
+                         (1.0, w["f6"] / ISO_WF["q6"], w["f6"] ** 2))
+    return gain * control.series(high, accel_low, transition, step)
+
+
+def objective_weight(objective: str, wp: control.StateSpace, band: DisturbanceBand, x_point: float | None,
+                     performance_target: float) -> tuple[control.StateSpace, np.ndarray]:
+    """Performance weight of a design objective and the motion combination it acts on.
+
+    Parameters
+    ----------
+    objective : {"motions", "bow-msi", "blend"}
+        ``motions``: ``wp`` on heave and pitch (the historical design); ``bow-msi``:
+        :func:`msi_weight` on the vertical displacement ``ξ3 − x ξ5`` of the point at
+        ``x_point``; ``blend``: both (three performance outputs).
+    wp : control.StateSpace
+        The 2×2 motion weight (:func:`design_weights`).
+    band : DisturbanceBand
+        Sets the MSI weight's gain: at the mean band centre ω_c the wave-induced
+        vertical acceleration at x, amplitude ``ω_c² √(a3² + (x a5)²)``, weighs
+        ``1/performance_target``.
+    x_point : float or None
+        Longitudinal position [m], positive forward (required unless ``motions``).
+    performance_target : float
+        Residual fraction r aimed at (as for ``wp``).
+
+    Returns
+    -------
+    (control.StateSpace, numpy.ndarray)
+        The weight and ``S`` (k × 2) with weight input ``S [heave, pitch]``.
+    """
+    if objective not in OBJECTIVES:
+        raise InputError("objective", f"must be one of {OBJECTIVES}, got {objective!r}")
+    eye = np.eye(2)
+    if objective == "motions":
+        return wp, eye
+    if x_point is None or not np.isfinite(x_point):
+        raise InputError("x_point", f"a finite longitudinal position is needed for objective {objective!r}")
+    w_c = float(np.mean(band.centre))
+    a_x = math.hypot(band.amplitude[0], x_point * band.amplitude[1])
+    unit = msi_weight(1.0)
+    at_centre = abs(complex(np.squeeze(unit(1j * w_c))))
+    msi = msi_weight(1.0 / (performance_target * a_x * at_centre))
+    row = np.array([[1.0, -float(x_point)]])
+    if objective == "bow-msi":
+        return msi, row
+    return control.append(wp, msi), np.vstack([eye, row])

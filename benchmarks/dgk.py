@@ -1,0 +1,114 @@
+"""Benchmark: D–G–K (real parameters as real) against complex-cover D–K on the WPC design.
+
+Cases (wpc86 at 41 kn, NATO sea state 5, the CLI's default weights):
+
+1. ``--uncertainty 0.4`` (where the real parameters set the peak): complex-cover D–K
+   and D–G–K, both with the historical design (no roll-off);
+2. ``--uncertainty 0.2`` (the default): complex-cover D–K (historical, no roll-off),
+   D–G–K with the static-stability roll-off (what ``ridecontrol design --real mixed``
+   saves), and the tuned PD on the same weighted plant.
+
+For each controller it prints the final mixed-μ analysis (RS, NP, RP upper bounds),
+the controller order, the 256-vertex check and the zero-frequency heave/pitch gains
+as fractions of C33/C55. Wall times are of this 2-core machine under whatever load it
+carries (printed, not asserted).
+
+Usage::
+
+    PYTHONPATH=src .venv/bin/python benchmarks/dgk.py [--json out/dgk.json] [--case 0.4|0.2|all]
+"""
+
+from __future__ import annotations
+
+import os
+
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import time  # noqa: E402
+
+from ridecontrol import load_vessel  # noqa: E402
+from ridecontrol.constants import knots_to_ms  # noqa: E402
+from ridecontrol.io import write_text  # noqa: E402
+from ridecontrol.robust.design import (default_rolloff, design_case, design_frequency_grid,  # noqa: E402
+                                       design_mu_controller, mu_analysis, static_gain_check, vertex_check,
+                                       weighted_generalised_plant)
+from ridecontrol.uncertainty import uncertain_plant  # noqa: E402
+from ridecontrol.waves import nato_sea_state  # noqa: E402
+
+
+def _case():
+    sea = nato_sea_state(5)
+    return design_case(load_vessel("wpc86"), knots_to_ms(41.0), sea.hs, sea.tp, sea_state_number=5)
+
+
+def _mu_row(label: str, case, uncertainty: float, real: str, rolloff: bool) -> dict:
+    t0 = time.perf_counter()
+    res = design_mu_controller(case, uncertainty=uncertainty, real=real,
+                               rolloff=default_rolloff(case) if rolloff else None,
+                               max_iter=6 if real == "mixed" else 3)
+    peaks = res.peaks()
+    return {"label": label, "uncertainty": uncertainty, "rs": peaks["rs_upper"], "np": peaks["np_upper"],
+            "rp": peaks["rp_upper"], "rp_lower": peaks["rp_lower"], "order": res.controller.order,
+            "dk_order": res.controller.metadata["dk_controller_order"],
+            "unstable_vertices": res.vertices.n_unstable, "static": res.controller.metadata["static_gain"],
+            "wall_s": time.perf_counter() - t0}
+
+
+def _pd_row(case, uncertainty: float) -> dict:
+    from ridecontrol.baseline import tune_baseline
+
+    t0 = time.perf_counter()
+    gp = weighted_generalised_plant(case, uncertainty=uncertainty)
+    tuned = tune_baseline(gp, "pd", name="pd")
+    mu = mu_analysis(gp, gp.scaled_controller(tuned.controller.system), design_frequency_grid(case.coefficients,
+                                                                                             case.band))
+    vertices = vertex_check(uncertain_plant(gp.box), tuned.controller.system)
+    return {"label": "tuned PD", "uncertainty": uncertainty, "rs": float(mu["rs_upper"].max()),
+            "np": float(mu["np_upper"].max()), "rp": float(mu["rp_upper"].max()),
+            "rp_lower": float(mu["rp_lower"].max()), "order": tuned.controller.order, "dk_order": None,
+            "unstable_vertices": vertices.n_unstable,
+            "static": static_gain_check(tuned.controller.system, case.coefficients),
+            "wall_s": time.perf_counter() - t0}
+
+
+def _print(row: dict) -> None:
+    st = row["static"]
+    print(f"  {row['label']:<34} RS {row['rs']:.4f}  NP {row['np']:.4f}  RP {row['rp']:.4f} "
+          f"(lower {row['rp_lower']:.4f})  order {row['order']}"
+          + (f" (from {row['dk_order']})" if row["dk_order"] else "")
+          + f"  vertices unstable {row['unstable_vertices']}/256  K(0): heave {100 * st['heave_fraction']:+.1f} % C33, "
+          f"pitch {100 * st['pitch_fraction']:+.1f} % C55  [{row['wall_s']:.0f} s]", flush=True)
+
+
+def main() -> None:
+    """Run the cases and print (optionally save) the comparison."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", default=None, help="write the rows as JSON here")
+    parser.add_argument("--case", default="all", choices=["0.4", "0.2", "all"])
+    args = parser.parse_args()
+    case = _case()
+    rows: list[dict] = []
+    if args.case in ("0.4", "all"):
+        print("wpc86, 41 kn, SSN 5, uncertainty +-40 %:")
+        for row in (_mu_row("complex-cover D-K", case, 0.4, "complex-cover", False),
+                    _mu_row("D-G-K (mixed)", case, 0.4, "mixed", False)):
+            _print(row)
+            rows.append(row)
+        cc, dgk = rows[-2]["rp"], rows[-1]["rp"]
+        print(f"  D-G-K lowers the RP mixed mu by {100 * (1 - dgk / cc):.1f} % (must show >= 5 %)")
+    if args.case in ("0.2", "all"):
+        print("wpc86, 41 kn, SSN 5, uncertainty +-20 %:")
+        for row in (_mu_row("complex-cover D-K", case, 0.2, "complex-cover", False),
+                    _mu_row("D-G-K (mixed) + static roll-off", case, 0.2, "mixed", True),
+                    _pd_row(case, 0.2)):
+            _print(row)
+            rows.append(row)
+    if args.json:
+        write_text(json.dumps(rows, indent=1), args.json)
+
+
+if __name__ == "__main__":
+    main()

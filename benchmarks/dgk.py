@@ -44,16 +44,40 @@ def _case():
     return design_case(load_vessel("wpc86"), knots_to_ms(41.0), sea.hs, sea.tp, sea_state_number=5)
 
 
-def _mu_row(label: str, case, uncertainty: float, real: str, rolloff: bool) -> dict:
+def _design(case, uncertainty: float, real: str, rolloff: bool):
+    return design_mu_controller(case, uncertainty=uncertainty, real=real,
+                                rolloff=default_rolloff(case) if rolloff else None,
+                                max_iter=6 if real == "mixed" else 3)
+
+
+def _mu_row(label: str, case, uncertainty: float, real: str, rolloff: bool) -> tuple[dict, object]:
     t0 = time.perf_counter()
-    res = design_mu_controller(case, uncertainty=uncertainty, real=real,
-                               rolloff=default_rolloff(case) if rolloff else None,
-                               max_iter=6 if real == "mixed" else 3)
+    res = _design(case, uncertainty, real, rolloff)
+    return _row(label, res, uncertainty, time.perf_counter() - t0), res
+
+
+def _row(label: str, res, uncertainty: float, wall: float) -> dict:
     peaks = res.peaks()
     return {"label": label, "uncertainty": uncertainty, "rs": peaks["rs_upper"], "np": peaks["np_upper"],
             "rp": peaks["rp_upper"], "rp_lower": peaks["rp_lower"], "order": res.controller.order,
             "dk_order": res.controller.metadata["dk_controller_order"],
             "unstable_vertices": res.vertices.n_unstable, "static": res.controller.metadata["static_gain"],
+            "wall_s": wall}
+
+
+def _at_order(label: str, res, order: int, case, uncertainty: float) -> dict:
+    """The design's controller balanced-truncated to ``order`` and re-analysed (μ, vertices, K(0))."""
+    import control
+
+    t0 = time.perf_counter()
+    gp = res.generalised_plant
+    K = control.balred(res.controller.system, order, method="truncate")
+    mu = mu_analysis(gp, gp.scaled_controller(K), design_frequency_grid(case.coefficients, case.band))
+    vertices = vertex_check(uncertain_plant(gp.box), K)
+    return {"label": label, "uncertainty": uncertainty, "rs": float(mu["rs_upper"].max()),
+            "np": float(mu["np_upper"].max()), "rp": float(mu["rp_upper"].max()),
+            "rp_lower": float(mu["rp_lower"].max()), "order": int(K.nstates), "dk_order": None,
+            "unstable_vertices": vertices.n_unstable, "static": static_gain_check(K, case.coefficients),
             "wall_s": time.perf_counter() - t0}
 
 
@@ -93,17 +117,19 @@ def main() -> None:
     rows: list[dict] = []
     if args.case in ("0.4", "all"):
         print("wpc86, 41 kn, SSN 5, uncertainty +-40 %:")
-        for row in (_mu_row("complex-cover D-K", case, 0.4, "complex-cover", False),
-                    _mu_row("D-G-K (mixed)", case, 0.4, "mixed", False)):
+        for row, _res in (_mu_row("complex-cover D-K", case, 0.4, "complex-cover", False),
+                          _mu_row("D-G-K (mixed)", case, 0.4, "mixed", False)):
             _print(row)
             rows.append(row)
         cc, dgk = rows[-2]["rp"], rows[-1]["rp"]
         print(f"  D-G-K lowers the RP mixed mu by {100 * (1 - dgk / cc):.1f} % (must show >= 5 %)")
     if args.case in ("0.2", "all"):
         print("wpc86, 41 kn, SSN 5, uncertainty +-20 %:")
-        for row in (_mu_row("complex-cover D-K", case, 0.2, "complex-cover", False),
-                    _mu_row("D-G-K (mixed) + static roll-off", case, 0.2, "mixed", True),
-                    _pd_row(case, 0.2)):
+        cc, _ = _mu_row("complex-cover D-K", case, 0.2, "complex-cover", False)
+        dgk, res = _mu_row("D-G-K (mixed) + static roll-off", case, 0.2, "mixed", True)
+        extra = [] if dgk["order"] == cc["order"] else [
+            _at_order(f"  same, truncated to order {cc['order']}", res, cc["order"], case, 0.2)]
+        for row in [cc, dgk, *extra, _pd_row(case, 0.2)]:
             _print(row)
             rows.append(row)
     if args.json:

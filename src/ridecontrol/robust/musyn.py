@@ -1,4 +1,4 @@
-"""D–K μ-synthesis that keeps the best iterate.
+"""D–K (and D–G–K) μ-synthesis that keeps the best iterate.
 
 Generalised plant convention
 ----------------------------
@@ -33,6 +33,12 @@ Iteration
    block's is 1) is fitted by a stable, minimum-phase, biproper ``D_i(s)`` of
    automatically selected order (:func:`ridecontrol.robust.dfit.fit_dscale`),
    weighted by the μ curve so the fit is tight where μ is near its peak.
+3a. **D–G step** (``real="mixed"`` with real scalar blocks: D–G–K): the mixed-μ
+   certificates of the iterate give, per real block, a disc through ±1 that covers
+   its interval; its centre and radius are fitted by stable rational functions, the
+   real channels of the plant are closed through them (:mod:`ridecontrol.robust.dgk`)
+   and the D scales of the transformed loop are fitted as in 3. The next K-step runs
+   on that plant (on ``g_candidates`` variants; the best loop is kept).
 4. **Over-relaxation**: after an iteration that lowered the peak, the data fitted
    are ``d_k (d_k/d_{k−1})^β`` (``relaxation = β``, backtracked when it would spoil
    the current loop's scaled peak by more than ``relaxation_slack``). Classical D–K
@@ -507,9 +513,11 @@ def musyn(P: control.StateSpace, nmeas: int, ncon: int, blocks: Sequence[Sequenc
     max_iter : int
         Maximum number of K-steps (the first uses D = I).
     real : {"complex-cover", "mixed"}
-        ``"complex-cover"``: real blocks are treated as complex throughout.
-        ``"mixed"``: the D-step uses the complex cover, but each iterate is
-        evaluated, and the best one chosen, by the mixed real/complex μ bounds.
+        ``"complex-cover"``: real blocks are treated as complex throughout (D–K).
+        ``"mixed"``: D–G–K — the K-steps after the first use the mixed-μ D–G
+        scalings of the real scalar blocks (module docs, step 3a), and each iterate
+        is evaluated, and the best one chosen, by the mixed real/complex μ bounds.
+        With no real scalar blocks it is identical to ``"complex-cover"``.
     max_dscale_order : int
         Highest order tried for each D-scale fit.
     dscale_tol : float

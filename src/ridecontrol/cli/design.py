@@ -73,11 +73,23 @@ def _print_rms(case, K, authority) -> None:
 @click.option("--authority-factor", type=float, default=1.5, show_default=True,
               help="Multiplier on the simultaneous force/moment authority in Wr.")
 @click.option("--max-iter", type=int, default=3, show_default=True, help="Maximum D-K iterations.")
+@click.option("--real", "real", type=click.Choice(["complex-cover", "mixed"]), default="complex-cover",
+              show_default=True,
+              help="mu only. complex-cover: D-K with the eight real coefficients covered by complex scalars; "
+                   "mixed: D-G-K with them real (mixed-mu G scalings) and a low-frequency roll-off that keeps "
+                   "the static gains below 10 % of C33/C55 (docs/mu-synthesis.md).")
+@click.option("--objective", type=click.Choice(["motions", "bow-msi"]), default="motions",
+              show_default=True,
+              help="mu only. Performance channel: heave and pitch; the ISO 2631-1 motion-sickness weighted "
+                   "vertical acceleration at --x-point; or both (docs/robust-design.md).")
+@click.option("--x-point", type=float, default=None,
+              help="Longitudinal position [m, forward of the CG] of the MSI channel (default: the bow).")
 @click.option("--output", "-o", type=click.Path(dir_okay=False), required=True, help="Controller NetCDF file.")
 @click.option("--plot/--no-plot", default=True, show_default=True, help="Write the mu plot beside the output.")
 def design(vessel_name: str, speed_kn: float | None, speed: float | None, sea_state: int, hs: float | None,
            tp: float | None, spectrum: str, kind: str, uncertainty: float, performance_target: float,
-           authority_factor: float, max_iter: int, output: str, plot: bool) -> None:
+           authority_factor: float, max_iter: int, real: str, objective: str, x_point: float | None, output: str,
+           plot: bool) -> None:
     """Design the ride controller (mu-synthesis) or a PD/PID baseline and save it."""
     from ..io import output_set
 
@@ -89,7 +101,8 @@ def design(vessel_name: str, speed_kn: float | None, speed: float | None, sea_st
     png = out.with_name(out.stem + "_mu.png")
     with output_set(out.parent, [out, png]) as outputs:
         controller = _design(outputs, out, png, vessel_name, speed_kn, speed, sea_state, hs, tp, spectrum, kind,
-                             uncertainty, performance_target, authority_factor, max_iter, plot)
+                             uncertainty, performance_target, authority_factor, max_iter, real, objective, x_point,
+                             plot)
     click.echo(f"saved {out}" + (f", {png}" if plot else ""))
     click.echo(f"wall time {time.perf_counter() - t0:.1f} s")
 
@@ -115,10 +128,10 @@ def _check_design_options(uncertainty: float, performance_target: float, authori
 
 def _design(outputs, out: Path, png: Path, vessel_name: str, speed_kn, speed, sea_state: int, hs, tp, spectrum: str,
             kind: str, uncertainty: float, performance_target: float, authority_factor: float, max_iter: int,
-            plot: bool):
+            real: str, objective: str, x_point: float | None, plot: bool):
     """Design the controller and write it (and its μ plot) into the staging folder of ``outputs``."""
-    from ..robust.design import (design_frequency_grid, design_mu_controller, mu_analysis, vertex_check,
-                                 weighted_generalised_plant)
+    from ..robust.design import (default_rolloff, design_frequency_grid, design_mu_controller, mu_analysis,
+                                 static_gain_check, vertex_check, weighted_generalised_plant)
     from ..uncertainty import uncertain_plant
 
     case = _case(vessel_name, speed_kn, speed, sea_state, hs, tp, spectrum)
@@ -127,8 +140,14 @@ def _design(outputs, out: Path, png: Path, vessel_name: str, speed_kn, speed, se
           f"({d['spectrum']}); coefficients at encounter frequency {d['design_encounter_omega_rad_s']:.3f} rad/s")
     factor = (authority_factor, authority_factor)
     if kind == "mu":
+        if objective != "motions" and x_point is None:
+            from .. import load_vessel
+
+            x_point = float(load_vessel(vessel_name).x_bow)
         res = design_mu_controller(case, uncertainty=uncertainty, performance_target=performance_target,
-                                   authority_factor=factor, max_iter=max_iter,
+                                   authority_factor=factor, max_iter=max_iter, real=real,
+                                   rolloff=default_rolloff(case) if real == "mixed" else None,
+                                   objective=objective, x_point=x_point,
                                    name=f"{d['vessel']}-{d['speed_ms']:.2f}ms-mu", progress=_echo)
         controller, mu, vertices, gp = res.controller, res.mu, res.vertices, res.generalised_plant
     else:
@@ -147,9 +166,9 @@ def _design(outputs, out: Path, png: Path, vessel_name: str, speed_kn, speed, se
         peaks = {k: float(mu[k].max()) for k in mu.data_vars}
         meta = {**tuned.controller.metadata, **d, "uncertainty": uncertainty, "weights": weights.parameters,
                 "performance_scale": gp.performance_scale,
-                "mu_peaks": peaks, "vertex_check": {"n_vertices": len(vertices.vertices),
-                                                    "n_unstable": vertices.n_unstable,
-                                                    "worst_spectral_abscissa": vertices.worst}}
+                "mu_peaks": peaks, "static_gain": static_gain_check(tuned.controller.system, case.coefficients),
+                "vertex_check": {"n_vertices": len(vertices.vertices), "n_unstable": vertices.n_unstable,
+                                 "worst_spectral_abscissa": vertices.worst}}
         controller = LinearController(tuned.controller.system, name=tuned.controller.name, kind=kind,
                                       metadata=meta)
         click.echo(f"{kind.upper()} gains: kp {meta['kp']}, kd {meta['kd']}, ki {meta['ki']}, tau {meta['tau_s']}")
@@ -161,6 +180,10 @@ def _design(outputs, out: Path, png: Path, vessel_name: str, speed_kn, speed, se
     click.echo(f"  robust performance  mu peak: upper {peaks['rp_upper']:.4f}  lower {peaks['rp_lower']:.4f}")
     click.echo(f"  vertex check: {len(vertices.vertices) - vertices.n_unstable}/{len(vertices.vertices)} vertices "
                f"stable (worst closed-loop max Re = {vertices.worst:.4g} 1/s)")
+    static = controller.metadata["static_gain"]
+    click.echo(f"  static stability: K(0) heave {100 * static['heave_fraction']:+.1f} % of C33, pitch "
+               f"{100 * static['pitch_fraction']:+.1f} % of C55 (limit +-{100 * static['limit']:.0f} %: "
+               f"{'passed' if static['passed'] else 'FAILED'})")
     _print_rms(case, controller.system, case.authority)
     controller.save(outputs.path(out))
     if plot:

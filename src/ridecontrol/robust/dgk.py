@@ -39,7 +39,6 @@ from .blocks import BlockStructure
 from .dfit import DScaleFit, fit_dscale
 from .hinf import lower_lft
 from .lft import block_diagonal, scale_plant
-from .mu_upper import build_scalings, scaling_layout
 from .mussv import MuResult
 
 __all__ = ["CentreFit", "GTransform", "disc_centres", "fit_centres", "transform_response", "transformed_plant",
@@ -90,9 +89,10 @@ def disc_centres(result: MuResult, beta: float) -> np.ndarray:
     numpy.ndarray, shape (k, n_real)
         ``g_i = Ĝ_ii / β`` per frequency and real scalar block.
     """
-    structure = result.structure
-    sc = build_scalings(np.asarray(result.scaling_params), scaling_layout(structure))
-    cols = [sc.G[:, b.col_start, b.row_start].real for b in scalar_real_blocks(structure)]
+    # result.G is scale-free (the certificate of M/μ̄ at each frequency), so Ĝ = G μ̄ whatever
+    # scale mussv solved the problem at.
+    G = np.asarray(result.G) * np.asarray(result.upper)[:, None, None]
+    cols = [G[:, b.col_start, b.row_start].real for b in scalar_real_blocks(result.structure)]
     return np.stack(cols, axis=1) / beta
 
 

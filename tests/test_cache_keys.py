@@ -297,16 +297,16 @@ def test_table4_on_an_existing_outdir_with_other_options_recomputes(synthetic_hy
     shutil.copy(synthetic_hydro_file, "syn.nc")
     seed_design_cache("syn.nc", [30.0, 41.0], "cache")
     common = ["table4", "--vessel", "syn.nc", "--design-cache", "cache", "--outdir", "t4", "--jobs", "1"]
-    first = CliRunner().invoke(cli, [*common, "--cases", "4:30", "--duration", "60"])
+    first = CliRunner().invoke(cli, [*common, "--cases", "4:30", "--duration", "100"])
     assert first.exit_code == 0, first.output
-    second = CliRunner().invoke(cli, [*common, "--cases", "4:30,5:41", "--duration", "90", "--seed", "7",
+    second = CliRunner().invoke(cli, [*common, "--cases", "4:30,5:41", "--duration", "110", "--seed", "7",
                                       "--allocator", "pinv"])
     assert second.exit_code == 0, second.output
     assert "ssn4_30.00kn" in second.output and "computing it again" in second.output
     with xr.open_dataset("t4/table4.nc") as ds:
-        assert (float(ds.attrs["duration"]), int(ds.attrs["seed"])) == (90.0, 7)
+        assert (float(ds.attrs["duration"]), int(ds.attrs["seed"])) == (110.0, 7)
         assert ds.attrs["allocator"] == "PseudoInverseAllocator" and ds.sizes["case"] == 2
-        assert '"duration": 90.0' in ds.attrs["options_json"]
+        assert '"duration": 110.0' in ds.attrs["options_json"]
 
 
 def test_every_cached_value_round_trips_exactly(vessel):

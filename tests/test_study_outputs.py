@@ -24,7 +24,7 @@ def workdir(tmp_path, synthetic_hydro_file, monkeypatch):
 
 
 def table4(*args):
-    return CliRunner().invoke(cli, ["table4", "--vessel", "syn.nc", "--design-cache", "cache", "--duration", "60",
+    return CliRunner().invoke(cli, ["table4", "--vessel", "syn.nc", "--design-cache", "cache", "--duration", "100",
                                     "--jobs", "1", *args])
 
 

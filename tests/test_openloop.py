@@ -36,14 +36,24 @@ def test_modal_propagation_equals_plain_recursion():
 
 @pytest.mark.parametrize("number,speed", [(4, 10.0), (5, 21.1), (6, 10.0), (6, 21.1)])
 def test_simulated_rms_matches_frequency_domain_synthetic(synthetic_hydro, number, speed):
-    # A one-hour record of the linear model has the RMS the RAOs and spectrum predict (3 %).
+    # A one-hour record of the constant-coefficient model (paper eq. 5) has the RMS its RAOs and the spectrum
+    # predict (3 %).
     vessel = Vessel("synthetic", synthetic_hydro)
     scenario = Scenario(nato_sea_state(number), speed, duration=3600.0, seed=3, dt=0.05)
     coeffs = design_coefficients(vessel, scenario)
-    stats = motion_statistics(simulate_open_loop(vessel, scenario, coeffs))
+    stats = motion_statistics(simulate_open_loop(vessel, scenario, coeffs, plant="constant"))
     pred = predicted_rms(vessel, scenario.wave_spectrum(), speed, coeffs)
     for q in ("heave", "pitch", "heave_acceleration", "pitch_acceleration"):
         assert float(stats["value"].sel(quantity=q, statistic="rms")) == pytest.approx(pred[q], rel=0.03), q
+
+
+def test_memory_fit_of_non_causal_data_is_reported(synthetic_hydro, tmp_path, monkeypatch):
+    # The analytic fixture's A(ω) and B(ω) are not Kramers–Kronig consistent (B ∝ ω/(1 + 0.2ω²) with an
+    # unrelated A), so no causal system reproduces them within 3 %: the fit says so instead of passing silently.
+    monkeypatch.setenv("RIDECONTROL_CACHE", str(tmp_path))
+    vessel = Vessel("synthetic", synthetic_hydro)
+    with pytest.warns(RuntimeWarning, match="Kramers"):
+        vessel.radiation_model(10.0)
 
 
 def test_same_seed_identical_result(synthetic_hydro):

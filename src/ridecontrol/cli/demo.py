@@ -13,6 +13,7 @@ from ..io import save_figure, write_netcdf, write_text
 from ..metrics.tables import to_csv, to_markdown, to_text
 from ..plots.timeseries import ACTUATOR_PANELS, MOTION_PANELS, plot_panels
 from ..simulation.closedloop import LoopSettings
+from ..simulation.plant import PLANT_KINDS
 from ..simulation.scenario import Scenario
 from ..study.controllers import DesignPoint, cached_controllers
 from ..study.evaluation import ALLOCATORS, AllocatorChoice
@@ -34,7 +35,9 @@ from ..waves.spectra import nato_sea_state
               show_default=True, help="Designed controllers are cached here and reused.")
 @click.option("--plot-window", nargs=2, type=float, default=(100.0, 200.0), show_default=True,
               help="Time window of the figures [s].")
-def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window) -> None:
+@click.option("--plant", "plant_kind", type=click.Choice(PLANT_KINDS), default="memory", show_default=True,
+              help="Time-domain plant: memory (Cummins, frequency-dependent) or constant (paper eq. 5).")
+def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window, plant_kind) -> None:
     """The paper's case on the default vessel: SSN 5, head seas, 41 kn; μ vs PD vs uncontrolled."""
     t0 = time.perf_counter()
     out = Path(outdir)
@@ -54,7 +57,7 @@ def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window) -> 
     if ga:
         specs.append(RunSpec("mu+ga", mu, AllocatorChoice(ALLOCATORS["ga"], (("seed", seed),))))
     settings = LoopSettings()
-    result = compare(vessel, scenario, specs, settings, say=click.echo)
+    result = compare(vessel, scenario, specs, settings, say=click.echo, plant=plant_kind)
     headers, rows = comparison_rows(result.summary, runs=tuple(s.label for s in specs if s.label != "mu+ga"))
     write_netcdf(result.summary, out / "paper_case_summary.nc")
     write_text(to_csv(headers, rows), out / "paper_case.csv")
@@ -62,13 +65,13 @@ def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window) -> 
     for label, run in result.runs.items():
         write_netcdf(run.dataset, out / "runs" / f"{label.replace('+', '_')}.nc")
     motion_runs = {k: result.runs[k].dataset for k in ("none", "pd", "pd-rms", "mu")}
-    title = f"wpc86, SSN 5, {speed / KNOT:.0f} kn, head seas, seed {seed}"
+    title = f"wpc86, SSN 5, {speed / KNOT:.0f} kn, head seas, seed {seed}, {plant_kind} plant"
     save_figure(plot_panels(motion_runs, MOTION_PANELS, window=tuple(plot_window), title=title),
                 out / "fig10_motions.png")
     save_figure(plot_panels({k: result.runs[k].dataset for k in ("pd", "pd-rms", "mu")}, ACTUATOR_PANELS,
                             window=tuple(plot_window), title=title), out / "fig11_actuators.png")
     click.echo("")
-    click.echo(f"Paper's case, {duration:.0f} s record (statistics after {result.summary.attrs['start_time']:.0f} s):")
+    click.echo(f"Paper's case on the {plant_kind} plant, {duration:.0f} s record (statistics after {result.summary.attrs['start_time']:.0f} s):")
     click.echo(to_text(headers, rows))
     click.echo("pd: tuned on the μ design's weighted H∞ objective; pd-rms: tuned for the least RMS motion in this "
                "sea with the μ controller's RMS actuator demand as budget.")

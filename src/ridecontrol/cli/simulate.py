@@ -18,6 +18,7 @@ from ..plots.rao import plot_raos
 from ..plots.timeseries import ACTUATOR_PANELS, MOTION_PANELS, plot_panels
 from ..simulation.closedloop import LoopSettings
 from ..simulation.frequency_domain import predicted_rms
+from ..simulation.plant import PLANT_KINDS
 from ..simulation.results import to_model_scale
 from ..simulation.scenario import Scenario, design_coefficients
 from ..study.controllers import DesignPoint, cached_controllers
@@ -49,10 +50,12 @@ DEFAULT_CACHE = ".ridecontrol/controllers"
               help="NetCDF result; figures and tables are written beside it.")
 @click.option("--plot-window", type=float, default=120.0, show_default=True,
               help="Length of the time window shown in the time-history figures [s].")
+@click.option("--plant", "plant_kind", type=click.Choice(PLANT_KINDS), default="memory", show_default=True,
+              help="Time-domain plant: memory (Cummins, frequency-dependent) or constant (paper eq. 5).")
 @click.option("--progress/--no-progress", default=True, show_default=True)
 def simulate(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model_scale, duration, dt, seed,
              controller_kind, controller_file, allocator_name, control_rate, sensor_noise, design_cache, output,
-             plot_window, progress) -> None:
+             plot_window, plant_kind, progress) -> None:
     """Simulate the vessel in irregular head seas and print its motion statistics."""
     vessel = load_vessel(vessel_name)
     sea = resolve_sea_input(vessel, sea_state, hs, tp, speed_kn, speed_ms, model_scale)
@@ -68,9 +71,11 @@ def simulate(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model
         settings.steps_per_control(scenario.dt)
     coeffs = design_coefficients(vessel, scenario)
     run = run_controller(vessel, scenario, controller, AllocatorChoice(ALLOCATORS[allocator_name]), settings,
-                         coefficients=coeffs, show_progress=progress)
+                         coefficients=coeffs, show_progress=progress, plant=plant_kind)
     result = run.dataset
-    predicted = predicted_rms(vessel, scenario.wave_spectrum(), scenario.speed, coeffs) if controller is None else None
+    # The frequency-domain prediction of the plant flown: data A(ω), B(ω) for memory, frozen ones for constant.
+    predicted = (predicted_rms(vessel, scenario.wave_spectrum(), scenario.speed,
+                               coeffs if plant_kind == "constant" else None) if controller is None else None)
     stats = motion_statistics(result)
     headers, rows = metrics_rows(stats, predicted, sea.scale)
     scaled = to_model_scale(result, sea.scale.ratio)
@@ -90,7 +95,8 @@ def simulate(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model
     raos = {"frequency-dependent": vessel.raos(grid, scenario.speed),
             "constant coefficients": vessel.raos(grid, scenario.speed, coefficients=coeffs)}
     save_figure(plot_raos(raos, lwl=vessel.lwl, title=title), out.with_name(out.stem + "_rao.png"))
-    click.echo(title + ("" if controller is None else f"; controller {controller.name}, allocator {allocator_name}"))
+    click.echo(title + f", {plant_kind} plant"
+               + ("" if controller is None else f"; controller {controller.name}, allocator {allocator_name}"))
     click.echo(to_text(headers, rows))
     if controller is not None:
         click.echo(f"driving energy {float(result['driving_energy'][-1]) / 1e3:.4g} kJ; "

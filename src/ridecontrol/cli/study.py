@@ -10,6 +10,7 @@ from ..constants import KNOT
 from ..errors import InputError
 from ..io import write_netcdf, write_text
 from ..metrics.tables import to_csv, to_markdown, to_text
+from ..simulation.plant import PLANT_KINDS
 from ..simulation.scenario import Scenario
 from ..study.controllers import DesignPoint, cached_controllers
 from ..study.evaluation import ALLOCATORS, AllocatorChoice
@@ -61,7 +62,10 @@ def parse_cases(text: str | None) -> tuple[GridCase, ...]:
 @click.option("--scheduler", default=None, help="Address of an existing Dask scheduler to run the cases on.")
 @click.option("--design-cache", type=click.Path(file_okay=False), default=".ridecontrol/controllers",
               show_default=True)
-def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, scheduler, design_cache) -> None:
+@click.option("--plant", "plant_kind", type=click.Choice(PLANT_KINDS), default="memory", show_default=True,
+              help="Time-domain plant: memory (Cummins) or constant (paper eq. 5).")
+def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, scheduler, design_cache,
+           plant_kind) -> None:
     """Vertical motions over a grid of sea states × speeds: uncontrolled, PD and μ (resumable)."""
     vessel = load_vessel(vessel_name)
     grid_cases = parse_cases(cases)
@@ -76,7 +80,7 @@ def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, sch
         return {"pd": str(files["pd"]), "pd-rms": str(files["pd-rms"]), "mu": str(files["mu"])}
 
     settings = GridSettings(vessel=vessel_name, duration=duration, seed=seed,
-                            allocator=AllocatorChoice(ALLOCATORS[allocator_name]))
+                            allocator=AllocatorChoice(ALLOCATORS[allocator_name]), plant=plant_kind)
     result = run_grid(grid_cases, controllers_for, settings, outdir, n_jobs=jobs, scheduler=scheduler)
     headers, rows = grid_rows(result)
     out = Path(outdir)
@@ -100,8 +104,10 @@ def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, sch
 @click.option("--outdir", type=click.Path(file_okay=False), default="robustness", show_default=True)
 @click.option("--design-cache", type=click.Path(file_okay=False), default=".ridecontrol/controllers",
               show_default=True)
+@click.option("--plant", "plant_kind", type=click.Choice(PLANT_KINDS), default="memory", show_default=True,
+              help="Time-domain plant: memory (Cummins, refitted per sample) or constant (paper eq. 5).")
 def robustness(vessel_name, samples, seed, wave_seed, uncertainty, duration, speed_kn, sea_state, jobs, outdir,
-               design_cache) -> None:
+               design_cache, plant_kind) -> None:
     """Monte Carlo over the ±uncertainty coefficient box, plus the μ-analysis worst case."""
     from ..study.worst_case import worst_case_delta
 
@@ -115,7 +121,8 @@ def robustness(vessel_name, samples, seed, wave_seed, uncertainty, duration, spe
                f"δ on the box boundary = [{', '.join(f'{d:+.2f}' for d in delta)}]")
     settings = RobustnessSettings(vessel=vessel_name, scenario=Scenario(sea, speed, duration=duration,
                                                                         seed=wave_seed, dt=0.01),
-                                  uncertainty=uncertainty, allocator=AllocatorChoice(ALLOCATORS["exact"]))
+                                  uncertainty=uncertainty, allocator=AllocatorChoice(ALLOCATORS["exact"]),
+                                  plant=plant_kind)
     mc = monte_carlo({k: str(files[k]) for k in ("pd", "pd-rms", "mu")}, settings, n_samples=samples, seed=seed,
                      extra_points={"nominal": [0.0] * 8, "mu_worst": delta}, n_jobs=jobs)
     headers, rows = spread_rows(mc, mc.sel(sample="nominal"))

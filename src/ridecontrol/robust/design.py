@@ -100,8 +100,10 @@ def design_case(vessel, speed: float, hs: float, tp: float, *, spectrum: str = "
     """Design case of a :class:`ridecontrol.vessel.vessel.Vessel` in a head sea.
 
     The constant coefficients are taken at ``design_omega`` (default: the peak of the
-    encounter spectrum, as the paper does); the motion spectra use the same
-    constant-coefficient model the controller is designed on.
+    encounter spectrum, as the paper does), with the fluid-memory fit's static
+    stiffness moved into C (``Vessel.coefficients(..., static_stiffness=True)``);
+    the motion spectra use the same constant-coefficient model the controller
+    is designed on.
 
     Parameters
     ----------
@@ -131,7 +133,9 @@ def design_case(vessel, speed: float, hs: float, tp: float, *, spectrum: str = "
     g = float(getattr(vessel, "g", GRAVITY))
     we_peak = encounter_peak_frequency(spec, speed, sea.peak_frequency, g)
     w_design = we_peak if design_omega is None else require_positive("design_omega", design_omega)
-    coeffs = vessel.coefficients(speed, w_design)
+    # Static stiffness of the fluid-memory fit in C (impedance at w_design unchanged): a design on the
+    # frozen A(w_design) alone misses the low-frequency pitch-stiffness loss and diverges on the real plant.
+    coeffs = vessel.coefficients(speed, w_design, static_stiffness=True)
     lo, hi = vessel.omega_range
     omega = np.linspace(max(lo, 0.25 * sea.peak_frequency), min(hi, 4.0 * sea.peak_frequency), 600)
     rao = vessel.raos(omega, speed, coefficients=coeffs)

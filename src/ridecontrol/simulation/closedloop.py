@@ -7,8 +7,13 @@ rate → allocator → servos (lag, angle and rate limits) → lift from the
 The vessel is linear, so its state is split as in paper eq. 6: the wave-driven
 part ``x2`` is computed for the whole record at once (exact first-order hold),
 and only the control-driven part ``x1`` is stepped in the loop (zero-order hold
-of the actuator force over one integration step). Controllers, allocators and
-servos are objects passed in.
+of the actuator force over one integration step). The servo between two
+control instants depends only on the commanded angles, so the loop advances
+``x1`` one control period at a time with the lifted matrices (Φᵐ and
+Φ^{m−1−i}Γ); the control-driven states of every integration step are then
+recomputed in one pass. This keeps the loop's cost independent of the plant's
+order (the fluid-memory plant has radiation states). Controllers, allocators
+and servos are objects passed in.
 """
 
 from __future__ import annotations
@@ -26,9 +31,9 @@ from ..controller import LinearController
 from ..errors import InputError, UnstableSystemError
 from ..vessel.statespace import HeavePitchCoefficients
 from ..vessel.vessel import Vessel
-from .plant import LinearPlant, first_order_hold, propagate_linear, zero_order_hold
+from .plant import FirstOrderHold, LinearPlant, first_order_hold, propagate_linear, zero_order_hold
 from .results import motion_dataset
-from .scenario import Scenario, design_coefficients, wave_forcing
+from .scenario import Scenario, design_coefficients, flown_plant, wave_forcing
 
 
 class Servo(Protocol):
@@ -162,7 +167,7 @@ def simulate_closed_loop(vessel: Vessel, scenario: Scenario, controller: LinearC
                          settings: LoopSettings = LoopSettings(),
                          coefficients: HeavePitchCoefficients | None = None,
                          true_coefficients: HeavePitchCoefficients | None = None,
-                         show_progress: bool = False) -> ClosedLoopRun:
+                         show_progress: bool = False, plant: str | LinearPlant = "memory") -> ClosedLoopRun:
     """Simulate the vessel with a ride control system in irregular head seas.
 
     Parameters
@@ -183,10 +188,15 @@ def simulate_closed_loop(vessel: Vessel, scenario: Scenario, controller: LinearC
     coefficients : HeavePitchCoefficients, optional
         Nominal constant coefficients; default: at the encounter-spectrum peak.
     true_coefficients : HeavePitchCoefficients, optional
-        Coefficients of the simulated vessel if they differ from the nominal
-        ones (robustness studies); the wave force stays nominal.
+        Coefficients of the simulated ``constant`` plant if they differ from
+        the nominal ones (robustness studies); the wave force stays nominal.
+        For a perturbed fluid-memory vessel pass the plant object instead
+        (:func:`ridecontrol.simulation.scenario.memory_plant`).
     show_progress : bool
         Show a progress bar.
+    plant : str or LinearPlant
+        ``"memory"`` (Cummins, frequency-dependent; default), ``"constant"``
+        (paper eq. 5) or a plant object.
 
     Returns
     -------
@@ -198,12 +208,17 @@ def simulate_closed_loop(vessel: Vessel, scenario: Scenario, controller: LinearC
     """
     start = time.perf_counter()
     nominal = coefficients if coefficients is not None else design_coefficients(vessel, scenario)
-    plant = LinearPlant.from_coefficients(true_coefficients if true_coefficients is not None else nominal)
+    kind = plant if isinstance(plant, str) else "custom"
+    if true_coefficients is not None and kind != "constant":
+        raise InputError("true_coefficients", "perturbed coefficients define a constant plant: pass "
+                                              "plant='constant', or a perturbed plant object")
+    if isinstance(plant, str):
+        plant = flown_plant(vessel, scenario, plant, true_coefficients if true_coefficients is not None else nominal)
     forcing = wave_forcing(vessel, scenario)
     dt = scenario.dt
     n = forcing.time.size
     wave_states = propagate_linear(first_order_hold(plant.a, plant.b_wave, dt), forcing.force,
-                                   np.zeros(plant.n_states))
+                                   np.zeros(plant.n_states), output=plant.motion_output())
     if controller is None:
         control_states = np.zeros_like(wave_states)
         log = _idle_log(n)
@@ -215,10 +230,11 @@ def simulate_closed_loop(vessel: Vessel, scenario: Scenario, controller: LinearC
         control_states, log = _run_loop(plant, wave_states, controller, allocator, servo, settings, dt,
                                         show_progress)
         label = controller.name
-    states = wave_states + control_states
+    outputs = wave_states + control_states
     control_force = np.stack([log["achieved_force"], log["achieved_moment"]], axis=1)
-    acc = plant.accelerations(states, forcing.force, control_force)
-    ds = motion_dataset(vessel, scenario, nominal, forcing, states, acc, controller=label)
+    acc = plant.accelerations_from_output(outputs, forcing.force, control_force)
+    states = outputs[:, :4]
+    ds = motion_dataset(vessel, scenario, nominal, forcing, states, acc, controller=label, plant=kind)
     ds = _add_actuator_log(ds, log, settings, allocator, controller)
     return ClosedLoopRun(ds, time.perf_counter() - start, float(log["allocation_seconds"]))
 
@@ -277,12 +293,8 @@ def _run_loop(plant: LinearPlant, wave_states: np.ndarray, controller: LinearCon
     actuators = allocator.actuators
     n = wave_states.shape[0]
     every = settings.steps_per_control(dt)
-    if plant.n_states != 4:
-        raise InputError("plant", "the closed loop steps the four heave/pitch states only")
     phi, gamma = zero_order_hold(plant.a, plant.b_control, dt)
-    # Plain Python floats in the hot loop: 4-state updates are faster than numpy calls.
-    phi_rows = [tuple(float(v) for v in row) for row in phi]
-    gam_rows = [tuple(float(v) for v in row) for row in gamma]
+    lift_phi, lift_gamma = _lifted(phi, gamma, every)
     runner = DiscreteController(controller, settings.control_dt)
     rng = np.random.default_rng(settings.noise_seed)
     noise = rng.normal(size=(n // every + 1, 2)) * np.array([settings.heave_noise, settings.pitch_noise])
@@ -292,52 +304,61 @@ def _run_loop(plant: LinearPlant, wave_states: np.ndarray, controller: LinearCon
     angles = tuple(float(a) for a in rest)
     servo_step = scalar_servo_stepper(servo, dt)
     log = {name: np.empty(n) for name in _LOG_UNITS}
-    control_states = np.zeros((n, 4))
-    xc = [0.0, 0.0, 0.0, 0.0]
-    demand = (0.0, 0.0)
-    commanded = rest
+    xc = np.zeros(plant.n_states)
     energy = 0.0
-    last_angles = rest
+    last_angles = commanded = rest
     alloc_seconds, calls, unreachable = 0.0, 0, 0
     force_of = actuators.force_moment_of
     energy_of = actuators.energy_of
     bar = _bar(show_progress, n)
-    for k in range(n):
-        if k % every == 0:
-            y = np.array([wave_states[k, 2] + xc[2], wave_states[k, 3] + xc[3]]) + noise[k // every]
-            u = runner.step(y)
-            demand = (float(u[0]), float(u[1]))
-            t0 = time.perf_counter()
-            # Paper eq. 26: the rate limit binds successive allocations α(k) → α(k+1); the servo then
-            # follows the commanded angles with its own lag and rate limit.
-            result = allocator.allocate((f_rest + demand[0], m_rest + demand[1]), commanded, settings.control_dt)
-            alloc_seconds += time.perf_counter() - t0
-            calls += 1
-            unreachable += not result.reachable
-            commanded = result.angles
-            energy += energy_of(last_angles, angles[0], angles[1], angles[2], settings.control_dt)
-            last_angles = angles
-            if bar is not None and calls % 200 == 0:
-                bar.update(200 * every)
-        f, m = force_of(angles[0], angles[1], angles[2])
-        f, m = f - f_rest, m - m_rest
-        log["fin_angle"][k], log["flap_angle"][k], log["tab_angle"][k] = angles
-        log["demanded_force"][k], log["demanded_moment"][k] = demand
-        log["achieved_force"][k], log["achieved_moment"][k] = f, m
-        log["driving_energy"][k] = energy
-        control_states[k] = xc
-        x0, x1, x2, x3 = xc
-        xc = [r[0] * x0 + r[1] * x1 + r[2] * x2 + r[3] * x3 + g[0] * f + g[1] * m
-              for r, g in zip(phi_rows, gam_rows)]
-        if k < n - 1:
-            angles = servo_step(angles, commanded)
+    for k0 in range(0, n, every):
+        y = np.array([wave_states[k0, 2] + xc[2], wave_states[k0, 3] + xc[3]]) + noise[k0 // every]
+        u = runner.step(y)
+        demand = (float(u[0]), float(u[1]))
+        t0 = time.perf_counter()
+        # Paper eq. 26: the rate limit binds successive allocations α(k) → α(k+1); the servo then
+        # follows the commanded angles with its own lag and rate limit.
+        result = allocator.allocate((f_rest + demand[0], m_rest + demand[1]), commanded, settings.control_dt)
+        alloc_seconds += time.perf_counter() - t0
+        calls += 1
+        unreachable += not result.reachable
+        commanded = result.angles
+        energy += energy_of(last_angles, angles[0], angles[1], angles[2], settings.control_dt)
+        last_angles = angles
+        stop = min(k0 + every, n)
+        for k in range(k0, stop):
+            f, m = force_of(angles[0], angles[1], angles[2])
+            log["fin_angle"][k], log["flap_angle"][k], log["tab_angle"][k] = angles
+            log["demanded_force"][k], log["demanded_moment"][k] = demand
+            log["achieved_force"][k], log["achieved_moment"][k] = f - f_rest, m - m_rest
+            log["driving_energy"][k] = energy
+            if k < n - 1:
+                angles = servo_step(angles, commanded)
+        if stop - k0 == every:
+            block = np.stack([log["achieved_force"][k0:stop], log["achieved_moment"][k0:stop]], axis=1)
+            xc = lift_phi @ xc + lift_gamma @ block.ravel()
+        if bar is not None and calls % 200 == 0:
+            bar.update(200 * every)
     if bar is not None:
         bar.close()
+    forces = np.stack([log["achieved_force"], log["achieved_moment"]], axis=1)
+    hold = FirstOrderHold(phi=phi, gamma0=gamma, gamma1=np.zeros_like(gamma), dt=dt)
+    control_states = propagate_linear(hold, forces, np.zeros(plant.n_states), output=plant.motion_output())
     log["rest_force"], log["rest_moment"] = f_rest, m_rest
     log["allocation_seconds"] = alloc_seconds
     log["allocation_calls"] = calls
     log["unreachable_steps"] = unreachable
     return control_states, log
+
+
+def _lifted(phi: np.ndarray, gamma: np.ndarray, steps: int) -> tuple[np.ndarray, np.ndarray]:
+    """``x[k+m] = Φᵐ x[k] + Σ_i Φ^{m−1−i} Γ f[k+i]`` as (Φᵐ, [Φ^{m−1}Γ … Γ]) acting on the stacked f."""
+    blocks = []
+    power = np.eye(phi.shape[0])
+    for _ in range(steps):
+        blocks.insert(0, power @ gamma)
+        power = phi @ power
+    return power, np.concatenate(blocks, axis=1)
 
 
 def _add_actuator_log(ds: xr.Dataset, log: dict, settings: LoopSettings, allocator, controller) -> xr.Dataset:

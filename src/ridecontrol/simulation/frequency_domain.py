@@ -14,9 +14,14 @@ from ..vessel.vessel import Vessel
 from ..waves.encounter import encounter_frequency
 
 
-def predicted_rms(vessel: Vessel, spectrum, speed: float, coefficients: HeavePitchCoefficients,
+def predicted_rms(vessel: Vessel, spectrum, speed: float, coefficients: HeavePitchCoefficients | None = None,
                   n_omega: int = 4000) -> dict[str, float]:
-    """RMS of heave, pitch, their rates and accelerations from the constant-coefficient RAOs.
+    """RMS of heave, pitch, their rates and accelerations from the vessel's RAOs.
+
+    With ``coefficients`` the RAOs are those of the constant-coefficient model
+    (the ``constant`` plant); without, those of the frequency-dependent data
+    A(ω_e), B(ω_e), which the fluid-memory plant reproduces. Both include the
+    fixed foils' lift from the relative inflow (:mod:`ridecontrol.vessel.appendages`).
 
     The integral runs over the wave-frequency range of the vessel's data, the
     same band the time-domain simulation uses.
@@ -29,8 +34,8 @@ def predicted_rms(vessel: Vessel, spectrum, speed: float, coefficients: HeavePit
         Wave spectrum S(ω).
     speed : float
         Forward speed [m/s].
-    coefficients : HeavePitchCoefficients
-        Constant coefficients (as in the simulation).
+    coefficients : HeavePitchCoefficients, optional
+        Constant coefficients (as in the constant plant); None: frequency-dependent.
     n_omega : int
         Number of integration points.
 

@@ -1,10 +1,13 @@
 """Linear vessel dynamics for time-domain simulation.
 
 The simulator only needs ``x' = A x + B_w F + B_u u`` with motions read off the
-state. :class:`LinearPlant` is that interface; the constant-coefficient model of
-paper eq. 5 is one instance (:meth:`LinearPlant.from_coefficients`). A
-frequency-dependent (fluid-memory) model would be another instance with extra
-radiation states, the first four states staying ``[ξ3', ξ5', ξ3, ξ5]``.
+state. :class:`LinearPlant` is that interface, with two instances:
+
+* ``constant`` — the constant-coefficient model of paper eq. 5
+  (:meth:`LinearPlant.from_coefficients`);
+* ``memory`` — Cummins' equation with the fitted fluid-memory radiation system
+  (:meth:`LinearPlant.fluid_memory`, docs/fluid-memory.md): the first four
+  states stay ``[ξ3', ξ5', ξ3, ξ5]``, the radiation states follow.
 """
 
 from __future__ import annotations
@@ -14,7 +17,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import expm
 
+from ..vessel.radiation import RadiationModel
 from ..vessel.statespace import HeavePitchCoefficients, state_space_matrices
+
+PLANT_KINDS: tuple[str, ...] = ("memory", "constant")
+"""Names of the time-domain plants: fluid-memory (default) and paper eq. 5."""
 
 
 @dataclass(frozen=True)
@@ -52,6 +59,57 @@ class LinearPlant:
         a, bw, bu = state_space_matrices(coeffs)
         return cls(a=a, b_wave=bw, b_control=bu)
 
+    @classmethod
+    def fluid_memory(cls, mass_matrix: np.ndarray, stiffness: np.ndarray, radiation: RadiationModel,
+                     extra_damping: np.ndarray | None = None) -> "LinearPlant":
+        """Cummins' equation ``(M + A∞) ξ̈ + (B∞ + B_e) ξ̇ + (C + C∞) ξ + μ = F + u``, ``μ = K(s) ξ̇``.
+
+        Parameters
+        ----------
+        mass_matrix : ndarray, shape (2, 2)
+            Rigid-body inertia.
+        stiffness : ndarray, shape (2, 2)
+            Restoring matrix (hydrostatics plus any appendage term).
+        radiation : RadiationModel
+            The fitted radiation system (A∞, constant damping and stiffness, memory part).
+        extra_damping : ndarray, shape (2, 2), optional
+            Damping outside the radiation data (e.g. the fixed foils).
+
+        Returns
+        -------
+        LinearPlant
+            States ``[ξ3', ξ5', ξ3, ξ5, x_r...]``.
+        """
+        ar, br, cr = radiation.memory_statespace()
+        n = 4 + ar.shape[0]
+        inv = np.linalg.inv(mass_matrix + radiation.added_mass_inf)
+        damping = radiation.damping_inf + (0.0 if extra_damping is None else extra_damping)
+        a = np.zeros((n, n))
+        a[:2, :2] = -inv @ damping
+        a[:2, 2:4] = -inv @ (stiffness + radiation.stiffness)
+        a[:2, 4:] = -inv @ cr
+        a[2:4, :2] = np.eye(2)
+        a[4:, 4:] = ar
+        a[4:, :2] = br
+        b = np.zeros((n, 2))
+        b[:2] = inv
+        return cls(a=a, b_wave=b, b_control=b.copy())
+
+    def damping_ratios(self) -> tuple[np.ndarray, np.ndarray]:
+        """Natural frequencies and damping ratios of the plant's modes.
+
+        Returns
+        -------
+        frequencies : ndarray
+            |λ| of each oscillatory mode (Im λ > 0) [rad/s], ascending.
+        ratios : ndarray
+            ζ = −Re λ / |λ| of each.
+        """
+        lam = np.linalg.eigvals(self.a)
+        lam = lam[lam.imag > 1e-9]
+        lam = lam[np.argsort(np.abs(lam))]
+        return np.abs(lam), -lam.real / np.abs(lam)
+
     @property
     def n_states(self) -> int:
         """Number of states."""
@@ -60,6 +118,40 @@ class LinearPlant:
     def is_stable(self) -> bool:
         """Whether every eigenvalue of A has a negative real part."""
         return bool(np.all(np.linalg.eigvals(self.a).real < 0))
+
+    def motion_output(self) -> np.ndarray:
+        """Output matrix of ``[ξ3', ξ5', ξ3, ξ5]`` and the state part of the accelerations ``A[:2] x``.
+
+        Returns
+        -------
+        ndarray, shape (6, n)
+            Rows: the four motion states, then ``A[:2]`` (so that the accelerations are
+            ``y[:, 4:] + F B_w[:2]ᵀ + u B_u[:2]ᵀ``).
+        """
+        return np.vstack([np.eye(self.n_states)[:4], self.a[:2]])
+
+    def accelerations_from_output(self, outputs: np.ndarray, wave: np.ndarray,
+                                  control: np.ndarray | None = None) -> np.ndarray:
+        """Heave and pitch accelerations from :meth:`motion_output` samples and the inputs.
+
+        Parameters
+        ----------
+        outputs : ndarray, shape (m, 6)
+            Samples of ``motion_output() @ x``.
+        wave : ndarray, shape (m, 2)
+            Wave force samples.
+        control : ndarray, shape (m, 2), optional
+            Control force samples.
+
+        Returns
+        -------
+        ndarray, shape (m, 2)
+            ``[ξ3'', ξ5'']``.
+        """
+        acc = outputs[:, 4:6] + _rows_times(wave, self.b_wave[:2])
+        if control is not None:
+            acc = acc + _rows_times(control, self.b_control[:2])
+        return acc
 
     def accelerations(self, states: np.ndarray, wave: np.ndarray, control: np.ndarray | None = None) -> np.ndarray:
         """Heave and pitch accelerations ``(A x + B_w F + B_u u)[:2]`` for each sample.
@@ -159,12 +251,14 @@ def zero_order_hold(a: np.ndarray, b: np.ndarray, dt: float) -> tuple[np.ndarray
 
 
 def propagate_linear(hold: FirstOrderHold, inputs: np.ndarray, x0: np.ndarray,
-                     n_chunks: int = 1, progress=None) -> np.ndarray:
-    """States of a linear system driven by sampled inputs, at C speed.
+                     n_chunks: int = 1, progress=None, output: np.ndarray | None = None) -> np.ndarray:
+    """States (or outputs) of a linear system driven by sampled inputs, at C speed.
 
     The recursion is diagonalised (Φ = V Λ V⁻¹) and each mode filtered with
     :func:`scipy.signal.lfilter`, which is exact up to rounding for a
-    diagonalisable Φ (true for the damped heave/pitch model).
+    diagonalisable Φ (true for the damped heave/pitch model). Of a conjugate
+    pair of modes only one is filtered (the input is real, so the other is its
+    conjugate).
 
     Parameters
     ----------
@@ -178,30 +272,36 @@ def propagate_linear(hold: FirstOrderHold, inputs: np.ndarray, x0: np.ndarray,
         Split the record into this many pieces (to report progress).
     progress : callable, optional
         Called with the number of samples done after each chunk.
+    output : ndarray, shape (p, n), optional
+        Return ``x[k] @ output.T`` instead of the states (cheaper for large n).
 
     Returns
     -------
-    ndarray, shape (m_samples, n)
-        States x[k].
+    ndarray, shape (m_samples, n) or (m_samples, p)
+        States x[k] (or outputs).
     """
     from scipy.signal import lfilter
 
     lam, vecs = np.linalg.eig(hold.phi)
     vinv = np.linalg.inv(vecs)
-    drive = _rows_times(inputs[:-1], hold.gamma0) + _rows_times(inputs[1:], hold.gamma1)
-    modal_drive = _rows_times(drive, vinv)
+    keep = np.flatnonzero(lam.imag >= 0)
+    weight = np.where(np.abs(lam[keep].imag) > 0, 2.0, 1.0)
+    c_out = vecs if output is None else np.asarray(output, dtype=float) @ vecs
+    c_keep = c_out[:, keep] * weight
+    modal_g0, modal_g1 = vinv[keep] @ hold.gamma0, vinv[keep] @ hold.gamma1
+    modal_drive = _rows_times(inputs[:-1], modal_g0) + _rows_times(inputs[1:], modal_g1)
     n_samples = inputs.shape[0]
-    z = np.empty((n_samples, len(lam)), dtype=complex)
-    z[0] = vinv @ x0
+    z = np.empty((n_samples, len(keep)), dtype=complex)
+    z[0] = (vinv @ x0)[keep]
     bounds = np.linspace(1, n_samples, max(1, n_chunks) + 1).astype(int)
     for start, stop in zip(bounds[:-1], bounds[1:]):
-        for i, li in enumerate(lam):
+        for i, li in enumerate(lam[keep]):
             # z[k] = λ z[k-1] + d[k-1]; lfilter's zi carries z[start-1] in.
             z[start:stop, i], _ = lfilter([1.0], [1.0, -li], modal_drive[start - 1:stop - 1, i],
                                           zi=[li * z[start - 1, i]])
         if progress is not None:
             progress(stop - start)
-    return _rows_times(z.real, vecs.real) - _rows_times(z.imag, vecs.imag)
+    return z.real @ c_keep.real.T - z.imag @ c_keep.imag.T
 
 
 def _rows_times(rows: np.ndarray, matrix: np.ndarray) -> np.ndarray:

@@ -31,8 +31,13 @@ _FROUDE_POWER: dict[str, float] = {
 }
 
 
+_MODEL_NAMES = {"constant": "constant-coefficient heave/pitch (paper eq. 5)",
+                "memory": "fluid-memory heave/pitch (Cummins, fitted radiation system)"}
+
+
 def motion_dataset(vessel: Vessel, scenario: Scenario, coeffs: HeavePitchCoefficients, forcing: WaveForcing,
-                   states: np.ndarray, accelerations: np.ndarray, controller: str) -> xr.Dataset:
+                   states: np.ndarray, accelerations: np.ndarray, controller: str,
+                   plant: str = "constant") -> xr.Dataset:
     """Pack time histories of a simulation into a Dataset.
 
     Parameters
@@ -51,6 +56,8 @@ def motion_dataset(vessel: Vessel, scenario: Scenario, coeffs: HeavePitchCoeffic
         ``[ξ3'', ξ5'']`` samples.
     controller : str
         Name of the controller (``"none"`` for open loop).
+    plant : str
+        Time-domain plant flown: ``"memory"``, ``"constant"`` or ``"custom"``.
 
     Returns
     -------
@@ -72,7 +79,7 @@ def motion_dataset(vessel: Vessel, scenario: Scenario, coeffs: HeavePitchCoeffic
     attrs.update({
         "vessel": vessel.name, "controller": controller, "x_bow": vessel.x_bow, "x_stern": vessel.x_transom,
         "design_encounter_omega": coeffs.encounter_omega, "model_scale": 1.0,
-        "model": "constant-coefficient heave/pitch (paper eq. 5)",
+        "model": _MODEL_NAMES.get(plant, plant), "plant": plant,
         "conventions": "SI; body axes x forward, z up; pitch positive bow down",
     })
     attrs.update(_coefficient_attrs(coeffs))

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError, require_range
+from .plant import PLANT_KINDS, LinearPlant
 from ..vessel.statespace import HeavePitchCoefficients
 from ..vessel.vessel import Vessel
 from ..waves.encounter import encounter_peak_frequency
@@ -156,3 +157,54 @@ def design_coefficients(vessel: Vessel, scenario: Scenario) -> HeavePitchCoeffic
         Coefficients at ``scenario.encounter_omega_for_design()``.
     """
     return vessel.coefficients(scenario.speed, scenario.encounter_omega_for_design())
+
+
+def memory_plant(vessel: Vessel, speed: float, added_mass_scale: np.ndarray | None = None,
+                 damping_scale: np.ndarray | None = None) -> LinearPlant:
+    """The fluid-memory plant of a vessel at a speed (Cummins' equation, fixed foils included).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    speed : float
+        Forward speed [m/s].
+    added_mass_scale, damping_scale : ndarray, shape (2, 2), optional
+        Factors on the data's A_kj(ω), B_kj(ω) (robustness studies); the fit is then redone.
+
+    Returns
+    -------
+    LinearPlant
+        The plant.
+    """
+    radiation = vessel.radiation_model(speed, added_mass_scale, damping_scale)
+    return LinearPlant.fluid_memory(vessel.mass_matrix, vessel.stiffness + vessel.appendage_stiffness(speed),
+                                    radiation, vessel.appendage_damping(speed))
+
+
+def flown_plant(vessel: Vessel, scenario: Scenario, kind: str = "memory",
+                coefficients: HeavePitchCoefficients | None = None) -> LinearPlant:
+    """The time-domain plant of a run: ``"memory"`` (Cummins) or ``"constant"`` (paper eq. 5).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    scenario : Scenario
+        The scenario (its speed; its design frequency for the constant plant).
+    kind : str
+        One of :data:`ridecontrol.simulation.plant.PLANT_KINDS`.
+    coefficients : HeavePitchCoefficients, optional
+        Coefficients of the constant plant (default :func:`design_coefficients`).
+
+    Returns
+    -------
+    LinearPlant
+        The plant.
+    """
+    if kind not in PLANT_KINDS:
+        raise InputError("plant", f"must be one of {', '.join(PLANT_KINDS)}, got {kind!r}")
+    if kind == "memory":
+        return memory_plant(vessel, scenario.speed)
+    return LinearPlant.from_coefficients(coefficients if coefficients is not None
+                                         else design_coefficients(vessel, scenario))

@@ -75,7 +75,7 @@ def run_controller(vessel: Vessel, scenario: Scenario, controller: LinearControl
                    allocator: AllocatorChoice, settings: LoopSettings = LoopSettings(),
                    true_coefficients: HeavePitchCoefficients | None = None,
                    coefficients: HeavePitchCoefficients | None = None,
-                   show_progress: bool = False) -> ClosedLoopRun:
+                   show_progress: bool = False, plant="memory") -> ClosedLoopRun:
     """One closed-loop run with the default actuators at the scenario's speed.
 
     Parameters
@@ -94,6 +94,8 @@ def run_controller(vessel: Vessel, scenario: Scenario, controller: LinearControl
         See :func:`ridecontrol.simulation.closedloop.simulate_closed_loop`.
     show_progress : bool
         Progress bar.
+    plant : str or LinearPlant
+        Time-domain plant (``"memory"``, ``"constant"`` or a plant object).
 
     Returns
     -------
@@ -105,7 +107,7 @@ def run_controller(vessel: Vessel, scenario: Scenario, controller: LinearControl
     servo = Servo.for_actuators(actuators) if controller is not None else None
     return simulate_closed_loop(vessel, scenario, controller, alloc, servo, settings=settings,
                                 coefficients=coefficients, true_coefficients=true_coefficients,
-                                show_progress=show_progress)
+                                show_progress=show_progress, plant=plant)
 
 
 def summarise(ds: xr.Dataset, start_time: float = 0.0, actuators: ActuatorSet | None = None) -> dict[str, float]:

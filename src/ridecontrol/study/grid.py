@@ -79,6 +79,8 @@ class GridSettings:
         Allocator of the controlled runs.
     loop : LoopSettings
         Control rate and sensing.
+    plant : str
+        Time-domain plant: ``"memory"`` (fluid memory) or ``"constant"`` (paper eq. 5).
     """
 
     vessel: str = "wpc86"
@@ -88,6 +90,7 @@ class GridSettings:
     start_time: float = 30.0
     allocator: AllocatorChoice = field(default_factory=lambda: _default_allocator())
     loop: LoopSettings = LoopSettings()
+    plant: str = "memory"
 
 
 def _default_allocator() -> AllocatorChoice:
@@ -116,14 +119,15 @@ def evaluate_case(case: GridCase, controller_files: dict[str, str], settings: Gr
     vessel = load_vessel(settings.vessel)
     sea = nato_sea_state(case.sea_state)
     scenario = Scenario(sea, case.speed, duration=settings.duration, seed=settings.seed, dt=settings.dt)
-    rows = {"none": summarise(run_controller(vessel, scenario, None, settings.allocator).dataset,
+    rows = {"none": summarise(run_controller(vessel, scenario, None, settings.allocator, plant=settings.plant).dataset,
                               settings.start_time)}
     for label, path in controller_files.items():
-        run = run_controller(vessel, scenario, load_controller(path), settings.allocator, settings.loop)
+        run = run_controller(vessel, scenario, load_controller(path), settings.allocator, settings.loop,
+                             plant=settings.plant)
         rows[label] = summarise(run.dataset, settings.start_time)
     attrs = {"case_id": case.case_id, "sea_state": case.sea_state, "hs": sea.hs, "tp": sea.tp,
              "speed_kn": case.speed_kn, "speed": case.speed, "duration": settings.duration, "seed": settings.seed,
-             "allocator": settings.allocator.label, "start_time": settings.start_time}
+             "allocator": settings.allocator.label, "start_time": settings.start_time, "plant": settings.plant}
     return summary_dataset(rows, attrs)
 
 

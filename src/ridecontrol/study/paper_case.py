@@ -54,7 +54,7 @@ class ComparisonResult:
 
 
 def compare(vessel: Vessel, scenario: Scenario, specs: list[RunSpec], settings: LoopSettings = LoopSettings(),
-            start_time: float = 30.0, say=None) -> ComparisonResult:
+            start_time: float = 30.0, say=None, plant: str = "memory") -> ComparisonResult:
     """Run each spec on the same sea and summarise.
 
     Parameters
@@ -71,6 +71,8 @@ def compare(vessel: Vessel, scenario: Scenario, specs: list[RunSpec], settings: 
         Statistics ignore samples before this time [s].
     say : callable, optional
         Progress messages.
+    plant : str
+        Time-domain plant: ``"memory"`` or ``"constant"``.
 
     Returns
     -------
@@ -82,8 +84,8 @@ def compare(vessel: Vessel, scenario: Scenario, specs: list[RunSpec], settings: 
         if say is not None:
             say(f"running {spec.label} ({spec.allocator.label if spec.controller else 'actuators idle'})")
         run = run_controller(vessel, scenario, spec.controller, spec.allocator, settings,
-                             show_progress=say is not None)
+                             show_progress=say is not None, plant=plant)
         runs[spec.label] = run
         rows[spec.label] = summarise(run.dataset, start_time)
-    attrs = {**scenario.attrs(), "start_time": start_time, "control_dt": settings.control_dt}
+    attrs = {**scenario.attrs(), "start_time": start_time, "control_dt": settings.control_dt, "plant": plant}
     return ComparisonResult(runs=runs, summary=summary_dataset(rows, attrs))

@@ -42,6 +42,10 @@ class RobustnessSettings:
         Control rate and sensing.
     start_time : float
         Statistics ignore samples before this time [s].
+    plant : str
+        ``"memory"``: the fluid-memory plant refitted on the data with A_kj(ω), B_kj(ω)
+        scaled by the sample's factors at every frequency; ``"constant"``: paper eq. 5
+        with the perturbed constant coefficients.
     """
 
     vessel: str
@@ -50,6 +54,7 @@ class RobustnessSettings:
     allocator: AllocatorChoice
     loop: LoopSettings = LoopSettings()
     start_time: float = 30.0
+    plant: str = "memory"
 
 
 def evaluate_sample(delta: np.ndarray, controller_files: dict[str, str], settings: RobustnessSettings) -> dict:
@@ -72,19 +77,49 @@ def evaluate_sample(delta: np.ndarray, controller_files: dict[str, str], setting
     vessel = load_vessel(settings.vessel)
     nominal = design_coefficients(vessel, settings.scenario)
     true = parameter_box(nominal, settings.uncertainty).coefficients(delta)
+    plant, true = perturbed_plant(vessel, settings, nominal, true)
     out = {"stable": {"none": True}, "summary": {}}
-    ds = run_controller(vessel, settings.scenario, None, settings.allocator, settings.loop, true, nominal).dataset
+    ds = run_controller(vessel, settings.scenario, None, settings.allocator, settings.loop, true, nominal,
+                        plant=plant).dataset
     out["summary"]["none"] = summarise(ds, settings.start_time)
     for label, path in controller_files.items():
         try:
             run = run_controller(vessel, settings.scenario, load_controller(path), settings.allocator, settings.loop,
-                                 true, nominal)
+                                 true, nominal, plant=plant)
         except UnstableSystemError:
             out["stable"][label], out["summary"][label] = False, None
             continue
         out["stable"][label] = True
         out["summary"][label] = summarise(run.dataset, settings.start_time)
     return out
+
+
+def perturbed_plant(vessel, settings: RobustnessSettings, nominal, true):
+    """The plant of a sample: (``"constant"``, perturbed coefficients) or (memory plant, None).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    settings : RobustnessSettings
+        Settings (plant kind, speed).
+    nominal, true : HeavePitchCoefficients
+        Nominal and perturbed constant coefficients; their ratio (1 + p δ) scales the hull's
+        A_kj(ω), B_kj(ω) at every frequency (the foils' lift is not perturbed).
+
+    Returns
+    -------
+    tuple
+        ``(plant, true_coefficients)`` for :func:`ridecontrol.study.evaluation.run_controller`.
+    """
+    if settings.plant == "constant":
+        return "constant", true
+    from ..simulation.scenario import memory_plant
+
+    with np.errstate(divide="ignore", invalid="ignore"):
+        scale_a = np.where(nominal.added_mass != 0, true.added_mass / nominal.added_mass, 1.0)
+        scale_b = np.where(nominal.damping != 0, true.damping / nominal.damping, 1.0)
+    return memory_plant(vessel, settings.scenario.speed, scale_a, scale_b), None
 
 
 def monte_carlo(controller_files: dict[str, str], settings: RobustnessSettings, n_samples: int = 50,
@@ -158,7 +193,7 @@ def _pack(labels, deltas, results, runs, settings: RobustnessSettings) -> xr.Dat
                     {"units": "%", "long_name": f"reduction of {metric} vs the same vessel uncontrolled"})
     ds["delta"] = (("sample", "coefficient"), deltas, {"long_name": "normalised perturbation, |δ| ≤ 1 in the box"})
     sc = settings.scenario
-    ds.attrs = {"uncertainty": settings.uncertainty, "hs": sc.sea_state.hs, "tp": sc.sea_state.tp,
+    ds.attrs = {"uncertainty": settings.uncertainty, "plant": settings.plant, "hs": sc.sea_state.hs, "tp": sc.sea_state.tp,
                 "speed": sc.speed, "duration": sc.duration, "seed": sc.seed, "allocator": settings.allocator.label}
     return ds
 

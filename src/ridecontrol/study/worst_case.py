@@ -41,9 +41,9 @@ def robust_stability_loop(vessel: Vessel, point: DesignPoint, controller_file: s
     control.StateSpace
         Eight inputs w, eight outputs z.
     """
-    from ..simulation.scenario import Scenario, design_coefficients
+    from .controllers import design_point_case
 
-    nominal = design_coefficients(vessel, Scenario(point.sea_state, point.speed))
+    nominal = design_point_case(vessel, point).coefficients  # the model the controller was designed on
     plant = uncertain_plant(parameter_box(nominal, point.uncertainty)).statespace()
     keep_inputs = list(range(N_DELTA)) + [N_DELTA + 2, N_DELTA + 3]  # w, u (drop the wave force)
     p = plant[:, keep_inputs]

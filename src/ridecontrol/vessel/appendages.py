@@ -1,15 +1,26 @@
-"""Passive damping of the T-foils: the "actuator" part of the hydrodynamic coefficients.
+"""Lift of the fixed T-foils from their relative inflow: the "actuator" part of the coefficients.
 
 Paper §2: the total coefficients are the potential-flow part plus the parts
-"produced by the viscosity and actuators". A T-foil held at a fixed angle still
-sees the flow angle change with the vertical velocity of its position,
-w = ξ3' − x_T ξ5', so its lift changes by −½ρ A C_Lα U w: a damper of constant
-b = n ½ρ A C_Lα U. With the force at x_T this gives
+"produced by the viscosity and actuators". A T-foil held at a fixed angle
+relative to the hull sees its angle of attack change with
 
-    B33 += b,  B35 += −x_T b,  B53 += −x_T b,  B55 += x_T² b.
+* its own vertical velocity w_f = ξ3' − x_T ξ5' (the flow comes up at it at −w_f),
+* the hull's pitch ξ5 (bow down turns the foil nose down: α changes by −ξ5),
+* the incident wave's orbital vertical velocity at the foil, w_0 (deep water,
+  head seas, per unit amplitude at the origin: w_0 = −iω e^{k z_T} e^{−i k x_T},
+  k = ω²/g, Capytaine's e^{−iωt}; ω the wave frequency, seen at the encounter frequency),
 
-The trim tabs (transom flaps) are left out: their lift is set by the flap
-deflection in the transom flow, with no comparable angle-of-attack term.
+so its lift changes by ΔL = n ½ρ A C_Lα U² [(w_0 − w_f)/U − ξ5] = b (w_0 − w_f) − b U ξ5
+with b = n ½ρ A C_Lα U. With the lift at x_T (moment −x_T ΔL) this is
+
+* a damper:  B33 += b,  B35 += −x_T b,  B53 += −x_T b,  B55 += x_T² b,
+* a pitch stiffness: C35 += b U, C55 += −x_T b U (a lifting surface ahead of the CG destabilises pitch),
+* a wave force per unit amplitude: F3 += b w_0, F5 += −x_T b w_0.
+
+The trim tabs are left out: a transom flap's lift is set by its deflection in
+the flow leaving the transom (Savitsky & Brown), with no comparable
+angle-of-attack term, and it sits at the free surface, where the orbital
+velocity is part of the hull's own (Froude–Krylov and diffraction) excitation.
 """
 
 from __future__ import annotations
@@ -57,3 +68,49 @@ def foil_damping_matrix(b: float, x_foil: float) -> np.ndarray:
         ``[[b, −x b], [−x b, x² b]]`` indexed [influenced, radiating] (heave, pitch).
     """
     return np.array([[b, -x_foil * b], [-x_foil * b, x_foil**2 * b]])
+
+
+def foil_stiffness_matrix(b: float, speed: float, x_foil: float) -> np.ndarray:
+    """Restoring matrix of the foils' lift from the pitch angle (α changes by −ξ5).
+
+    Parameters
+    ----------
+    b : float
+        Damping constant of :func:`foil_heave_damping` [N s/m].
+    speed : float
+        Forward speed U [m/s].
+    x_foil : float
+        Position of the foil's centre of lift [m].
+
+    Returns
+    -------
+    ndarray, shape (2, 2)
+        ``[[0, b U], [0, −x b U]]`` (force = −C ξ).
+    """
+    return np.array([[0.0, b * speed], [0.0, -x_foil * b * speed]])
+
+
+def foil_wave_excitation(omega: np.ndarray, b: float, x_foil: float, z_foil: float, g: float) -> np.ndarray:
+    """Lift of fixed foils from the incident wave's orbital velocity, per unit wave amplitude.
+
+    Parameters
+    ----------
+    omega : ndarray
+        Wave frequencies [rad/s].
+    b : float
+        Damping constant of :func:`foil_heave_damping` [N s/m].
+    x_foil, z_foil : float
+        Position of the foils' centre of lift [m] (z < 0 below the waterline).
+    g : float
+        Gravity [m/s²].
+
+    Returns
+    -------
+    ndarray, complex, shape (n, 2)
+        ``[F3, F5]`` (Capytaine's e^{−iωt}; head seas, elevation of unit amplitude at the origin).
+    """
+    w = np.atleast_1d(np.asarray(omega, dtype=float))
+    k = w**2 / g
+    orbital = -1j * w * np.exp(k * z_foil) * np.exp(-1j * k * x_foil)
+    force = b * orbital
+    return np.stack([force, -x_foil * force], axis=1)

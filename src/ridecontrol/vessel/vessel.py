@@ -18,8 +18,9 @@ from ..constants import GRAVITY
 from ..errors import InputError, require_range
 from ..hydro.dataset import excitation, load_hydro_dataset, radiation_coefficients
 from ..waves.encounter import encounter_frequency
-from .appendages import foil_damping_matrix, foil_heave_damping
+from .appendages import foil_damping_matrix, foil_heave_damping, foil_stiffness_matrix, foil_wave_excitation
 from .particulars import ActuatorLayout
+from .radiation import RadiationModel, cached_fit_radiation, fit_radiation
 from .statespace import HeavePitchCoefficients, frequency_response, motion_impedance
 
 BUILTIN_VESSELS: dict[str, str] = {"wpc86": "wpc86.nc"}
@@ -53,9 +54,11 @@ class Vessel:
     hydro : xarray.Dataset
         Validated hydrodynamic dataset (see docs/conventions.md).
     include_foil_damping : bool
-        Add the passive damping of the T-foils (:mod:`ridecontrol.vessel.appendages`)
-        to the hull's radiation damping (default True: the foils are fitted,
-        and "uncontrolled" means held at rest, as on a ship whose RCS is off).
+        Add the lift of the fixed T-foils from their relative inflow
+        (:mod:`ridecontrol.vessel.appendages`: damping, pitch stiffness and the
+        wave-orbital force) to the hull's coefficients and excitation (default
+        True: the foils are fitted, and "uncontrolled" means held at rest, as on
+        a ship whose RCS is off).
     """
 
     name: str
@@ -160,8 +163,16 @@ class Vessel:
         lo, hi = self.speed_range
         return require_range(field, speed, lo, hi * (1 + 1e-9), unit="m/s")
 
-    def coefficients(self, speed: float, encounter_omega: float, extrapolate: bool = False) -> HeavePitchCoefficients:
+    def coefficients(self, speed: float, encounter_omega: float, extrapolate: bool = False,
+                     static_stiffness: bool = False) -> HeavePitchCoefficients:
         """Constant heave/pitch coefficients at one encounter frequency and speed.
+
+        With ``static_stiffness`` the stiffness-like terms c of the fluid-memory
+        fit (e.g. STF's −U² A33(0) in pitch, a Munk-like moment) are moved from
+        A(ω_e) into the restoring matrix: A' = A + c/ω_e², C' = C + c. The
+        model's impedance at ω_e is unchanged and its static stiffness is the
+        vessel's (the fluid-memory plant's) instead of the hydrostatic one: the
+        form the μ controller is designed on (docs/fluid-memory.md).
 
         Parameters
         ----------
@@ -171,6 +182,8 @@ class Vessel:
             Encounter frequency [rad/s] at which A and B are taken.
         extrapolate : bool
             Allow values outside the data (otherwise an InputError).
+        static_stiffness : bool
+            Move the fitted stiffness-like radiation terms from A into C (see above).
 
         Returns
         -------
@@ -181,8 +194,13 @@ class Vessel:
             self.check_speed(speed)
         added_mass, damping = radiation_coefficients(self.hydro, encounter_omega, speed, extrapolate=extrapolate)
         damping = damping + self.appendage_damping(speed)
+        stiffness = self.stiffness + self.appendage_stiffness(speed)
+        if static_stiffness and speed > 0:
+            c = self.radiation_model(speed).stiffness
+            added_mass, stiffness = added_mass + c / float(encounter_omega) ** 2, stiffness + c
         return HeavePitchCoefficients(mass_matrix=self.mass_matrix, added_mass=added_mass, damping=damping,
-                                      stiffness=self.stiffness, encounter_omega=float(encounter_omega),
+                                      stiffness=stiffness,
+                                      encounter_omega=float(encounter_omega),
                                       speed=float(speed))
 
     def appendage_damping(self, speed: float) -> np.ndarray:
@@ -202,17 +220,52 @@ class Vessel:
         ndarray, shape (2, 2)
             B_kj of the foils [N s/m, N s, N m s].
         """
+        return foil_damping_matrix(self._foil_damper(speed), self.actuator_layout.tfoil_x)
+
+    def appendage_stiffness(self, speed: float) -> np.ndarray:
+        """Restoring matrix of the fixed T-foils' lift from the pitch angle (zero if disabled or at rest).
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed [m/s].
+
+        Returns
+        -------
+        ndarray, shape (2, 2)
+            C_kj of the foils [N/m, N, N m] (:func:`ridecontrol.vessel.appendages.foil_stiffness_matrix`).
+        """
+        return foil_stiffness_matrix(self._foil_damper(speed), speed, self.actuator_layout.tfoil_x)
+
+    def appendage_excitation(self, omega: np.ndarray, speed: float) -> np.ndarray:
+        """Lift of the fixed T-foils from the incident wave's orbital velocity, per unit amplitude.
+
+        Parameters
+        ----------
+        omega : array_like
+            Wave frequencies [rad/s].
+        speed : float
+            Forward speed [m/s].
+
+        Returns
+        -------
+        ndarray, complex, shape (n, 2)
+            ``[F3, F5]`` (:func:`ridecontrol.vessel.appendages.foil_wave_excitation`).
+        """
+        layout = self.actuator_layout
+        return foil_wave_excitation(omega, self._foil_damper(speed), layout.tfoil_x, layout.tfoil_z, self.g)
+
+    def _foil_damper(self, speed: float) -> float:
+        """b = n ½ρ A C_Lα U of the default T-foils at this layout (0 if disabled or at rest)."""
         if not self.include_foil_damping or speed <= 0.0:
-            return np.zeros((2, 2))
+            return 0.0
         from ..actuators.actuator_set import ActuatorSet
 
-        layout = self.actuator_layout
-        act = ActuatorSet.default(speed=speed, layout=layout, rho=self.rho)
-        b = foil_heave_damping(speed, act.tfoil.count, act.tfoil.area, act.tfoil.lift.slope(0.0), self.rho)
-        return foil_damping_matrix(b, layout.tfoil_x)
+        act = ActuatorSet.default(speed=speed, layout=self.actuator_layout, rho=self.rho)
+        return foil_heave_damping(speed, act.tfoil.count, act.tfoil.area, act.tfoil.lift.slope(0.0), self.rho)
 
     def excitation(self, omega: np.ndarray, speed: float, extrapolate: bool = False) -> np.ndarray:
-        """Complex wave excitation per unit amplitude, shape (n, 2) for (F3, F5).
+        """Complex wave excitation per unit amplitude, shape (n, 2) for (F3, F5): hull plus fixed foils.
 
         Parameters
         ----------
@@ -228,7 +281,8 @@ class Vessel:
         ndarray
             Complex forces [N/m] and moments [N m/m].
         """
-        return excitation(self.hydro, np.atleast_1d(omega), speed, extrapolate=extrapolate)
+        w = np.atleast_1d(omega)
+        return excitation(self.hydro, w, speed, extrapolate=extrapolate) + self.appendage_excitation(w, speed)
 
     def raos(self, omega: np.ndarray, speed: float,
              coefficients: HeavePitchCoefficients | None = None) -> xr.Dataset:
@@ -275,14 +329,62 @@ class Vessel:
         lo, hi = self.omega_range
         if np.min(omega) < lo or np.max(omega) > hi:
             raise InputError("omega", f"wave frequencies must lie in the data range [{lo:g}, {hi:g}] rad/s")
-        point = {"forward_speed": float(speed), "omega": ("omega", omega)}
+        we, added, damping = self.radiation_data(speed, omega)
+        damping = damping + self.appendage_damping(speed)
+        stiffness = self.stiffness + self.appendage_stiffness(speed)
+        return np.linalg.inv(motion_impedance(we, self.mass_matrix + added, damping, stiffness))
+
+    def radiation_data(self, speed: float, omega: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The hull's A(ω_e) and B(ω_e) at a speed, interpolated linearly in speed at fixed wave frequency.
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed [m/s], inside the data.
+        omega : array_like, optional
+            Wave frequencies [rad/s]; default the data's.
+
+        Returns
+        -------
+        encounter_omega : ndarray, shape (n,)
+        added_mass, damping : ndarray, shape (n, 2, 2)
+            Indexed [.., k, j] (influenced, radiating).
+        """
+        self.check_speed(speed)
+        w = self.hydro["omega"].values if omega is None else np.atleast_1d(np.asarray(omega, dtype=float))
+        point = {"forward_speed": float(speed), "omega": ("omega", w)}
         order = ("omega", "influenced_dof", "radiating_dof")
         dofs = {"influenced_dof": ["Heave", "Pitch"], "radiating_dof": ["Heave", "Pitch"]}
         added = self.hydro["added_mass"].sel(dofs).interp(point).transpose(*order).values
         damping = self.hydro["radiation_damping"].sel(dofs).interp(point).transpose(*order).values
-        we = encounter_frequency(omega, speed, self.g)
-        damping = damping + self.appendage_damping(speed)
-        return np.linalg.inv(motion_impedance(we, self.mass_matrix + added, damping, self.stiffness))
+        return encounter_frequency(w, speed, self.g), added, damping
+
+    def radiation_model(self, speed: float, added_mass_scale: np.ndarray | None = None,
+                        damping_scale: np.ndarray | None = None) -> RadiationModel:
+        """The fitted fluid-memory radiation system at a speed (:mod:`ridecontrol.vessel.radiation`).
+
+        The nominal fit is cached, keyed on the data's content; a perturbed one
+        (robustness studies) is fitted on the data scaled element-wise at every
+        frequency and not cached.
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed [m/s].
+        added_mass_scale, damping_scale : ndarray, shape (2, 2), optional
+            Factors on A_kj(ω) and B_kj(ω) (e.g. ``1 + p δ``).
+
+        Returns
+        -------
+        RadiationModel
+            The fit.
+        """
+        we, added, damping = self.radiation_data(speed)
+        if added_mass_scale is None and damping_scale is None:
+            return cached_fit_radiation(we, added, damping, speed)
+        a = added * (1.0 if added_mass_scale is None else np.asarray(added_mass_scale))
+        b = damping * (1.0 if damping_scale is None else np.asarray(damping_scale))
+        return fit_radiation(we, a, b, speed)
 
     def _dof_matrix(self, variable: str) -> np.ndarray:
         da = self.hydro[variable].sel(influenced_dof=["Heave", "Pitch"], radiating_dof=["Heave", "Pitch"])

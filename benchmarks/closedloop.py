@@ -1,8 +1,8 @@
-"""Benchmark: a 30-minute full-scale closed-loop run (issue 5 target: < 10 s with the exact allocator).
+"""Benchmark: a 30-minute full-scale closed-loop run (issue 9 target: ≤ 5 s with the exact allocator).
 
 Usage::
 
-    .venv/bin/python benchmarks/closedloop.py [--duration 1800] [--no-ga]
+    .venv/bin/python benchmarks/closedloop.py [--duration 1800] [--no-ga] [--plant memory|constant]
 
 The μ controller (and PD) for wpc86 at 41 kn, SSN 5 are designed once and cached
 in ``.ridecontrol/controllers``. Prints, side by side, the wall time of the run,
@@ -32,6 +32,7 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=1800.0)
     parser.add_argument("--no-ga", action="store_true", help="skip the (slow) GA + pattern-search run")
     parser.add_argument("--cache", default=".ridecontrol/controllers")
+    parser.add_argument("--plant", choices=("memory", "constant"), default="memory")
     args = parser.parse_args()
     vessel = load_vessel("wpc86")
     speed = 41.0 * KNOT
@@ -39,15 +40,15 @@ def main() -> None:
     mu = load_controller(cached_controllers(vessel, point, ("mu", "pd"), args.cache, say=print)["mu"])
     scenario = Scenario(nato_sea_state(5), speed, duration=args.duration, seed=1, dt=0.01)
     names = ["exact", "pinv"] + ([] if args.no_ga else ["ga"])
-    print(f"wpc86, SSN 5, 41 kn, {args.duration:.0f} s at dt 0.01 s, μ controller at 20 Hz")
+    print(f"wpc86, SSN 5, 41 kn, {args.duration:.0f} s at dt 0.01 s, μ controller at 20 Hz, {args.plant} plant")
     print(f"{'allocator':10s} {'wall s':>8s} {'alloc s':>8s} {'per call':>10s} {'energy kJ':>10s} "
           f"{'RMS heave m':>12s} {'RMS pitch deg':>14s}  target")
     for name in names:
-        run = run_controller(vessel, scenario, mu, AllocatorChoice(ALLOCATORS[name]))
+        run = run_controller(vessel, scenario, mu, AllocatorChoice(ALLOCATORS[name]), plant=args.plant)
         s = summarise(run.dataset, 30.0)
         calls = run.dataset.attrs["allocation_calls"]
         per_call = run.allocation_seconds / calls
-        target = ("< 10 s: " + ("PASS" if run.wall_seconds < 10 else "FAIL")) if name == "exact" else ""
+        target = ("<= 5 s: " + ("PASS" if run.wall_seconds <= 5 else "FAIL")) if name == "exact" else ""
         print(f"{name:10s} {run.wall_seconds:8.2f} {run.allocation_seconds:8.2f} "
               f"{per_call * 1e6:8.0f} µs {s['driving_energy'] / 1e3:10.1f} {s['rms_heave']:12.4f} "
               f"{math.degrees(s['rms_pitch']):14.4f}  {target}")

@@ -96,7 +96,8 @@ class DesignCase:
 
 
 def design_case(vessel, speed: float, hs: float, tp: float, *, spectrum: str = "ittc",
-                design_omega: float | None = None, sea_state_number: int | None = None) -> DesignCase:
+                design_omega: float | None = None, sea_state_number: int | None = None,
+                static_stiffness: bool = True) -> DesignCase:
     """Design case of a :class:`ridecontrol.vessel.vessel.Vessel` in a head sea.
 
     The constant coefficients are taken at ``design_omega`` (default: the peak of the
@@ -119,6 +120,9 @@ def design_case(vessel, speed: float, hs: float, tp: float, *, spectrum: str = "
         Encounter frequency of the constant coefficients [rad/s].
     sea_state_number : int, optional
         NATO number, for the metadata only.
+    static_stiffness : bool
+        Move the fluid-memory fit's stiffness-like terms from A into C (default);
+        False gives the paper's literal constant coefficients.
 
     Returns
     -------
@@ -135,7 +139,7 @@ def design_case(vessel, speed: float, hs: float, tp: float, *, spectrum: str = "
     w_design = we_peak if design_omega is None else require_positive("design_omega", design_omega)
     # Static stiffness of the fluid-memory fit in C (impedance at w_design unchanged): a design on the
     # frozen A(w_design) alone misses the low-frequency pitch-stiffness loss and diverges on the real plant.
-    coeffs = vessel.coefficients(speed, w_design, static_stiffness=True)
+    coeffs = vessel.coefficients(speed, w_design, static_stiffness=static_stiffness)
     lo, hi = vessel.omega_range
     omega = np.linspace(max(lo, 0.25 * sea.peak_frequency), min(hi, 4.0 * sea.peak_frequency), 600)
     rao = vessel.raos(omega, speed, coefficients=coeffs)

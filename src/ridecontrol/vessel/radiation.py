@@ -236,16 +236,18 @@ def _final_fit(s, h, poles, w_re, w_im, terms: tuple[bool, bool], passive: bool 
     scale = np.linalg.norm(rows, axis=0)
     scale[scale == 0] = 1.0
     x = np.linalg.lstsq(rows / scale, rhs, rcond=None)[0]
-    if passive:
+    fit = _pack_fit(x / scale, poles, phi.shape[1], terms)
+    if passive and passivity_margin(fit, s.imag) < 0:
         x = _passive_solution(rows / scale, rhs, x, poles, terms, s.imag, scale)
-    return _pack_fit(x / scale, poles, phi.shape[1], terms)
+        fit = _pack_fit(x / scale, poles, phi.shape[1], terms)
+    return fit
 
 
 def _passive_solution(rows, rhs, x0, poles, terms, omega, scale) -> np.ndarray:
     """Least squares with B_fit(ω) ≥ 0 on a wide band (scaled unknowns)."""
     from scipy.optimize import minimize
 
-    band = np.concatenate([np.geomspace(omega.min() * 1e-3, omega.max() * 1e3, 600), omega])
+    band = np.concatenate([np.geomspace(omega.min() * 1e-3, omega.max() * 1e3, 200), omega])
     sb = 1j * band
     g = np.concatenate([_basis(sb, poles), _constant_columns(sb, terms)], axis=1).real / scale
     norm = np.linalg.norm(rows @ x0 - rhs) + np.linalg.norm(rhs)
@@ -506,7 +508,8 @@ def passivity_margin(fit: CouplingFit, omega: np.ndarray) -> float:
 
 
 def select_coupling_fit(omega: np.ndarray, added_mass: np.ndarray, damping: np.ndarray, *, diagonal: bool,
-                        moving: bool, tolerance: float = FIT_TOLERANCE, max_order: int = MAX_ORDER) -> CouplingFit:
+                        moving: bool, tolerance: float = FIT_TOLERANCE, max_order: int = MAX_ORDER,
+                        min_order: int = 2) -> CouplingFit:
     """The lowest-order stable (and, on the diagonal, passive) fit within the tolerance.
 
     Constant terms follow Cummins' form: at zero speed there is no constant
@@ -526,6 +529,8 @@ def select_coupling_fit(omega: np.ndarray, added_mass: np.ndarray, damping: np.n
         Target max error, fraction of each coefficient's peak.
     max_order : int
         Largest order tried.
+    min_order : int
+        Smallest order tried (``min_order == max_order`` fits one order).
 
     Returns
     -------
@@ -535,7 +540,7 @@ def select_coupling_fit(omega: np.ndarray, added_mass: np.ndarray, damping: np.n
         reproduces, e.g. A and B not Kramers–Kronig consistent).
     """
     best, best_err = None, np.inf
-    for order in range(2, max_order + 1, 2):
+    for order in range(min_order, max_order + 1, 2):
         fit = fit_coupling(omega, added_mass, damping, order, with_damping=moving and not diagonal,
                            with_stiffness=moving, passive=diagonal)
         if np.any(fit.poles.real >= 0) or (diagonal and passivity_margin(fit, omega) < -1e-6):
@@ -555,7 +560,7 @@ def select_coupling_fit(omega: np.ndarray, added_mass: np.ndarray, damping: np.n
 
 
 def fit_radiation(encounter_omega: np.ndarray, added_mass: np.ndarray, damping: np.ndarray,
-                  speed: float) -> RadiationModel:
+                  speed: float, orders: tuple[int, ...] | None = None) -> RadiationModel:
     """Fit every heave/pitch coupling at one speed.
 
     Parameters
@@ -566,6 +571,9 @@ def fit_radiation(encounter_omega: np.ndarray, added_mass: np.ndarray, damping: 
         A(ω_e) and B(ω_e) indexed [.., k, j].
     speed : float
         Forward speed [m/s].
+    orders : tuple of int, optional
+        Fixed memory order per coupling (e.g. a nominal fit's, for perturbed data);
+        default: the lowest order within :data:`FIT_TOLERANCE`.
 
     Returns
     -------
@@ -575,12 +583,14 @@ def fit_radiation(encounter_omega: np.ndarray, added_mass: np.ndarray, damping: 
     order = np.argsort(encounter_omega)
     w = np.asarray(encounter_omega, dtype=float)[order]
     a, b = np.asarray(added_mass)[order], np.asarray(damping)[order]
-    fits = tuple(select_coupling_fit(w, a[:, k, j], b[:, k, j], diagonal=k == j, moving=speed > 0)
-                 for k, j in COUPLINGS)
+    bounds = [(2, MAX_ORDER)] * len(COUPLINGS) if orders is None else [(n, max(n, 2)) for n in orders]
+    fits = tuple(select_coupling_fit(w, a[:, k, j], b[:, k, j], diagonal=k == j, moving=speed > 0,
+                                     min_order=lo, max_order=hi)
+                 for (k, j), (lo, hi) in zip(COUPLINGS, bounds))
     return RadiationModel(speed=float(speed), fits=fits)
 
 
-CACHE_VERSION: str = "radiation-fit-1"
+CACHE_VERSION: str = "radiation-fit-2"
 """Changes whenever the fitting method changes, so that old cache entries are not reused."""
 
 

@@ -8,6 +8,7 @@ state-space model used by control design and simulation.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -365,7 +366,9 @@ class Vessel:
 
         The nominal fit is cached, keyed on the data's content; a perturbed one
         (robustness studies) is fitted on the data scaled element-wise at every
-        frequency and not cached.
+        frequency with the nominal fit's orders, and not cached. Scaling A and B by different factors breaks
+        their Kramers–Kronig consistency, so the perturbed fit is the nearest
+        causal, stable system (its fit-error warning is not raised).
 
         Parameters
         ----------
@@ -384,7 +387,10 @@ class Vessel:
             return cached_fit_radiation(we, added, damping, speed)
         a = added * (1.0 if added_mass_scale is None else np.asarray(added_mass_scale))
         b = damping * (1.0 if damping_scale is None else np.asarray(damping_scale))
-        return fit_radiation(we, a, b, speed)
+        orders = tuple(f.order for f in cached_fit_radiation(we, added, damping, speed).fits)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return fit_radiation(we, a, b, speed, orders=orders)
 
     def _dof_matrix(self, variable: str) -> np.ndarray:
         da = self.hydro[variable].sel(influenced_dof=["Heave", "Pitch"], radiating_dof=["Heave", "Pitch"])

@@ -35,8 +35,11 @@ def pd_controller(kp3, kd3, kp5, kd5, name="pd-test"):
 
 def run(vessel, actuators, controller, duration=120.0, seed=2, **settings):
     scenario = Scenario(nato_sea_state(5), SPEED, duration=duration, seed=seed, dt=0.01)
+    # The analytic fixture's A(ω), B(ω) are not causal (no fluid-memory fit): the loop mechanics are tested on the
+    # constant plant here, and on the wpc86 fluid-memory plant below.
     return simulate_closed_loop(vessel, scenario, controller, ExactAllocator(actuators=actuators),
-                                Servo.for_actuators(actuators), settings=LoopSettings(**settings)).dataset
+                                Servo.for_actuators(actuators), settings=LoopSettings(**settings),
+                                plant="constant").dataset
 
 
 def test_zero_gain_controller_reproduces_open_loop(vessel, actuators):
@@ -44,7 +47,7 @@ def test_zero_gain_controller_reproduces_open_loop(vessel, actuators):
     zero = LinearController(control.ss([], [], [], np.zeros((2, 2))), "zero", "pd")
     closed = run(vessel, actuators, zero)
     scenario = Scenario(nato_sea_state(5), SPEED, duration=120.0, seed=2, dt=0.01)
-    open_ = simulate_closed_loop(vessel, scenario, None, None, None).dataset
+    open_ = simulate_closed_loop(vessel, scenario, None, None, None, plant="constant").dataset
     np.testing.assert_allclose(closed["heave"], open_["heave"], rtol=0, atol=1e-12)
     np.testing.assert_allclose(closed["pitch"], open_["pitch"], rtol=0, atol=1e-14)
     assert float(np.abs(closed["achieved_force"]).max()) < 1e-6
@@ -67,7 +70,7 @@ def test_moderate_pd_reduces_motions_and_forces_follow_demand(vessel, actuators)
     # encounter period).
     ds = run(vessel, actuators, pd_controller(0.0, 1e5, 0.0, 1e7), duration=600.0)
     scenario = Scenario(nato_sea_state(5), SPEED, duration=600.0, seed=2, dt=0.01)
-    open_ = simulate_closed_loop(vessel, scenario, None, None, None).dataset
+    open_ = simulate_closed_loop(vessel, scenario, None, None, None, plant="constant").dataset
     assert float(ds["pitch"].std()) < float(open_["pitch"].std())
     assert float(ds["heave"].std()) < float(open_["heave"].std())
     assert np.corrcoef(ds["demanded_moment"], ds["achieved_moment"])[0, 1] > 0.9
@@ -97,3 +100,34 @@ def test_scalar_servo_matches_vectorised_servo(actuators):
         expected = servo_step(np.array(current), np.array(commanded), 0.01, servo.time_constant, servo.limits)
         current = step(current, commanded)
         np.testing.assert_allclose(current, expected, atol=1e-15)
+
+
+def test_lifted_control_period_equals_step_by_step_zero_order_hold():
+    # Identity: x[k+m] = Φᵐ x[k] + Σ_i Φ^{m−1−i} Γ f[k+i] is m steps of x ← Φ x + Γ f (1e-12).
+    from ridecontrol.simulation.closedloop import _lifted
+
+    rng = np.random.default_rng(3)
+    phi, gamma = rng.normal(size=(6, 6)) * 0.3, rng.normal(size=(6, 2))
+    x0, forces = rng.normal(size=6), rng.normal(size=(5, 2))
+    x = x0.copy()
+    for f in forces:
+        x = phi @ x + gamma @ f
+    lift_phi, lift_gamma = _lifted(phi, gamma, 5)
+    np.testing.assert_allclose(lift_phi @ x0 + lift_gamma @ forces.ravel(), x, atol=1e-12)
+
+
+def test_zero_gain_controller_reproduces_open_loop_on_the_memory_plant():
+    # Superposition on the wpc86 fluid-memory plant (20 radiation states at 41 kn): K = 0 gives the open-loop motion
+    # (1e-12 m, 1e-14 rad) and the actuators stay at rest.
+    from ridecontrol import load_vessel
+
+    wpc = load_vessel("wpc86")
+    act = ActuatorSet.default(speed=21.093, layout=wpc.actuator_layout)
+    zero = LinearController(control.ss([], [], [], np.zeros((2, 2))), "zero", "pd")
+    scenario = Scenario(nato_sea_state(5), 21.093, duration=60.0, seed=2, dt=0.01)
+    closed = simulate_closed_loop(wpc, scenario, zero, ExactAllocator(actuators=act), Servo.for_actuators(act)).dataset
+    open_ = simulate_closed_loop(wpc, scenario, None, None, None).dataset
+    assert closed.attrs["plant"] == "memory"
+    np.testing.assert_allclose(closed["heave"], open_["heave"], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(closed["pitch"], open_["pitch"], rtol=0, atol=1e-14)
+    assert float(np.abs(closed["achieved_force"]).max()) < 1e-6

@@ -304,6 +304,7 @@ def _run_loop(plant: LinearPlant, wave_states: np.ndarray, controller: LinearCon
     angles = tuple(float(a) for a in rest)
     servo_step = scalar_servo_stepper(servo, dt)
     log = {name: np.empty(n) for name in _LOG_UNITS}
+    forces = np.empty((n, 2))  # achieved force and moment less the rest ones, row k = step k
     xc = np.zeros(plant.n_states)
     energy = 0.0
     last_angles = commanded = rest
@@ -330,18 +331,17 @@ def _run_loop(plant: LinearPlant, wave_states: np.ndarray, controller: LinearCon
             f, m = force_of(angles[0], angles[1], angles[2])
             log["fin_angle"][k], log["flap_angle"][k], log["tab_angle"][k] = angles
             log["demanded_force"][k], log["demanded_moment"][k] = demand
-            log["achieved_force"][k], log["achieved_moment"][k] = f - f_rest, m - m_rest
+            forces[k] = (f - f_rest, m - m_rest)
             log["driving_energy"][k] = energy
             if k < n - 1:
                 angles = servo_step(angles, commanded)
         if stop - k0 == every:
-            block = np.stack([log["achieved_force"][k0:stop], log["achieved_moment"][k0:stop]], axis=1)
-            xc = lift_phi @ xc + lift_gamma @ block.ravel()
+            xc = lift_phi @ xc + lift_gamma @ forces[k0:stop].ravel()
         if bar is not None and calls % 200 == 0:
             bar.update(200 * every)
     if bar is not None:
         bar.close()
-    forces = np.stack([log["achieved_force"], log["achieved_moment"]], axis=1)
+    log["achieved_force"], log["achieved_moment"] = forces[:, 0].copy(), forces[:, 1].copy()
     hold = FirstOrderHold(phi=phi, gamma0=gamma, gamma1=np.zeros_like(gamma), dt=dt)
     control_states = propagate_linear(hold, forces, np.zeros(plant.n_states), output=plant.motion_output())
     log["rest_force"], log["rest_moment"] = f_rest, m_rest

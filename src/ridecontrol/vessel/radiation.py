@@ -509,7 +509,7 @@ def passivity_margin(fit: CouplingFit, omega: np.ndarray) -> float:
 
 def select_coupling_fit(omega: np.ndarray, added_mass: np.ndarray, damping: np.ndarray, *, diagonal: bool,
                         moving: bool, tolerance: float = FIT_TOLERANCE, max_order: int = MAX_ORDER,
-                        min_order: int = 2) -> CouplingFit:
+                        min_order: int = 2, first_acceptable: bool = False) -> CouplingFit:
     """The lowest-order stable (and, on the diagonal, passive) fit within the tolerance.
 
     Constant terms follow Cummins' form: at zero speed there is no constant
@@ -530,7 +530,10 @@ def select_coupling_fit(omega: np.ndarray, added_mass: np.ndarray, damping: np.n
     max_order : int
         Largest order tried.
     min_order : int
-        Smallest order tried (``min_order == max_order`` fits one order).
+        Smallest order tried.
+    first_acceptable : bool
+        Return the first stable (and passive) fit from ``min_order`` up, whatever its error
+        (perturbed data: keep the nominal order unless it cannot be stable).
 
     Returns
     -------
@@ -548,7 +551,7 @@ def select_coupling_fit(omega: np.ndarray, added_mass: np.ndarray, damping: np.n
         err = max(relative_errors(fit, omega, added_mass, damping))
         if err < best_err:
             best, best_err = fit, err
-        if err <= tolerance:
+        if err <= tolerance or first_acceptable:
             break
     if best is None:
         raise ValueError(f"no stable radiation fit found up to order {max_order}")
@@ -572,8 +575,9 @@ def fit_radiation(encounter_omega: np.ndarray, added_mass: np.ndarray, damping: 
     speed : float
         Forward speed [m/s].
     orders : tuple of int, optional
-        Fixed memory order per coupling (e.g. a nominal fit's, for perturbed data);
-        default: the lowest order within :data:`FIT_TOLERANCE`.
+        Memory order per coupling to start from and keep if it gives a stable (passive)
+        fit (e.g. a nominal fit's, for perturbed data); default: the lowest order
+        within :data:`FIT_TOLERANCE`.
 
     Returns
     -------
@@ -583,10 +587,10 @@ def fit_radiation(encounter_omega: np.ndarray, added_mass: np.ndarray, damping: 
     order = np.argsort(encounter_omega)
     w = np.asarray(encounter_omega, dtype=float)[order]
     a, b = np.asarray(added_mass)[order], np.asarray(damping)[order]
-    bounds = [(2, MAX_ORDER)] * len(COUPLINGS) if orders is None else [(n, max(n, 2)) for n in orders]
+    starts = [2] * len(COUPLINGS) if orders is None else list(orders)
     fits = tuple(select_coupling_fit(w, a[:, k, j], b[:, k, j], diagonal=k == j, moving=speed > 0,
-                                     min_order=lo, max_order=hi)
-                 for (k, j), (lo, hi) in zip(COUPLINGS, bounds))
+                                     min_order=start, first_acceptable=orders is not None)
+                 for (k, j), start in zip(COUPLINGS, starts))
     return RadiationModel(speed=float(speed), fits=fits)
 
 

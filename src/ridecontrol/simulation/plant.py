@@ -288,20 +288,21 @@ def propagate_linear(hold: FirstOrderHold, inputs: np.ndarray, x0: np.ndarray,
     weight = np.where(np.abs(lam[keep].imag) > 0, 2.0, 1.0)
     c_out = vecs if output is None else np.asarray(output, dtype=float) @ vecs
     c_keep = c_out[:, keep] * weight
-    modal_g0, modal_g1 = vinv[keep] @ hold.gamma0, vinv[keep] @ hold.gamma1
-    modal_drive = _rows_times(inputs[:-1], modal_g0) + _rows_times(inputs[1:], modal_g1)
+    # One row per kept mode (contiguous for lfilter); the products are BLAS matrix products.
+    inputs_t = np.ascontiguousarray(np.asarray(inputs, dtype=float).T)
+    modal_drive = (vinv[keep] @ hold.gamma0) @ inputs_t[:, :-1] + (vinv[keep] @ hold.gamma1) @ inputs_t[:, 1:]
     n_samples = inputs.shape[0]
-    z = np.empty((n_samples, len(keep)), dtype=complex)
-    z[0] = (vinv @ x0)[keep]
+    z = np.empty((len(keep), n_samples), dtype=complex)
+    z[:, 0] = (vinv @ x0)[keep]
     bounds = np.linspace(1, n_samples, max(1, n_chunks) + 1).astype(int)
     for start, stop in zip(bounds[:-1], bounds[1:]):
         for i, li in enumerate(lam[keep]):
             # z[k] = λ z[k-1] + d[k-1]; lfilter's zi carries z[start-1] in.
-            z[start:stop, i], _ = lfilter([1.0], [1.0, -li], modal_drive[start - 1:stop - 1, i],
-                                          zi=[li * z[start - 1, i]])
+            z[i, start:stop], _ = lfilter([1.0], [1.0, -li], modal_drive[i, start - 1:stop - 1],
+                                          zi=[li * z[i, start - 1]])
         if progress is not None:
             progress(stop - start)
-    return z.real @ c_keep.real.T - z.imag @ c_keep.imag.T
+    return (c_keep @ z).real.T
 
 
 def _rows_times(rows: np.ndarray, matrix: np.ndarray) -> np.ndarray:

@@ -170,10 +170,8 @@ class LinearPlant:
         ndarray, shape (m, 2)
             ``[ξ3'', ξ5'']``.
         """
-        xdot = _rows_times(states, self.a[:2]) + _rows_times(wave, self.b_wave[:2])
-        if control is not None:
-            xdot = xdot + _rows_times(control, self.b_control[:2])
-        return xdot
+        outputs = np.hstack([states[:, :4], _rows_times(states, self.a[:2])])
+        return self.accelerations_from_output(outputs, wave, control)
 
 
 @dataclass(frozen=True)

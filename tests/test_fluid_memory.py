@@ -85,10 +85,10 @@ def test_vector_fit_recovers_a_known_rational_system():
 
 def test_retardation_function_is_the_cosine_transform_of_the_fitted_damping(vessel):
     # K(t) = (2/π) ∫ (B(ω) − B∞) cos ωt dω for a causal, stable memory part (the fit's own B, integrated to
-    # 200 rad/s where it has decayed): relative L2 error over 0–20 s below 2 %.
+    # 100 rad/s where it has decayed like 1/ω²): relative L2 error over 0–20 s below 2 %.
     fit = vessel.radiation_model(21.093).fit_of(0, 0)
-    t = np.linspace(0.0, 20.0, 201)
-    w = np.linspace(1e-4, 200.0, 400001)
+    t = np.linspace(0.0, 20.0, 81)
+    w = np.linspace(1e-4, 100.0, 100001)
     b = fit.coefficients(w)[1] - fit.damping_inf
     k_cos = (2 / np.pi) * np.trapezoid(b[None, :] * np.cos(np.outer(t, w)), w, axis=1)
     k_fit = fit.retardation(t)
@@ -156,3 +156,34 @@ def test_foil_wave_force_is_part_of_the_vessel_excitation(vessel):
     np.testing.assert_allclose(vessel.excitation(omega, 21.093) - bare.excitation(omega, 21.093),
                                vessel.appendage_excitation(omega, 21.093), rtol=1e-12)
     assert np.all(np.abs(vessel.appendage_excitation(omega, 21.093)[:, 0]) > 0)
+
+
+@pytest.mark.parametrize("plant", ["memory", "constant"])
+def test_cli_plant_option_flies_the_chosen_plant(tmp_path, plant):
+    # `ridecontrol simulate --plant`: the result records the plant, and its RMS heave over 20 minutes is within 5 %
+    # of the frequency-domain prediction of that plant (data A(ω), B(ω) for memory; frozen ones for constant) and
+    # more than 5 % away from the other plant's prediction (SSN 6, 41 kn, where the two differ 2×).
+    import xarray as xr
+    from click.testing import CliRunner
+
+    from ridecontrol.cli.main import _register, cli
+    from ridecontrol.simulation.frequency_domain import predicted_rms
+    from ridecontrol.simulation.scenario import Scenario, design_coefficients
+    from ridecontrol.waves import nato_sea_state
+
+    _register()
+    out = tmp_path / "run.nc"
+    res = CliRunner().invoke(cli, ["simulate", "--sea-state", "6", "--speed-kn", "41", "--duration", "1200",
+                                   "--plant", plant, "--output", str(out), "--no-progress"], catch_exceptions=False)
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["plant"] == plant
+        heave = float(ds["heave"].std())
+    vessel = load_vessel("wpc86")
+    scenario = Scenario(nato_sea_state(6), 41 * 0.5144444444444445)
+    coeffs = design_coefficients(vessel, scenario)
+    memory = predicted_rms(vessel, scenario.wave_spectrum(), scenario.speed)["heave"]
+    constant = predicted_rms(vessel, scenario.wave_spectrum(), scenario.speed, coeffs)["heave"]
+    mine, other = (memory, constant) if plant == "memory" else (constant, memory)
+    assert heave == pytest.approx(mine, rel=0.05)
+    assert abs(heave / other - 1) > 0.05

@@ -221,7 +221,8 @@ class Vessel:
         ndarray, shape (2, 2)
             B_kj of the foils [N s/m, N s, N m s].
         """
-        return foil_damping_matrix(self._foil_damper(speed), self.actuator_layout.tfoil_x)
+        b = self._foil_damper(speed)
+        return foil_damping_matrix(b, self.actuator_layout.tfoil_x) if b else np.zeros((2, 2))
 
     def appendage_stiffness(self, speed: float) -> np.ndarray:
         """Restoring matrix of the fixed T-foils' lift from the pitch angle (zero if disabled or at rest).
@@ -236,7 +237,8 @@ class Vessel:
         ndarray, shape (2, 2)
             C_kj of the foils [N/m, N, N m] (:func:`ridecontrol.vessel.appendages.foil_stiffness_matrix`).
         """
-        return foil_stiffness_matrix(self._foil_damper(speed), speed, self.actuator_layout.tfoil_x)
+        b = self._foil_damper(speed)
+        return foil_stiffness_matrix(b, speed, self.actuator_layout.tfoil_x) if b else np.zeros((2, 2))
 
     def appendage_excitation(self, omega: np.ndarray, speed: float) -> np.ndarray:
         """Lift of the fixed T-foils from the incident wave's orbital velocity, per unit amplitude.
@@ -253,8 +255,11 @@ class Vessel:
         ndarray, complex, shape (n, 2)
             ``[F3, F5]`` (:func:`ridecontrol.vessel.appendages.foil_wave_excitation`).
         """
+        b = self._foil_damper(speed)
+        if not b:
+            return np.zeros((np.atleast_1d(omega).size, 2), dtype=complex)
         layout = self.actuator_layout
-        return foil_wave_excitation(omega, self._foil_damper(speed), layout.tfoil_x, layout.tfoil_z, self.g)
+        return foil_wave_excitation(omega, b, layout.tfoil_x, layout.tfoil_z, self.g)
 
     def _foil_damper(self, speed: float) -> float:
         """b = n ½ρ A C_Lα U of the default T-foils at this layout (0 if disabled or at rest)."""

@@ -56,7 +56,7 @@ def test_cummins_model_reproduces_the_data_response(vessel, speed):
 
 def test_every_coupling_fit_within_3_percent_stable_and_diagonals_passive(vessel):
     # Issue 9 acceptance: every coupling at every speed within 3 % of its peak for A and for B, all poles in the
-    # open left half plane, B_fit(ω) ≥ 0 over three decades either side of the data on 33 and 55.
+    # open left half plane with damping ratio ≥ 0.05, B_fit(ω) ≥ 0 over three decades either side of the data on 33 and 55.
     for speed in vessel.hydro["forward_speed"].values:
         we, added, damping = vessel.radiation_data(float(speed))
         model = vessel.radiation_model(float(speed))
@@ -64,6 +64,7 @@ def test_every_coupling_fit_within_3_percent_stable_and_diagonals_passive(vessel
             err_a, err_b = relative_errors(fit, we, added[:, k, j], damping[:, k, j])
             assert max(err_a, err_b) <= 0.03, (speed, k, j)
             assert np.all(fit.poles.real < 0)
+            assert np.all(-fit.poles.real / np.abs(fit.poles) >= 0.05)  # no ringing memory pole
             if k == j:
                 assert passivity_margin(fit, we) >= -1e-6
 

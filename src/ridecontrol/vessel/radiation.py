@@ -368,6 +368,10 @@ FIT_TOLERANCE: float = 0.025
 ACCEPTANCE: float = 0.03
 """Max error (fraction of each coefficient's peak) above which a fit is reported as not reproducing the data."""
 
+MIN_POLE_DAMPING: float = 0.05
+"""Smallest damping ratio −Re p/|p| accepted for a memory pole: a radiation kernel does not ring, so a lightly
+damped pole pair is an artefact of fitting a kink in the data (e.g. the BEM high-frequency blend)."""
+
 MAX_ORDER: int = 12
 """Largest memory order tried per coupling."""
 
@@ -546,7 +550,8 @@ def select_coupling_fit(omega: np.ndarray, added_mass: np.ndarray, damping: np.n
     for order in range(min_order, max_order + 1, 2):
         fit = fit_coupling(omega, added_mass, damping, order, with_damping=moving and not diagonal,
                            with_stiffness=moving, passive=diagonal)
-        if np.any(fit.poles.real >= 0) or (diagonal and passivity_margin(fit, omega) < -1e-6):
+        if (np.any(fit.poles.real >= 0) or np.min(-fit.poles.real / np.abs(fit.poles)) < MIN_POLE_DAMPING
+                or (diagonal and passivity_margin(fit, omega) < -1e-6)):
             continue
         err = max(relative_errors(fit, omega, added_mass, damping))
         if err < best_err:
@@ -594,7 +599,7 @@ def fit_radiation(encounter_omega: np.ndarray, added_mass: np.ndarray, damping: 
     return RadiationModel(speed=float(speed), fits=fits)
 
 
-CACHE_VERSION: str = "radiation-fit-2"
+CACHE_VERSION: str = "radiation-fit-3"
 """Changes whenever the fitting method changes, so that old cache entries are not reused."""
 
 

@@ -153,26 +153,6 @@ class LinearPlant:
             acc = acc + _rows_times(control, self.b_control[:2])
         return acc
 
-    def accelerations(self, states: np.ndarray, wave: np.ndarray, control: np.ndarray | None = None) -> np.ndarray:
-        """Heave and pitch accelerations ``(A x + B_w F + B_u u)[:2]`` for each sample.
-
-        Parameters
-        ----------
-        states : ndarray, shape (m, n)
-            State samples.
-        wave : ndarray, shape (m, 2)
-            Wave force samples.
-        control : ndarray, shape (m, 2), optional
-            Control force samples.
-
-        Returns
-        -------
-        ndarray, shape (m, 2)
-            ``[ξ3'', ξ5'']``.
-        """
-        outputs = np.hstack([states[:, :4], _rows_times(states, self.a[:2])])
-        return self.accelerations_from_output(outputs, wave, control)
-
 
 @dataclass(frozen=True)
 class FirstOrderHold:

@@ -273,7 +273,8 @@ def test_cli_mu_design_end_to_end(tmp_path) -> None:
     assert k.kind == "mu" and (tmp_path / "K_mu.png").exists()
     assert k.metadata["mu_peaks"]["rs_upper"] < 1.0
     assert k.metadata["vertex_check"]["n_unstable"] == 0
-    assert k.metadata["mu_peaks"]["rs_lower"] <= k.metadata["mu_peaks"]["rs_upper"]
+    # Lower ≤ upper up to rounding (the bounds meet at a real-μ peak; 1e-9 relative as in the wpc86 test).
+    assert k.metadata["mu_peaks"]["rs_lower"] <= k.metadata["mu_peaks"]["rs_upper"] * (1 + 1e-9)
 
 
 def test_design_grid_resolves_the_resonance() -> None:

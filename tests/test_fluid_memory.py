@@ -188,3 +188,15 @@ def test_cli_plant_option_flies_the_chosen_plant(tmp_path, plant):
     mine, other = (memory, constant) if plant == "memory" else (constant, memory)
     assert heave == pytest.approx(mine, rel=0.05)
     assert abs(heave / other - 1) > 0.05
+
+
+def test_speed_between_stored_speeds_is_fitted_within_3_percent(vessel, recwarn):
+    # Between stored speeds the coefficients are blended at fixed encounter frequency, which keeps them causal:
+    # the fit reproduces the blend within 3 % of each peak, is stable, and raises no fit warning.
+    for speed in (5.0, 20.0):
+        we, added, damping = vessel.radiation_data(speed, within_data=True)
+        model = vessel.radiation_model(speed)
+        for (k, j), fit in zip(COUPLINGS, model.fits):
+            assert max(relative_errors(fit, we, added[:, k, j], damping[:, k, j])) <= 0.03, (speed, k, j)
+        assert memory_plant(vessel, speed).is_stable()
+    assert not [w for w in recwarn if issubclass(w.category, RuntimeWarning)]

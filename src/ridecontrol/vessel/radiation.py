@@ -547,17 +547,34 @@ def select_coupling_fit(omega: np.ndarray, added_mass: np.ndarray, damping: np.n
         reproduces, e.g. A and B not Kramers–Kronig consistent).
     """
     best, best_err = None, np.inf
+    ringing, ringing_err = None, np.inf  # stable and passive, but with a lightly damped pole
+    least_active, least_margin = None, -np.inf  # stable, the diagonal's B_fit least negative
     for order in range(min_order, max_order + 1, 2):
         fit = fit_coupling(omega, added_mass, damping, order, with_damping=moving and not diagonal,
                            with_stiffness=moving, passive=diagonal)
-        if (np.any(fit.poles.real >= 0) or np.min(-fit.poles.real / np.abs(fit.poles)) < MIN_POLE_DAMPING
-                or (diagonal and passivity_margin(fit, omega) < -1e-6)):
+        if np.any(fit.poles.real >= 0):
+            continue
+        margin = passivity_margin(fit, omega) if diagonal else 0.0
+        if margin < -1e-6:
+            if margin > least_margin:
+                least_active, least_margin = fit, margin
+            continue
+        if np.min(-fit.poles.real / np.abs(fit.poles)) < MIN_POLE_DAMPING:
+            err = max(relative_errors(fit, omega, added_mass, damping))
+            if err < ringing_err:
+                ringing, ringing_err = fit, err
             continue
         err = max(relative_errors(fit, omega, added_mass, damping))
         if err < best_err:
             best, best_err = fit, err
         if err <= tolerance or first_acceptable:
             break
+    if best is None:
+        best, best_err = ringing, ringing_err
+    if best is None and least_active is not None:
+        warnings.warn(f"no passive radiation fit up to order {max_order}: using one with min B_fit = "
+                      f"{least_margin:.2g} × peak", RuntimeWarning, stacklevel=3)
+        best, best_err = least_active, max(relative_errors(least_active, omega, added_mass, damping))
     if best is None:
         raise ValueError(f"no stable radiation fit found up to order {max_order}")
     if best_err > ACCEPTANCE:

@@ -17,6 +17,8 @@ import xarray as xr
 
 from ..constants import GRAVITY
 from ..errors import InputError, require_range
+from ..hydro.dataset import _interp_rows as interp_rows
+from ..hydro.dataset import _speed_bracket as speed_bracket
 from ..hydro.dataset import excitation, load_hydro_dataset, radiation_coefficients
 from ..waves.encounter import encounter_frequency
 from .appendages import foil_damping_matrix, foil_heave_damping, foil_stiffness_matrix, foil_wave_excitation
@@ -340,8 +342,15 @@ class Vessel:
         stiffness = self.stiffness + self.appendage_stiffness(speed)
         return np.linalg.inv(motion_impedance(we, self.mass_matrix + added, damping, stiffness))
 
-    def radiation_data(self, speed: float, omega: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The hull's A(ω_e) and B(ω_e) at a speed, interpolated linearly in speed at fixed wave frequency.
+    def radiation_data(self, speed: float, omega: np.ndarray | None = None,
+                       within_data: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The hull's A(ω_e) and B(ω_e) at a speed, interpolated linearly in speed at fixed encounter frequency.
+
+        At a stored speed these are the data. Between two stored speeds the
+        coefficients of both at the same ω_e are blended (as
+        :func:`ridecontrol.hydro.dataset.radiation_coefficients` does): a blend of
+        two causal transfer functions is causal, which a blend at fixed wave
+        frequency is not, so the fluid-memory fit can reproduce it.
 
         Parameters
         ----------
@@ -349,6 +358,9 @@ class Vessel:
             Forward speed [m/s], inside the data.
         omega : array_like, optional
             Wave frequencies [rad/s]; default the data's.
+        within_data : bool
+            Keep only the encounter frequencies inside the range of both bracketing
+            speeds (outside it the blend clamps at the end values).
 
         Returns
         -------
@@ -358,12 +370,18 @@ class Vessel:
         """
         self.check_speed(speed)
         w = self.hydro["omega"].values if omega is None else np.atleast_1d(np.asarray(omega, dtype=float))
-        point = {"forward_speed": float(speed), "omega": ("omega", w)}
-        order = ("omega", "influenced_dof", "radiating_dof")
-        dofs = {"influenced_dof": ["Heave", "Pitch"], "radiating_dof": ["Heave", "Pitch"]}
-        added = self.hydro["added_mass"].sel(dofs).interp(point).transpose(*order).values
-        damping = self.hydro["radiation_damping"].sel(dofs).interp(point).transpose(*order).values
-        return encounter_frequency(w, speed, self.g), added, damping
+        we = encounter_frequency(w, speed, self.g)
+        lo, hi, weight = speed_bracket(self.hydro, speed, extrapolate=True)
+        grid = np.asarray(self.hydro["encounter_omega"].values, dtype=float)
+        if within_data:
+            we = we[(we >= max(grid[lo, 0], grid[hi, 0])) & (we <= min(grid[lo, -1], grid[hi, -1]))]
+        out = []
+        for name in ("added_mass", "radiation_damping"):
+            da = self.hydro[name].sel(radiating_dof=["Heave", "Pitch"], influenced_dof=["Heave", "Pitch"])
+            data = np.asarray(da.transpose("forward_speed", "omega", "influenced_dof", "radiating_dof").values)
+            rows = [interp_rows(we, grid[i], data[i].reshape(grid.shape[1], 4)) for i in (lo, hi)]
+            out.append(((1.0 - weight) * rows[0] + weight * rows[1]).reshape(we.size, 2, 2))
+        return we, out[0], out[1]
 
     def radiation_model(self, speed: float, added_mass_scale: np.ndarray | None = None,
                         damping_scale: np.ndarray | None = None) -> RadiationModel:
@@ -387,7 +405,7 @@ class Vessel:
         RadiationModel
             The fit.
         """
-        we, added, damping = self.radiation_data(speed)
+        we, added, damping = self.radiation_data(speed, within_data=True)
         if added_mass_scale is None and damping_scale is None:
             return cached_fit_radiation(we, added, damping, speed)
         a = added * (1.0 if added_mass_scale is None else np.asarray(added_mass_scale))

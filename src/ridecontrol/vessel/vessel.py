@@ -346,7 +346,7 @@ class Vessel:
                        within_data: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The hull's A(ω_e) and B(ω_e) at a speed, interpolated linearly in speed at fixed encounter frequency.
 
-        At a stored speed these are the data. Between two stored speeds the
+        At a stored speed (to 1e-4 relative) these are the data. Between two stored speeds the
         coefficients of both at the same ω_e are blended (as
         :func:`ridecontrol.hydro.dataset.radiation_coefficients` does): a blend of
         two causal transfer functions is causal, which a blend at fixed wave
@@ -370,8 +370,12 @@ class Vessel:
         """
         self.check_speed(speed)
         w = self.hydro["omega"].values if omega is None else np.atleast_1d(np.asarray(omega, dtype=float))
-        we = encounter_frequency(w, speed, self.g)
-        lo, hi, weight = speed_bracket(self.hydro, speed, extrapolate=True)
+        stored = self.hydro["forward_speed"].values
+        nearest = float(stored[np.argmin(np.abs(stored - speed))])
+        # A speed within 1e-4 of a stored one (41 kn = 21.0922 m/s vs 21.093 stored) is that speed's data.
+        snapped = nearest if abs(nearest - speed) <= 1e-4 * max(abs(nearest), 1.0) else float(speed)
+        we = encounter_frequency(w, snapped, self.g)
+        lo, hi, weight = speed_bracket(self.hydro, snapped, extrapolate=True)
         grid = np.asarray(self.hydro["encounter_omega"].values, dtype=float)
         if within_data:
             we = we[(we >= max(grid[lo, 0], grid[hi, 0])) & (we <= min(grid[lo, -1], grid[hi, -1]))]

@@ -372,6 +372,10 @@ MIN_POLE_DAMPING: float = 0.05
 """Smallest damping ratio −Re p/|p| accepted for a memory pole: a radiation kernel does not ring, so a lightly
 damped pole pair is an artefact of fitting a kink in the data (e.g. the BEM high-frequency blend)."""
 
+MIN_POLE_BAND_RATIO: float = 0.1
+"""Smallest memory-pole modulus accepted, as a fraction of the lowest data frequency: a pole far below the
+band is not determined by the data (it appears in fits of perturbed, non-causal data as a near-integrator)."""
+
 MAX_ORDER: int = 12
 """Largest memory order tried per coupling."""
 
@@ -547,7 +551,7 @@ def select_coupling_fit(omega: np.ndarray, added_mass: np.ndarray, damping: np.n
         reproduces, e.g. A and B not Kramers–Kronig consistent).
     """
     best, best_err = None, np.inf
-    ringing, ringing_err = None, np.inf  # stable and passive, but with a lightly damped pole
+    ringing, ringing_err = None, np.inf  # stable and passive, but with a lightly damped or out-of-band pole
     least_active, least_margin = None, -np.inf  # stable, the diagonal's B_fit least negative
     for order in range(min_order, max_order + 1, 2):
         fit = fit_coupling(omega, added_mass, damping, order, with_damping=moving and not diagonal,
@@ -559,7 +563,8 @@ def select_coupling_fit(omega: np.ndarray, added_mass: np.ndarray, damping: np.n
             if margin > least_margin:
                 least_active, least_margin = fit, margin
             continue
-        if np.min(-fit.poles.real / np.abs(fit.poles)) < MIN_POLE_DAMPING:
+        if (np.min(-fit.poles.real / np.abs(fit.poles)) < MIN_POLE_DAMPING
+                or np.min(np.abs(fit.poles)) < MIN_POLE_BAND_RATIO * omega.min()):
             err = max(relative_errors(fit, omega, added_mass, damping))
             if err < ringing_err:
                 ringing, ringing_err = fit, err
@@ -616,7 +621,7 @@ def fit_radiation(encounter_omega: np.ndarray, added_mass: np.ndarray, damping: 
     return RadiationModel(speed=float(speed), fits=fits)
 
 
-CACHE_VERSION: str = "radiation-fit-3"
+CACHE_VERSION: str = "radiation-fit-4"
 """Changes whenever the fitting method changes, so that old cache entries are not reused."""
 
 

@@ -24,6 +24,7 @@ from ..constants import KNOT
 from ..errors import InputError, require_range
 from ..io import check_output_location, check_output_target, output_set, write_netcdf, write_text
 from ..metrics.tables import to_csv, to_markdown, to_text
+from ..simulation.plant import PLANT_KINDS
 from ..simulation.scenario import Scenario
 from ..study.cache import prepare_folder
 from ..study.controllers import DesignPoint, cached_controllers
@@ -151,10 +152,13 @@ def check_study_options(duration: float, tp: float, jobs: int, design_cache: str
               show_default=True)
 @click.option("--jobs", type=int, default=2, show_default=True, help="Local worker processes.")
 @click.option("--scheduler", default=None,
-              help="Address of a Dask scheduler to run the cases on (docs/cluster.md), e.g. tcp://10.0.0.5:8786.")
+              help="Address of a Dask scheduler to run the cases on (docs/cluster.md), e.g. tcp://scheduler-host:8786.")
 @click.option("--design-cache", type=click.Path(file_okay=False), default=".ridecontrol/controllers",
               show_default=True)
-def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, scheduler, design_cache) -> None:
+@click.option("--plant", "plant_kind", type=click.Choice(PLANT_KINDS), default="memory", show_default=True,
+              help="Time-domain plant: memory (Cummins) or constant (paper eq. 5).")
+def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, scheduler, design_cache,
+           plant_kind) -> None:
     """Vertical motions over a grid of sea states × speeds: uncontrolled, PD and μ (resumable)."""
     check_jobs(jobs)
     vessel = load_vessel(vessel_name)
@@ -178,7 +182,7 @@ def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, sch
         return {k: designs[case.speed][k] for k in ("pd", "pd-rms", "mu")}
 
     settings = GridSettings(vessel=vessel_name, duration=duration, seed=seed,
-                            allocator=AllocatorChoice(ALLOCATORS[allocator_name]))
+                            allocator=AllocatorChoice(ALLOCATORS[allocator_name]), plant=plant_kind)
     _prepare_outdir(out, names, "cases")
     with interrupt_handling(out / "cases", "case"), output_set(out, planned=names) as outputs:
         result = run_grid(grid_cases, controllers_for, settings, out, n_jobs=jobs, scheduler=scheduler,
@@ -205,8 +209,10 @@ def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, sch
 @click.option("--outdir", type=click.Path(file_okay=False), default="robustness", show_default=True)
 @click.option("--design-cache", type=click.Path(file_okay=False), default=".ridecontrol/controllers",
               show_default=True)
+@click.option("--plant", "plant_kind", type=click.Choice(PLANT_KINDS), default="memory", show_default=True,
+              help="Time-domain plant: memory (Cummins, refitted per sample) or constant (paper eq. 5).")
 def robustness(vessel_name, samples, seed, wave_seed, uncertainty, duration, speed_kn, sea_state, jobs, scheduler,
-               outdir, design_cache) -> None:
+               outdir, design_cache, plant_kind) -> None:
     """Monte Carlo over the ±uncertainty coefficient box, plus the μ-analysis worst case."""
     from ..study.worst_case import worst_case_delta
 
@@ -228,7 +234,7 @@ def robustness(vessel_name, samples, seed, wave_seed, uncertainty, duration, spe
                    f"δ on the box boundary = [{', '.join(f'{d:+.2f}' for d in delta)}]")
         scenario = Scenario(sea, speed, duration=duration, seed=wave_seed, dt=0.01)
         settings = RobustnessSettings(vessel=vessel_name, scenario=scenario, uncertainty=uncertainty,
-                                      allocator=AllocatorChoice(ALLOCATORS["exact"]))
+                                      allocator=AllocatorChoice(ALLOCATORS["exact"]), plant=plant_kind)
         mc = monte_carlo({k: files[k] for k in ("pd", "pd-rms", "mu")}, settings, n_samples=samples, seed=seed,
                          extra_points={"nominal": [0.0] * 8, "mu_worst": delta}, n_jobs=jobs, scheduler=scheduler,
                          cache_dir=out / "samples", vessel=vessel, say=_say)

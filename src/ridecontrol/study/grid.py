@@ -90,6 +90,8 @@ class GridSettings:
         Allocator of the controlled runs.
     loop : LoopSettings
         Control rate and sensing.
+    plant : str
+        Time-domain plant: ``"memory"`` (fluid memory) or ``"constant"`` (paper eq. 5).
     """
 
     vessel: str = "wpc86"
@@ -99,6 +101,7 @@ class GridSettings:
     start_time: float = 30.0
     allocator: AllocatorChoice = field(default_factory=lambda: _default_allocator())
     loop: LoopSettings = LoopSettings()
+    plant: str = "memory"
 
 
 def _default_allocator() -> AllocatorChoice:
@@ -134,14 +137,16 @@ def evaluate_case(case: GridCase, controllers: Mapping[str, ControllerSource], s
     vessel = vessel or load_vessel(settings.vessel)
     sea = nato_sea_state(case.sea_state)
     scenario = Scenario(sea, case.speed, duration=settings.duration, seed=settings.seed, dt=settings.dt)
-    rows = {"none": summarise(run_controller(vessel, scenario, None, settings.allocator).dataset,
+    rows = {"none": summarise(run_controller(vessel, scenario, None, settings.allocator, plant=settings.plant).dataset,
                               settings.start_time)}
     for label, source in controllers.items():
-        run = run_controller(vessel, scenario, as_controller(source), settings.allocator, settings.loop)
+        run = run_controller(vessel, scenario, as_controller(source), settings.allocator, settings.loop,
+                             plant=settings.plant)
         rows[label] = summarise(run.dataset, settings.start_time)
     attrs = {"case_id": case.case_id, "sea_state": case.sea_state, "hs": sea.hs, "tp": sea.tp,
              "speed_kn": case.speed_kn, "speed": case.speed, "duration": settings.duration, "seed": settings.seed,
              "allocator": settings.allocator.label, "start_time": settings.start_time, "dt": settings.dt,
+             "plant": settings.plant,
              "vessel": vessel.name, "options_json": _json(options_of(settings))}
     return summary_dataset(rows, attrs)
 

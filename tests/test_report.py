@@ -30,7 +30,7 @@ from ridecontrol.constants import KNOT
 from ridecontrol.controller import LinearController
 from ridecontrol.report import build_report, render_html
 from ridecontrol.report.sections import controller_rows
-from ridecontrol.study.controllers import DesignPoint
+from ridecontrol.study.controllers import DesignPoint, store_controller
 from ridecontrol.vessel.vessel import load_vessel
 from ridecontrol.waves.spectra import nato_sea_state
 
@@ -53,17 +53,17 @@ def study(tmp_path_factory) -> Path:
     cache.mkdir()
     s = control.tf("s")
     damper = control.ss(control.append(control.tf(-1e5 * s / (0.05 * s + 1)), control.tf(-1e7 * s / (0.05 * s + 1))))
-    key = DesignPoint(41.0 * KNOT, nato_sea_state(5)).key(load_vessel("wpc86"))
-    for kind in ("pd", "pd-rms", "mu"):
-        LinearController(damper, f"{key}-{kind}", "pd", {"tuning": "test damper u = -k s y"}).save(
-            cache / f"{key}-{kind}.nc")
+    vessel, point = load_vessel("wpc86"), DesignPoint(41.0 * KNOT, nato_sea_state(5))
+    key = point.key(vessel)
+    files = {kind: store_controller(vessel, point, kind, LinearController(damper, f"{key}-{kind}", "pd", {
+        "tuning": "test damper u = -k s y"}), cache) for kind in ("pd", "pd-rms", "mu")}
     out = root / "out"
     common = ("--duration", "100", "--outdir", str(out), "--design-cache", str(cache))
     said = run_cli("demo", "--no-ga", "--plot-window", "30", "45", *common)
     # The demo writes its report itself (the report fixture below writes it again for the whole folder).
     assert f"wrote {out / 'report.html'}" in said and "<section id=\"comparison\">" in (out / "report.html").read_text()
     run_cli("table4", "--cases", "5:41", "--jobs", "1", *common)
-    write_robustness(out, {k: str(cache / f"{key}-{k}.nc") for k in ("pd", "pd-rms", "mu")})
+    write_robustness(out, {k: str(files[k]) for k in ("pd", "pd-rms", "mu")})
     return out
 
 

@@ -217,7 +217,7 @@ def controller_names(data: StudyData, vessel) -> list[str]:
         File stems, without duplicates, in the order found.
     """
     from ..constants import KNOT
-    from ..study.controllers import DesignPoint, controller_entry
+    from ..study.controllers import DesignPoint
     from ..waves.spectra import SeaState, nato_sea_state
 
     names = [str(ds.attrs["controller"]) for ds in data.runs.values()
@@ -232,8 +232,8 @@ def controller_names(data: StudyData, vessel) -> list[str]:
         for kn in sorted(set(float(v) for v in data.grid["speed_kn"].values)):
             points.append(DesignPoint(kn * KNOT, nato_sea_state(5)))
     if vessel is not None:
-        # The cache names each file by its point and a content key of the vessel data and design options.
-        names += [controller_entry(vessel, p, kind, ".")[0].stem for p in points for kind in ("pd", "pd-rms", "mu")]
+        # The cache adds a content key to these names; _controller_file finds the entry by name.
+        names += [f"{p.key(vessel)}-{kind}" for p in points for kind in ("pd", "pd-rms", "mu")]
     return list(dict.fromkeys(names))
 
 

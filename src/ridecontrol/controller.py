@@ -32,8 +32,8 @@ from .io import write_netcdf
 
 __all__ = ["CONTROLLER_KINDS", "LinearController", "load_controller"]
 
-CONTROLLER_KINDS: tuple[str, ...] = ("mu", "hinf", "pd", "pid")
-"""Allowed values of :attr:`LinearController.kind`."""
+CONTROLLER_KINDS: tuple[str, ...] = ("mu", "hinf", "pd", "pid", "limit")
+"""Allowed values of :attr:`LinearController.kind` (``limit``: the zero-gain stand-in of a replayed schedule)."""
 
 MEASUREMENTS: tuple[str, str] = ("heave", "pitch")
 DEMANDS: tuple[str, str] = ("F_u", "M_u")

@@ -1,0 +1,153 @@
+"""The clairvoyant limit of one seeded record, end to end: solve, replay through the simulator, check.
+
+:func:`clairvoyant_limit` builds the control-step model of the plant the
+simulator flies, solves the limit's QP for the record, and replays the optimal
+commanded angles through :func:`ridecontrol.simulation.closedloop.simulate_closed_loop`
+(servo saturation, full lift curves, the simulator's own integration). The
+result carries the replayed dataset (like ``simulate``'s), the QP's prediction
+and the gap between the two (the lift linearisation error).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+
+from ..actuators.actuator_set import ActuatorSet
+from ..actuators.servo import Servo
+from ..simulation.closedloop import LoopSettings, simulate_closed_loop
+from ..simulation.plant import LinearPlant
+from ..simulation.scenario import Scenario, design_coefficients, wave_forcing
+from ..vessel.vessel import Vessel
+from .actuation import actuation_model
+from .limit import LimitSolution, solve_limit, wave_outputs
+from .objectives import MotionObjective, motion_objective, output_records
+from .qp import QPSolver
+from .replay import ScheduleAllocator, schedule_controller
+
+
+def flown_plant(vessel: Vessel, scenario: Scenario) -> LinearPlant:
+    """The plant ``simulate`` flies by default for a scenario.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    scenario : Scenario
+        The scenario.
+
+    Returns
+    -------
+    LinearPlant
+        Today the constant-coefficient plant at the design encounter frequency
+        (what :func:`~ridecontrol.simulation.closedloop.simulate_closed_loop` builds).
+    """
+    return LinearPlant.from_coefficients(design_coefficients(vessel, scenario))
+
+
+@dataclass(frozen=True)
+class LimitRun:
+    """A solved and replayed limit.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        The replay through the simulator, with the limit's figures in its attributes.
+    solution : LimitSolution
+        The QP's solution and prediction.
+    objective : MotionObjective
+        The objective minimised.
+    replayed_objective : float
+        The objective of the replayed record.
+    reference_rms : ndarray
+        Uncontrolled RMS of each objective output on the record.
+    linearisation_error : float
+        RMS of (full-lift − linearised-lift) force of the replayed angles over
+        the RMS of the full-lift force (heave force; moment likewise in the attrs).
+    """
+
+    dataset: xr.Dataset
+    solution: LimitSolution
+    objective: MotionObjective
+    replayed_objective: float
+    reference_rms: np.ndarray
+    linearisation_error: float
+
+
+def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver: QPSolver, *,
+                      settings: LoopSettings = LoopSettings(), start_time: float = 30.0,
+                      plant: LinearPlant | None = None) -> LimitRun:
+    """The best any controller could do on this record with these actuators, replayed through the simulator.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    scenario : Scenario
+        Sea, speed, record, seed and integration step.
+    objective : str
+        ``"pitch"``, ``"heave"``, ``"bow-acc"`` or ``"blend"``.
+    solver : QPSolver
+        QP solver.
+    settings : LoopSettings
+        Control step and rest angles (noise is irrelevant: the limit knows the sea).
+    start_time : float
+        Samples before this time [s] do not count (as in the study statistics).
+    plant : LinearPlant, optional
+        Plant to optimise on (default :func:`flown_plant`); the replay flies the simulator's own plant.
+
+    Returns
+    -------
+    LimitRun
+        The limit.
+    """
+    plant = plant if plant is not None else flown_plant(vessel, scenario)
+    actuators = ActuatorSet.default(speed=scenario.speed, layout=vessel.actuator_layout, rho=vessel.rho)
+    servo = Servo.for_actuators(actuators)
+    model = actuation_model(plant, actuators, dt=scenario.dt, steps=settings.steps_per_control(scenario.dt),
+                            time_constant=servo.time_constant, rest=settings.rest_angles, x_bow=vessel.x_bow)
+    forcing = wave_forcing(vessel, scenario)
+    wave = wave_outputs(plant, forcing, scenario.dt, vessel.x_bow)
+    mask = (forcing.time >= start_time).astype(float)
+    reference = np.sqrt(np.mean(wave[mask > 0] ** 2, axis=0))
+    goal = motion_objective(objective, reference)
+    solution = solve_limit(model, wave, goal, mask, solver)
+    run = simulate_closed_loop(vessel, scenario, schedule_controller(f"limit-{objective}"),
+                               ScheduleAllocator(actuators, solution.commands), Servo.for_actuators(actuators),
+                               settings=settings)
+    ds = run.dataset
+    replayed = goal.value(output_records(ds)[mask > 0])
+    errors = _linearisation_error(ds, model.jacobian, settings.rest_angles)
+    ds = _annotate(ds, solution, goal, replayed, errors, start_time)
+    return LimitRun(dataset=ds, solution=solution, objective=goal, replayed_objective=replayed,
+                    reference_rms=reference, linearisation_error=errors[0])
+
+
+def _linearisation_error(ds: xr.Dataset, jacobian: np.ndarray, rest) -> tuple[float, float]:
+    """RMS gap between the full-lift and the linearised-lift force and moment of the achieved angles, relative."""
+    angles = np.stack([ds[n].values for n in ("fin_angle", "flap_angle", "tab_angle")], axis=1)
+    linear = (angles - np.asarray(rest)) @ jacobian.T
+    full = np.stack([ds["achieved_force"].values, ds["achieved_moment"].values], axis=1)
+    gap = np.sqrt(np.mean((full - linear) ** 2, axis=0)) / np.maximum(np.sqrt(np.mean(full**2, axis=0)), 1e-30)
+    return float(gap[0]), float(gap[1])
+
+
+def _annotate(ds: xr.Dataset, solution: LimitSolution, goal: MotionObjective, replayed: float,
+              errors: tuple[float, float], start_time: float) -> xr.Dataset:
+    """The limit's figures as attributes of the replayed dataset; the planned angles as variables."""
+    ds = ds.copy()
+    n = ds.sizes["time"]
+    for i, name in enumerate(("fin", "flap", "tab")):
+        ds[f"planned_{name}_angle"] = ("time", solution.achieved_angles[:n, i],
+                                       {"units": "rad", "long_name": f"achieved {name} angle the limit's QP predicts"})
+    ds.attrs.update({
+        "controller": f"limit-{goal.name}", "limit_objective": goal.name,
+        "limit_objective_value": solution.objective, "limit_replayed_objective": replayed,
+        "limit_solver": solution.solver, "limit_solve_seconds": solution.seconds,
+        "limit_iterations": solution.iterations, "limit_start_time": float(start_time),
+        "limit_preview": "whole record (one QP)",
+        "lift_linearisation_error_force": errors[0], "lift_linearisation_error_moment": errors[1],
+    })
+    return ds

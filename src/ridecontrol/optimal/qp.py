@@ -1,0 +1,316 @@
+"""Convex quadratic programmes and the solvers that answer them.
+
+A problem is written once, in the form both OSQP and Clarabel read::
+
+    minimise ½ xᵀ P x + qᵀ x   subject to   l ≤ A x ≤ u
+
+(equality rows have ``l = u``). A solver is any object with a
+``solve(problem) -> QPSolution`` method (:class:`QPSolver`); the models that
+build problems (the clairvoyant limit, the MPC) never name a solver library.
+:func:`kkt_residuals` checks a solution's optimality conditions independently
+of the solver that produced it.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..errors import InputError, RideControlError
+
+_INF = 1e20
+"""Bounds at or beyond this magnitude are treated as infinite."""
+
+
+class SolverError(RideControlError):
+    """A QP solver did not reach an optimal solution."""
+
+
+@dataclass(frozen=True)
+class QuadraticProgram:
+    """``min ½ xᵀPx + qᵀx  s.t.  l ≤ Ax ≤ u``.
+
+    Parameters
+    ----------
+    p : scipy.sparse matrix, shape (n, n)
+        Symmetric positive semidefinite Hessian (full, not just a triangle).
+    q : ndarray, shape (n,)
+        Linear cost.
+    a : scipy.sparse matrix, shape (m, n)
+        Constraint matrix.
+    lower, upper : ndarray, shape (m,)
+        Bounds (``±inf`` allowed; ``lower == upper`` is an equality).
+    constant : float
+        Constant added to the objective (reporting only).
+    """
+
+    p: sp.csc_matrix
+    q: np.ndarray
+    a: sp.csc_matrix
+    lower: np.ndarray
+    upper: np.ndarray
+    constant: float = 0.0
+
+    def __post_init__(self) -> None:
+        n = self.q.shape[0]
+        m = self.lower.shape[0]
+        if self.p.shape != (n, n) or self.a.shape != (m, n) or self.upper.shape != (m,):
+            raise InputError("problem", f"inconsistent QP sizes: P {self.p.shape}, q {self.q.shape}, "
+                                        f"A {self.a.shape}, l {self.lower.shape}, u {self.upper.shape}")
+        if np.any(self.lower > self.upper):
+            raise InputError("problem", "a lower bound exceeds its upper bound")
+
+    @property
+    def n_variables(self) -> int:
+        """Number of decision variables."""
+        return int(self.q.shape[0])
+
+    @property
+    def n_constraints(self) -> int:
+        """Number of constraint rows."""
+        return int(self.lower.shape[0])
+
+    def objective(self, x: np.ndarray) -> float:
+        """``½ xᵀPx + qᵀx + constant``."""
+        return float(0.5 * x @ (self.p @ x) + self.q @ x + self.constant)
+
+
+@dataclass(frozen=True)
+class QPSolution:
+    """A solver's answer.
+
+    Parameters
+    ----------
+    x : ndarray
+        Primal solution.
+    y : ndarray
+        Multipliers of the constraint rows (sign convention: ``P x + q + Aᵀ y = 0``).
+    objective : float
+        Objective at ``x`` (including the problem's constant).
+    seconds : float
+        Wall time of the solve [s].
+    iterations : int
+        Solver iterations.
+    solver : str
+        Solver name.
+    """
+
+    x: np.ndarray
+    y: np.ndarray
+    objective: float
+    seconds: float
+    iterations: int
+    solver: str
+
+
+class QPSolver(Protocol):
+    """Anything that solves a :class:`QuadraticProgram`."""
+
+    name: str
+
+    def solve(self, problem: QuadraticProgram) -> QPSolution:
+        """Solve to optimality or raise :class:`SolverError`."""
+        ...
+
+
+@dataclass(frozen=True)
+class ClarabelSolver:
+    """Clarabel's interior-point method (sparse LDLᵀ of the KKT system).
+
+    Parameters
+    ----------
+    tolerance : float
+        Relative gap and feasibility tolerance.
+    max_iterations : int
+        Iteration cap.
+    """
+
+    tolerance: float = 1e-8
+    max_iterations: int = 200
+    name: str = "clarabel"
+
+    def solve(self, problem: QuadraticProgram) -> QPSolution:
+        """Solve with Clarabel (equalities as a zero cone, finite bounds as a non-negative cone).
+
+        Parameters
+        ----------
+        problem : QuadraticProgram
+            The problem.
+
+        Returns
+        -------
+        QPSolution
+            The solution.
+        """
+        import clarabel
+
+        a, b, cones, rows, signs = _clarabel_conic_form(problem, clarabel)
+        settings = clarabel.DefaultSettings()
+        settings.verbose = False
+        settings.tol_gap_abs = settings.tol_gap_rel = self.tolerance
+        settings.tol_feas = self.tolerance
+        settings.max_iter = self.max_iterations
+        start = time.perf_counter()
+        solver = clarabel.DefaultSolver(sp.triu(problem.p, format="csc"), problem.q, a, b, cones, settings)
+        result = solver.solve()
+        seconds = time.perf_counter() - start
+        if str(result.status) not in ("Solved", "AlmostSolved"):
+            raise SolverError(f"clarabel: {result.status} after {result.iterations} iterations")
+        x = np.asarray(result.x)
+        # Conic duals z ≥ 0 of s = b − A x; map back to one multiplier per original row.
+        y = np.zeros(problem.n_constraints)
+        np.add.at(y, rows, signs * np.asarray(result.z))
+        return QPSolution(x, y, problem.objective(x), seconds, int(result.iterations), self.name)
+
+
+def _clarabel_conic_form(problem: QuadraticProgram, clarabel):
+    """Rows ``l = Ax = u`` → zero cone; finite ``Ax ≤ u`` and ``−Ax ≤ −l`` → non-negative cone."""
+    lo, hi = problem.lower, problem.upper
+    eq = np.flatnonzero(lo == hi)
+    up = np.flatnonzero((lo != hi) & (hi < _INF))
+    dn = np.flatnonzero((lo != hi) & (lo > -_INF))
+    a = problem.a.tocsr()
+    blocks = [a[eq], a[up], -a[dn]]
+    b = np.concatenate([hi[eq], hi[up], -lo[dn]])
+    rows = np.concatenate([eq, up, dn])
+    signs = np.concatenate([np.ones(eq.size), np.ones(up.size), -np.ones(dn.size)])
+    cones = [clarabel.ZeroConeT(eq.size)] if eq.size else []
+    if up.size + dn.size:
+        cones.append(clarabel.NonnegativeConeT(up.size + dn.size))
+    return sp.vstack(blocks, format="csc"), b, cones, rows, signs
+
+
+@dataclass(frozen=True)
+class OsqpSolver:
+    """OSQP's operator-splitting (ADMM) method, polished.
+
+    Parameters
+    ----------
+    tolerance : float
+        Absolute and relative tolerance.
+    max_iterations : int
+        Iteration cap.
+    """
+
+    tolerance: float = 1e-6
+    max_iterations: int = 200000
+    name: str = "osqp"
+
+    def solve(self, problem: QuadraticProgram) -> QPSolution:
+        """Solve with OSQP.
+
+        Parameters
+        ----------
+        problem : QuadraticProgram
+            The problem.
+
+        Returns
+        -------
+        QPSolution
+            The solution.
+        """
+        import osqp
+
+        solver = osqp.OSQP()
+        start = time.perf_counter()
+        solver.setup(sp.triu(problem.p, format="csc"), problem.q, problem.a.tocsc(),
+                     problem.lower, problem.upper, verbose=False,
+                     eps_abs=self.tolerance, eps_rel=self.tolerance, max_iter=self.max_iterations,
+                     polishing=True, adaptive_rho=True)
+        result = solver.solve()
+        seconds = time.perf_counter() - start
+        status = str(result.info.status)
+        if "solved" not in status or "inaccurate" in status:
+            raise SolverError(f"osqp: {status} after {result.info.iter} iterations")
+        x = np.asarray(result.x)
+        return QPSolution(x, np.asarray(result.y), problem.objective(x), seconds, int(result.info.iter),
+                          self.name)
+
+
+QP_SOLVERS: dict[str, type] = {"clarabel": ClarabelSolver, "osqp": OsqpSolver}
+"""Solver classes by name (the CLI's ``--solver``)."""
+
+
+def make_solver(name: str) -> QPSolver:
+    """The solver of a name in :data:`QP_SOLVERS` with its default settings.
+
+    Parameters
+    ----------
+    name : str
+        ``"clarabel"`` or ``"osqp"``.
+
+    Returns
+    -------
+    QPSolver
+        The solver.
+    """
+    if name not in QP_SOLVERS:
+        raise InputError("solver", f"must be one of {', '.join(QP_SOLVERS)}, got {name!r}")
+    return QP_SOLVERS[name]()
+
+
+@dataclass(frozen=True)
+class KKTResiduals:
+    """Optimality conditions of a QP solution, each as a scaled residual (0 at the optimum).
+
+    Attributes
+    ----------
+    primal : float
+        Largest bound violation of ``A x`` relative to ``1 + |bounds|``.
+    dual : float
+        ``‖P x + q + Aᵀ y‖∞`` relative to ``1 + ‖q‖∞``.
+    complementarity : float
+        Largest ``|y_i|·slack_i`` of the active side, relative to ``1 + ‖y‖∞``.
+    sign : float
+        Largest multiplier of the wrong sign (``y_i > 0`` needs row i at its upper
+        bound, ``y_i < 0`` at its lower), relative to ``1 + ‖y‖∞``.
+    """
+
+    primal: float
+    dual: float
+    complementarity: float
+    sign: float
+
+    @property
+    def worst(self) -> float:
+        """Largest of the four residuals."""
+        return max(self.primal, self.dual, self.complementarity, self.sign)
+
+
+def kkt_residuals(problem: QuadraticProgram, x: np.ndarray, y: np.ndarray) -> KKTResiduals:
+    """Check the KKT conditions of ``min ½xᵀPx + qᵀx, l ≤ Ax ≤ u`` at ``(x, y)``.
+
+    Parameters
+    ----------
+    problem : QuadraticProgram
+        The problem.
+    x : ndarray, shape (n,)
+        Primal point.
+    y : ndarray, shape (m,)
+        Multipliers (``y > 0`` on upper bounds, ``y < 0`` on lower bounds).
+
+    Returns
+    -------
+    KKTResiduals
+        Stationarity, feasibility, complementarity and multiplier-sign residuals.
+    """
+    ax = problem.a @ x
+    lo, hi = problem.lower, problem.upper
+    scale = 1.0 + np.maximum(np.abs(np.where(np.abs(lo) < _INF, lo, 0.0)), np.abs(np.where(np.abs(hi) < _INF, hi, 0.0)))
+    primal = float(np.max(np.maximum(lo - ax, ax - hi) / scale, initial=0.0))
+    stationarity = problem.p @ x + problem.q + problem.a.T @ y
+    dual = float(np.max(np.abs(stationarity), initial=0.0) / (1.0 + np.max(np.abs(problem.q), initial=0.0)))
+    y_scale = 1.0 + np.max(np.abs(y), initial=0.0)
+    slack_hi = np.where(hi < _INF, hi - ax, np.inf)
+    slack_lo = np.where(lo > -_INF, ax - lo, np.inf)
+    pos, neg = np.maximum(y, 0.0), np.maximum(-y, 0.0)
+    comp = np.concatenate([pos * np.minimum(slack_hi, 1e3), neg * np.minimum(slack_lo, 1e3)])
+    complementarity = float(np.max(comp, initial=0.0) / y_scale)
+    # A multiplier pushing on a side with no bound is infeasible dual information.
+    wrong = np.concatenate([pos[hi >= _INF], neg[lo <= -_INF]])
+    sign = float(np.max(wrong, initial=0.0) / y_scale)
+    return KKTResiduals(primal, dual, complementarity, sign)

@@ -53,6 +53,7 @@ _SUBCOMMANDS: list[tuple[str, str]] = [
     ("demo", "demo"),
     ("study", "table4"),
     ("study", "robustness"),
+    ("limit", "limit"),
 ]
 
 

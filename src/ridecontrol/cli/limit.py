@@ -1,0 +1,90 @@
+"""``ridecontrol limit``: the clairvoyant limit of the actuators on one seeded record."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+import numpy as np
+
+from ..errors import require_range
+from ..io import output_set, write_netcdf, write_text
+from ..metrics.tables import to_markdown, to_text
+from ..optimal.actuation import OUTPUTS
+from ..optimal.clairvoyant import LimitRun, clairvoyant_limit
+from ..optimal.objectives import OBJECTIVES
+from ..optimal.qp import QP_SOLVERS, make_solver
+from ..simulation.closedloop import LoopSettings
+from ..simulation.results import to_model_scale
+from ..simulation.scenario import Scenario
+from ..study.evaluation import summarise
+from ..vessel.vessel import load_vessel
+from .options import resolve_sea_input, sea_options
+
+_REPORTED = (("heave", "RMS heave [m]", 1.0), ("pitch", "RMS pitch [deg]", 180.0 / np.pi),
+             ("bow_acceleration", "RMS bow acceleration [m/s^2]", 1.0))
+
+
+@click.command("limit")
+@sea_options
+@click.option("--duration", type=float, default=1800.0, show_default=True, help="Record length [s].")
+@click.option("--dt", type=float, default=0.01, show_default=True, help="Integration step [s].")
+@click.option("--seed", type=int, default=1, show_default=True, help="Seed of the wave phases.")
+@click.option("--objective", type=click.Choice(tuple(OBJECTIVES)), default="blend", show_default=True,
+              help="Motion objective: RMS pitch, RMS heave, RMS bow acceleration or their normalised blend.")
+@click.option("--solver", "solver_names", type=click.Choice(sorted(QP_SOLVERS)), multiple=True,
+              default=("clarabel",), show_default=True,
+              help="QP solver; repeat to compare solvers (the first one's solution is written).")
+@click.option("--control-rate", type=float, default=20.0, show_default=True, help="Control rate [Hz].")
+@click.option("--start-time", type=float, default=30.0, show_default=True,
+              help="Samples before this time [s] do not count (as in the study statistics).")
+@click.option("--output", type=click.Path(dir_okay=False), default="limit.nc", show_default=True,
+              help="NetCDF of the optimal histories replayed through the simulator; a metrics table beside it.")
+def limit(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model_scale, duration, dt, seed,
+          objective, solver_names, control_rate, start_time, output) -> None:
+    """Best motion any controller could reach on this record with these actuators (whole-record preview)."""
+    vessel = load_vessel(vessel_name)
+    sea = resolve_sea_input(vessel, sea_state, hs, tp, speed_kn, speed_ms, model_scale)
+    require_range("duration", duration, 0.0, None, low_inclusive=False, unit="s")
+    require_range("control_rate", control_rate, 0.0, None, low_inclusive=False, unit="Hz")
+    require_range("start_time", start_time, 0.0, duration, high_inclusive=False, unit="s")
+    scenario = Scenario(sea_state=sea.sea_state, speed=sea.speed, duration=sea.scale.time_to_full(duration),
+                        seed=seed, spectrum=spectrum, dt=sea.scale.time_to_full(dt))
+    settings = LoopSettings(control_dt=sea.scale.time_to_full(1.0 / control_rate))
+    settings.steps_per_control(scenario.dt)
+    out = Path(output)
+    table_path = out.with_name(out.stem + "_metrics.md")
+    with output_set(out.parent, planned=(out, table_path)) as files:
+        runs = [clairvoyant_limit(vessel, scenario, objective, make_solver(name), settings=settings,
+                                  start_time=sea.scale.time_to_full(start_time)) for name in solver_names]
+        headers, rows = _table(runs, start_time)
+        write_netcdf(to_model_scale(runs[0].dataset, sea.scale.ratio), files.path(out))
+        write_text(to_markdown(headers, rows), files.path(table_path))
+    click.echo(f"clairvoyant limit, objective {objective}; {scenario.duration:g} s, seed {seed}, "
+               f"{runs[0].solution.commands.shape[0]} control steps")
+    click.echo(to_text(headers, rows))
+    best = runs[0]
+    click.echo(f"lift linearisation error (RMS, relative): force {best.dataset.attrs['lift_linearisation_error_force']:.2%}, "
+               f"moment {best.dataset.attrs['lift_linearisation_error_moment']:.2%}")
+    click.echo(f"wrote {out}")
+
+
+def _table(runs: list[LimitRun], start_time: float) -> tuple[list[str], list[list[str]]]:
+    """Per solver: time, objective, and the uncontrolled / QP-predicted / replayed RMS figures."""
+    headers = ["solver", "solve [s]", "iterations", "objective (QP)", "objective (replay)", "violations [rad]"]
+    headers += [f"{label} none / QP / replay" for _, label, _ in _REPORTED]
+    rows = []
+    for run in runs:
+        counted = run.dataset["time"].values >= start_time
+        predicted = np.sqrt(np.mean(run.solution.outputs[counted] ** 2, axis=0))
+        replayed = summarise(run.dataset, start_time)
+        replay_rms = {"heave": replayed["rms_heave"], "pitch": replayed["rms_pitch"],
+                      "bow_acceleration": replayed["rms_bow_acceleration"]}
+        row = [run.solution.solver, f"{run.solution.seconds:.2f}", str(run.solution.iterations),
+               f"{run.solution.objective:.6g}", f"{run.replayed_objective:.6g}", f"{replayed['limit_violation']:.3g}"]
+        for name, _, factor in _REPORTED:
+            i = OUTPUTS.index(name)
+            row.append(f"{run.reference_rms[i] * factor:.4g} / {predicted[i] * factor:.4g} / "
+                       f"{replay_rms[name] * factor:.4g}")
+        rows.append(row)
+    return headers, rows

@@ -20,6 +20,7 @@ from ..simulation.scenario import Scenario
 from ..study.evaluation import summarise
 from ..vessel.vessel import load_vessel
 from .options import resolve_sea_input, sea_options
+from .simulate import DEFAULT_CACHE
 
 _REPORTED = (("heave", "RMS heave [m]", 1.0), ("pitch", "RMS pitch [deg]", 180.0 / np.pi),
              ("bow_acceleration", "RMS bow acceleration [m/s^2]", 1.0))
@@ -40,8 +41,13 @@ _REPORTED = (("heave", "RMS heave [m]", 1.0), ("pitch", "RMS pitch [deg]", 180.0
               help="Samples before this time [s] do not count (as in the study statistics).")
 @click.option("--output", type=click.Path(dir_okay=False), default="limit.nc", show_default=True,
               help="NetCDF of the optimal histories replayed through the simulator; a metrics table beside it.")
+@click.option("--compare", is_flag=True, default=False,
+              help="Instead: fly none, pd, pd-rms, mu and mpc on the record and compute every objective's limit; "
+                   "print each controller's share of the attainable reduction and the bound check.")
+@click.option("--design-cache", type=click.Path(file_okay=False), default=DEFAULT_CACHE, show_default=True,
+              help="Folder of designed controllers (with --compare).")
 def limit(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model_scale, duration, dt, seed,
-          objective, solver_names, control_rate, start_time, output) -> None:
+          objective, solver_names, control_rate, start_time, output, compare, design_cache) -> None:
     """Best motion any controller could reach on this record with these actuators (whole-record preview)."""
     vessel = load_vessel(vessel_name)
     sea = resolve_sea_input(vessel, sea_state, hs, tp, speed_kn, speed_ms, model_scale)
@@ -53,6 +59,10 @@ def limit(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model_sc
     settings = LoopSettings(control_dt=sea.scale.time_to_full(1.0 / control_rate))
     settings.steps_per_control(scenario.dt)
     out = Path(output)
+    if compare:
+        _compare(vessel, scenario, settings, make_solver(solver_names[0]), sea.scale.time_to_full(start_time),
+                 design_cache, out)
+        return
     table_path = out.with_name(out.stem + "_metrics.md")
     with output_set(out.parent, planned=(out, table_path)) as files:
         runs = [clairvoyant_limit(vessel, scenario, objective, make_solver(name), settings=settings,
@@ -71,7 +81,7 @@ def limit(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model_sc
 
 def _table(runs: list[LimitRun], start_time: float) -> tuple[list[str], list[list[str]]]:
     """Per solver: time, objective, and the uncontrolled / QP-predicted / replayed RMS figures."""
-    headers = ["solver", "solve [s]", "iterations", "objective (QP)", "objective (replay)", "violations [rad]"]
+    headers = ["solver", "solve wall [s]", "solve CPU [s]", "iterations", "objective (QP)", "objective (replay)", "violations [rad]"]
     headers += [f"{label} none / QP / replay" for _, label, _ in _REPORTED]
     rows = []
     for run in runs:
@@ -80,7 +90,8 @@ def _table(runs: list[LimitRun], start_time: float) -> tuple[list[str], list[lis
         replayed = summarise(run.dataset, start_time)
         replay_rms = {"heave": replayed["rms_heave"], "pitch": replayed["rms_pitch"],
                       "bow_acceleration": replayed["rms_bow_acceleration"]}
-        row = [run.solution.solver, f"{run.solution.seconds:.2f}", str(run.solution.iterations),
+        row = [run.solution.solver, f"{run.solution.seconds:.2f}", f"{run.solution.cpu_seconds:.2f}",
+               str(run.solution.iterations),
                f"{run.solution.objective:.6g}", f"{run.replayed_objective:.6g}", f"{replayed['limit_violation']:.3g}"]
         for name, _, factor in _REPORTED:
             i = OUTPUTS.index(name)
@@ -88,3 +99,30 @@ def _table(runs: list[LimitRun], start_time: float) -> tuple[list[str], list[lis
                        f"{replay_rms[name] * factor:.4g}")
         rows.append(row)
     return headers, rows
+
+
+def _compare(vessel, scenario: Scenario, settings: LoopSettings, solver, start_time: float, cache: str,
+             out: Path) -> None:
+    """``--compare``: the study's controllers against the limits on one record; tables printed and written."""
+    from ..study.controllers import DesignPoint, cached_controllers, load_all
+    from ..optimal.mpc_design import design_mpc
+    from ..study.attainable import attainable_comparison, comparison_tables
+    from ..study.evaluation import ALLOCATORS, AllocatorChoice
+
+    point = DesignPoint(speed=scenario.speed, sea_state=scenario.sea_state)
+    controllers = load_all(cached_controllers(vessel, point, ("pd", "pd-rms", "mu"), cache, say=click.echo))
+    controllers["mpc"] = design_mpc(vessel, scenario.speed, scenario.sea_state, dt=scenario.dt, loop=settings)
+    tables_path = out.with_name(out.stem + "_compare.md")
+    with output_set(out.parent, planned=(out, tables_path)) as files:
+        result = attainable_comparison(vessel, scenario, controllers, AllocatorChoice(ALLOCATORS["exact"]), solver,
+                                       settings=settings, start_time=start_time, say=click.echo)
+        tables = comparison_tables(result)
+        write_netcdf(result.summary, files.path(out))
+        write_text("\n\n".join(to_markdown(h, r) for _, h, r in tables), files.path(tables_path))
+    for title, headers, rows in tables:
+        click.echo(title)
+        click.echo(to_text(headers, rows))
+    solve = np.array(controllers["mpc"].solve_seconds) * 1e3
+    click.echo(f"mpc QP solves: median {np.median(solve):.3f} ms, 99th percentile {np.percentile(solve, 99):.3f} ms "
+               f"(wall time on a shared machine)")
+    click.echo(f"wrote {out}")

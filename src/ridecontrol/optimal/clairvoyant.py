@@ -145,7 +145,7 @@ def _annotate(ds: xr.Dataset, solution: LimitSolution, goal: MotionObjective, re
     ds.attrs.update({
         "controller": f"limit-{goal.name}", "limit_objective": goal.name,
         "limit_objective_value": solution.objective, "limit_replayed_objective": replayed,
-        "limit_solver": solution.solver, "limit_solve_seconds": solution.seconds,
+        "limit_solver": solution.solver, "limit_solve_seconds": solution.seconds, "limit_solve_cpu_seconds": solution.cpu_seconds,
         "limit_iterations": solution.iterations, "limit_start_time": float(start_time),
         "limit_preview": "whole record (one QP)",
         "lift_linearisation_error_force": errors[0], "lift_linearisation_error_moment": errors[1],

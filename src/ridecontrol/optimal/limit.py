@@ -181,6 +181,8 @@ class LimitSolution:
         The QP's objective (with the command penalty).
     seconds : float
         Solver wall time [s].
+    cpu_seconds : float
+        Solver CPU time [s].
     solver : str
         Solver name.
     iterations : int
@@ -193,6 +195,7 @@ class LimitSolution:
     objective: float
     qp_objective: float
     seconds: float
+    cpu_seconds: float
     solver: str
     iterations: int
 
@@ -232,7 +235,8 @@ def solve_limit(model: ActuationModel, wave: np.ndarray, objective: MotionObject
     counted = weight_mask > 0
     return LimitSolution(commands=commands, outputs=outputs, achieved_angles=_achieved(model, states, commands, n),
                          objective=objective.value(outputs[counted]),
-                         qp_objective=sol.objective, seconds=sol.seconds, solver=sol.solver,
+                         qp_objective=sol.objective, seconds=sol.seconds, cpu_seconds=sol.cpu_seconds,
+                         solver=sol.solver,
                          iterations=sol.iterations)
 
 

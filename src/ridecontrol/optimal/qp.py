@@ -93,6 +93,9 @@ class QPSolution:
         Objective at ``x`` (including the problem's constant).
     seconds : float
         Wall time of the solve [s].
+    cpu_seconds : float
+        CPU time of the solving process during the solve [s] (unlike the wall time, not
+        inflated when other processes share the machine).
     iterations : int
         Solver iterations.
     solver : str
@@ -103,6 +106,7 @@ class QPSolution:
     y: np.ndarray
     objective: float
     seconds: float
+    cpu_seconds: float
     iterations: int
     solver: str
 
@@ -154,17 +158,17 @@ class ClarabelSolver:
         settings.tol_gap_abs = settings.tol_gap_rel = self.tolerance
         settings.tol_feas = self.tolerance
         settings.max_iter = self.max_iterations
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         solver = clarabel.DefaultSolver(sp.triu(problem.p, format="csc"), problem.q, a, b, cones, settings)
         result = solver.solve()
-        seconds = time.perf_counter() - start
+        seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
         if str(result.status) not in ("Solved", "AlmostSolved"):
             raise SolverError(f"clarabel: {result.status} after {result.iterations} iterations")
         x = np.asarray(result.x)
         # Conic duals z ≥ 0 of s = b − A x; map back to one multiplier per original row.
         y = np.zeros(problem.n_constraints)
         np.add.at(y, rows, signs * np.asarray(result.z))
-        return QPSolution(x, y, problem.objective(x), seconds, int(result.iterations), self.name)
+        return QPSolution(x, y, problem.objective(x), seconds, cpu, int(result.iterations), self.name)
 
 
 def _clarabel_conic_form(problem: QuadraticProgram, clarabel):
@@ -216,18 +220,18 @@ class OsqpSolver:
         import osqp
 
         solver = osqp.OSQP()
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         solver.setup(sp.triu(problem.p, format="csc"), problem.q, problem.a.tocsc(),
                      problem.lower, problem.upper, verbose=False,
                      eps_abs=self.tolerance, eps_rel=self.tolerance, max_iter=self.max_iterations,
                      polishing=True, adaptive_rho=True)
         result = solver.solve()
-        seconds = time.perf_counter() - start
+        seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
         status = str(result.info.status)
         if "solved" not in status or "inaccurate" in status:
             raise SolverError(f"osqp: {status} after {result.info.iter} iterations")
         x = np.asarray(result.x)
-        return QPSolution(x, np.asarray(result.y), problem.objective(x), seconds, int(result.info.iter),
+        return QPSolution(x, np.asarray(result.y), problem.objective(x), seconds, cpu, int(result.info.iter),
                           self.name)
 
 

@@ -171,10 +171,13 @@ def simulate_closed_loop(vessel: Vessel, scenario: Scenario, controller: LinearC
         The vessel.
     scenario : Scenario
         Sea, speed, duration, seed, integration step.
-    controller : LinearController or None
-        The controller; None simulates the vessel with the actuators idle.
+    controller : LinearController, angle-deciding controller or None
+        The controller; None simulates the vessel with the actuators idle. A
+        controller that decides the angles itself (``actuators``, ``reset(control_dt)``,
+        ``decide(y, commanded)``; :class:`ridecontrol.optimal.mpc.MpcController`)
+        needs no allocator.
     allocator : Allocator or None
-        Turns the demand into angles (needed with a controller); its
+        Turns the demand into angles (needed with a LinearController); its
         ``actuators`` must be at the scenario's speed.
     servo : Servo or None
         Servo dynamics (needed with a controller).
@@ -209,9 +212,10 @@ def simulate_closed_loop(vessel: Vessel, scenario: Scenario, controller: LinearC
         log = _idle_log(n)
         label = "none"
     else:
-        if allocator is None or servo is None:
+        if servo is None or (allocator is None and isinstance(controller, LinearController)):
             raise InputError("allocator", "a controller needs an allocator and a servo model")
-        check_closed_loop_stability(plant, controller)
+        if isinstance(controller, LinearController):
+            check_closed_loop_stability(plant, controller)
         control_states, log = _run_loop(plant, wave_states, controller, allocator, servo, settings, dt,
                                         show_progress)
         label = controller.name
@@ -274,7 +278,7 @@ _LOG_UNITS: dict[str, tuple[str, str]] = {
 def _run_loop(plant: LinearPlant, wave_states: np.ndarray, controller: LinearController, allocator: Allocator,
               servo: Servo, settings: LoopSettings, dt: float, show_progress: bool):
     """Step the control-driven state with the controller, allocator and servo in the loop."""
-    actuators = allocator.actuators
+    actuators = allocator.actuators if allocator is not None else controller.actuators
     n = wave_states.shape[0]
     every = settings.steps_per_control(dt)
     if plant.n_states != 4:
@@ -283,7 +287,7 @@ def _run_loop(plant: LinearPlant, wave_states: np.ndarray, controller: LinearCon
     # Plain Python floats in the hot loop: 4-state updates are faster than numpy calls.
     phi_rows = [tuple(float(v) for v in row) for row in phi]
     gam_rows = [tuple(float(v) for v in row) for row in gamma]
-    runner = DiscreteController(controller, settings.control_dt)
+    decide = _decision_rule(controller, allocator, settings, actuators.force_moment_of(*settings.rest_angles))
     rng = np.random.default_rng(settings.noise_seed)
     noise = rng.normal(size=(n // every + 1, 2)) * np.array([settings.heave_noise, settings.pitch_noise])
     rest = tuple(float(a) for a in settings.rest_angles)
@@ -305,12 +309,8 @@ def _run_loop(plant: LinearPlant, wave_states: np.ndarray, controller: LinearCon
     for k in range(n):
         if k % every == 0:
             y = np.array([wave_states[k, 2] + xc[2], wave_states[k, 3] + xc[3]]) + noise[k // every]
-            u = runner.step(y)
-            demand = (float(u[0]), float(u[1]))
             t0 = time.perf_counter()
-            # Paper eq. 26: the rate limit binds successive allocations α(k) → α(k+1); the servo then
-            # follows the commanded angles with its own lag and rate limit.
-            result = allocator.allocate((f_rest + demand[0], m_rest + demand[1]), commanded, settings.control_dt)
+            demand, result = decide(y, commanded)
             alloc_seconds += time.perf_counter() - t0
             calls += 1
             unreachable += not result.reachable
@@ -340,13 +340,37 @@ def _run_loop(plant: LinearPlant, wave_states: np.ndarray, controller: LinearCon
     return control_states, log
 
 
+def _decision_rule(controller, allocator: Allocator | None, settings: LoopSettings, rest_force):
+    """``decide(y, commanded) -> (demand, AllocationResult)`` of one control step.
+
+    A :class:`LinearController` demands a force and moment that the allocator turns
+    into angles; any other controller (the MPC, :mod:`ridecontrol.optimal.mpc`)
+    decides the angles itself through ``reset(control_dt)`` and ``decide(y, commanded)``.
+    """
+    if not isinstance(controller, LinearController):
+        controller.reset(settings.control_dt)
+        return controller.decide
+    runner = DiscreteController(controller, settings.control_dt)
+    f_rest, m_rest = rest_force
+
+    def decide(y, commanded):
+        u = runner.step(y)
+        demand = (float(u[0]), float(u[1]))
+        # Paper eq. 26: the rate limit binds successive allocations α(k) → α(k+1); the servo then
+        # follows the commanded angles with its own lag and rate limit.
+        return demand, allocator.allocate((f_rest + demand[0], m_rest + demand[1]), commanded, settings.control_dt)
+
+    return decide
+
+
 def _add_actuator_log(ds: xr.Dataset, log: dict, settings: LoopSettings, allocator, controller) -> xr.Dataset:
     for name, (units, long_name) in _LOG_UNITS.items():
         ds[name] = ("time", np.asarray(log[name], dtype=float), {"units": units, "long_name": long_name})
     ds.attrs.update({
         "control_dt": settings.control_dt, "heave_noise": settings.heave_noise, "pitch_noise": settings.pitch_noise,
         "noise_seed": settings.noise_seed,
-        "allocator": "none" if allocator is None else type(allocator).__name__,
+        "allocator": ("none" if controller is None else "in the controller") if allocator is None
+        else type(allocator).__name__,
         "controller_kind": "none" if controller is None else controller.kind,
         "allocation_calls": int(log["allocation_calls"]),
         "unreachable_steps": int(log["unreachable_steps"]),

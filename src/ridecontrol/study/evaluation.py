@@ -84,10 +84,10 @@ def run_controller(vessel: Vessel, scenario: Scenario, controller: LinearControl
         The vessel.
     scenario : Scenario
         The sea and speed.
-    controller : LinearController or None
+    controller : LinearController, MpcController or None
         None: actuators idle.
     allocator : AllocatorChoice
-        The allocator to use.
+        The allocator to use (not used by the MPC, which decides the angles).
     settings : LoopSettings
         Loop timing and noise.
     true_coefficients, coefficients : HeavePitchCoefficients, optional
@@ -101,7 +101,8 @@ def run_controller(vessel: Vessel, scenario: Scenario, controller: LinearControl
         The run.
     """
     actuators = ActuatorSet.default(speed=scenario.speed, layout=vessel.actuator_layout, rho=vessel.rho)
-    alloc = allocator.build(actuators) if controller is not None else None
+    # An angle-deciding controller (the MPC) allocates itself.
+    alloc = allocator.build(actuators) if isinstance(controller, LinearController) else None
     servo = Servo.for_actuators(actuators) if controller is not None else None
     return simulate_closed_loop(vessel, scenario, controller, alloc, servo, settings=settings,
                                 coefficients=coefficients, true_coefficients=true_coefficients,

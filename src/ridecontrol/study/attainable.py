@@ -1,0 +1,157 @@
+"""How much of the attainable reduction each controller reaches: controllers against the clairvoyant limit.
+
+On one seeded record, every controller of the study (none, pd, pd-rms, μ, mpc)
+flies the same simulator with the same servo and lift model; the clairvoyant
+limit of each motion objective is computed for the same record. Each
+controller's **share of the attainable reduction** of a figure is
+``(none − controller) / (none − limit)``; the bound check compares every
+controller's objective value with the limit's on its own objective.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+
+from ..optimal.clairvoyant import LimitRun, clairvoyant_limit
+from ..optimal.objectives import OBJECTIVES, motion_objective, output_records
+from ..optimal.qp import QPSolver
+from ..simulation.closedloop import ClosedLoopRun, LoopSettings
+from ..simulation.scenario import Scenario
+from ..vessel.vessel import Vessel
+from .evaluation import AllocatorChoice, run_controller, summarise
+
+FIGURES: dict[str, tuple[str, str]] = {
+    "rms_pitch": ("pitch", "RMS pitch"),
+    "rms_heave": ("heave", "RMS heave"),
+    "rms_bow_acceleration": ("bow-acc", "RMS bow vertical acceleration"),
+    "msi_bow": ("bow-acc", "bow MSI"),
+}
+"""Summary figure → (the limit objective that bounds it, description)."""
+
+
+@dataclass(frozen=True)
+class AttainableComparison:
+    """Controllers and limits on one record.
+
+    Parameters
+    ----------
+    runs : dict
+        Controller label → ClosedLoopRun (``"none"`` included).
+    limits : dict
+        Objective → LimitRun.
+    summary : xarray.Dataset
+        ``value(run, figure)`` for controllers and limits, ``share(run, figure)``
+        (share of the attainable reduction), ``objective(run, objective)`` and
+        ``bound_margin(run, objective)`` = controller objective − limit objective (≥ 0 for a bound).
+    """
+
+    runs: dict[str, ClosedLoopRun]
+    limits: dict[str, LimitRun]
+    summary: xr.Dataset
+
+
+def attainable_comparison(vessel: Vessel, scenario: Scenario, controllers: dict, allocator: AllocatorChoice,
+                          solver: QPSolver, *, settings: LoopSettings = LoopSettings(), start_time: float = 30.0,
+                          objectives: tuple[str, ...] = tuple(OBJECTIVES), say=None) -> AttainableComparison:
+    """Fly every controller and compute every limit on the same record.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    scenario : Scenario
+        Sea, speed, record and seed.
+    controllers : dict
+        Label → controller (LinearController or MpcController); ``"none"`` is added.
+    allocator : AllocatorChoice
+        Allocator of the linear controllers.
+    solver : QPSolver
+        QP solver of the limits.
+    settings : LoopSettings
+        Loop timing and noise (same for all).
+    start_time : float
+        Statistics ignore samples before this time [s].
+    objectives : tuple of str
+        Limits to compute (those named in :data:`FIGURES` are needed for the shares).
+    say : callable, optional
+        Progress messages.
+
+    Returns
+    -------
+    AttainableComparison
+        Runs, limits and the summary.
+    """
+    say = say or (lambda _msg: None)
+    runs = {"none": run_controller(vessel, scenario, None, allocator, settings)}
+    for label, controller in controllers.items():
+        say(f"flying {label}")
+        runs[label] = run_controller(vessel, scenario, controller, allocator, settings)
+    limits = {}
+    for name in objectives:
+        say(f"limit: {name}")
+        limits[name] = clairvoyant_limit(vessel, scenario, name, solver, settings=settings, start_time=start_time)
+    return AttainableComparison(runs, limits, _summary(runs, limits, start_time))
+
+
+def _summary(runs: dict, limits: dict, start_time: float) -> xr.Dataset:
+    """Figures, shares and the bound check as one Dataset."""
+    datasets = {label: run.dataset for label, run in runs.items()}
+    datasets.update({f"limit-{name}": limit.dataset for name, limit in limits.items()})
+    figures = {label: summarise(ds, start_time) for label, ds in datasets.items()}
+    labels, names = list(datasets), list(FIGURES)
+    value = np.array([[figures[r][f] for f in names] for r in labels])
+    none = value[labels.index("none")]
+    bound = np.array([figures.get(f"limit-{FIGURES[f][0]}", {}).get(f, np.nan) for f in names])
+    share = (none - value) / (none - bound)
+    counted = datasets["none"]["time"].values >= start_time
+    reference = np.sqrt(np.mean(output_records(datasets["none"])[counted] ** 2, axis=0))
+    objs = list(limits)
+    goal = {o: motion_objective(o, reference) for o in objs}
+    obj = np.array([[goal[o].value(output_records(datasets[r])[counted]) for o in objs] for r in labels])
+    qp = np.array([limits[o].solution.objective for o in objs])
+    limit_best = np.minimum(qp, np.array([obj[labels.index(f"limit-{o}"), j] for j, o in enumerate(objs)]))
+    return xr.Dataset(
+        {"value": (("run", "figure"), value), "share": (("run", "figure"), share,
+                                                          {"long_name": "(none - run) / (none - limit)"}),
+         "objective": (("run", "objective"), obj), "limit_qp_objective": ("objective", qp),
+         "bound_margin": (("run", "objective"), obj - limit_best[None, :],
+                          {"long_name": "run objective - limit objective (QP or replay, the lower); >= 0 for a bound"})},
+        coords={"run": labels, "figure": names, "objective": objs}, attrs={"start_time": float(start_time)})
+
+
+def comparison_tables(result: AttainableComparison) -> list[tuple[str, list[str], list[list[str]]]]:
+    """The comparison as printable tables: figures with shares, and the bound check.
+
+    Parameters
+    ----------
+    result : AttainableComparison
+        The comparison.
+
+    Returns
+    -------
+    list of (title, headers, rows)
+        Two tables.
+    """
+    s = result.summary
+    scale = {"rms_pitch": (180.0 / np.pi, "deg"), "rms_heave": (1.0, "m"), "rms_bow_acceleration": (1.0, "m/s^2"),
+             "msi_bow": (1.0, "%")}
+    headers = ["run"] + [f"{FIGURES[f][1]} [{scale[f][1]}] (share)" for f in s["figure"].values]
+    rows = []
+    for r in s["run"].values:
+        row = [str(r)]
+        for f in s["figure"].values:
+            v = float(s["value"].sel(run=r, figure=f)) * scale[str(f)][0]
+            share = float(s["share"].sel(run=r, figure=f))
+            row.append(f"{v:.4g} ({100 * share:.1f} %)")
+        rows.append(row)
+    bound_headers = ["run"] + [f"J_{o} (margin over limit)" for o in s["objective"].values]
+    bound_rows = [[str(r)] + [f"{float(s['objective'].sel(run=r, objective=o)):.5g} "
+                              f"({float(s['bound_margin'].sel(run=r, objective=o)):+.3g})"
+                              for o in s["objective"].values] for r in s["run"].values]
+    bound_rows.append(["limit QP"] + [f"{float(v):.5g}" for v in s["limit_qp_objective"].values])
+    return [("figures (share of the attainable reduction: (none - run)/(none - limit of that figure))", headers, rows),
+            ("bound check: each run's objective J (normalised by the uncontrolled record) and J - J_limit", bound_headers,
+             bound_rows)]

@@ -46,7 +46,11 @@ class MpcSettings:
     Parameters
     ----------
     objective : str
-        Motion objective (key of :data:`ridecontrol.optimal.objectives.OBJECTIVES`).
+        Motion objective (key of :data:`ridecontrol.optimal.objectives.OBJECTIVES`). Default
+        ``pitch``: at wpc86, 41 kn, SSN 5 (300 s, seed 1) it also gave the lowest heave,
+        bow acceleration and bow MSI of the four; the acceleration objectives suffer from
+        the design's disturbance model, a relative-degree-one band-pass on the motion whose
+        second derivative is not predictable (see docs/limit-mpc.md).
     horizon : float
         Prediction horizon [s] (a few encounter periods).
     block : int
@@ -55,7 +59,7 @@ class MpcSettings:
         Weight of ``|c − δ|²`` [1/rad²] against the normalised motion cost per second.
     """
 
-    objective: str = "blend"
+    objective: str = "pitch"
     horizon: float = 12.0
     block: int = 8
     command_penalty: float = 1.0

@@ -131,10 +131,14 @@ class ClarabelSolver:
         Relative gap and feasibility tolerance.
     max_iterations : int
         Iteration cap.
+    regularization : float
+        Static regularisation of the KKT factorisation (Clarabel's default 1e-8 stalls,
+        "AlmostSolved", on plants with extra states outside the cost; 1e-7 does not).
     """
 
     tolerance: float = 1e-8
     max_iterations: int = 200
+    regularization: float = 1e-7
     name: str = "clarabel"
 
     def solve(self, problem: QuadraticProgram) -> QPSolution:
@@ -158,6 +162,7 @@ class ClarabelSolver:
         settings.tol_gap_abs = settings.tol_gap_rel = self.tolerance
         settings.tol_feas = self.tolerance
         settings.max_iter = self.max_iterations
+        settings.static_regularization_constant = self.regularization
         start, cpu = time.perf_counter(), time.process_time()
         solver = clarabel.DefaultSolver(sp.triu(problem.p, format="csc"), problem.q, a, b, cones, settings)
         result = solver.solve()

@@ -14,6 +14,7 @@ from ..errors import InputError, require_range
 from ..io import save_figure, write_netcdf, write_text
 from ..metrics.summary import motion_statistics
 from ..metrics.tables import to_csv, to_markdown, to_text
+from ..optimal.mpc_design import design_mpc
 from ..plots.rao import plot_raos
 from ..plots.timeseries import ACTUATOR_PANELS, MOTION_PANELS, plot_panels
 from ..simulation.closedloop import LoopSettings
@@ -34,8 +35,9 @@ DEFAULT_CACHE = ".ridecontrol/controllers"
 @click.option("--duration", type=float, default=3600.0, show_default=True, help="Record length [s].")
 @click.option("--dt", type=float, default=0.01, show_default=True, help="Integration step [s].")
 @click.option("--seed", type=int, default=1, show_default=True, help="Seed of the wave phases.")
-@click.option("--controller", "controller_kind", type=click.Choice(("none", "pd", "pid", "mu")), default=None,
-              help="Ride control: none (default), PD/PID baseline or the μ controller.")
+@click.option("--controller", "controller_kind", type=click.Choice(("none", "pd", "pid", "mu", "mpc")), default=None,
+              help="Ride control: none (default), PD/PID baseline, the μ controller or the MPC (designed for the "
+                   "run's sea and speed; it decides the angles itself, so --allocator does not apply).")
 @click.option("--controller-file", type=click.Path(dir_okay=False), default=None,
               help="Controller NetCDF (from `ridecontrol design`); without it one is designed and cached.")
 @click.option("--allocator", "allocator_name", type=click.Choice(sorted(ALLOCATORS)), default="exact",
@@ -63,7 +65,10 @@ def simulate(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model
                         seed=seed, spectrum=spectrum, dt=sea.scale.time_to_full(dt))
     settings = LoopSettings(control_dt=sea.scale.time_to_full(1.0 / control_rate), heave_noise=sensor_noise[0],
                             pitch_noise=math.radians(sensor_noise[1]), noise_seed=seed)
-    controller = _controller(vessel, scenario, controller_kind, controller_file, design_cache, progress)
+    if controller_kind == "mpc" and controller_file is None:
+        controller = design_mpc(vessel, scenario.speed, scenario.sea_state, dt=scenario.dt, loop=settings)
+    else:
+        controller = _controller(vessel, scenario, controller_kind, controller_file, design_cache, progress)
     if controller is not None:
         settings.steps_per_control(scenario.dt)
     coeffs = design_coefficients(vessel, scenario)
@@ -96,6 +101,9 @@ def simulate(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model
         click.echo(f"driving energy {float(result['driving_energy'][-1]) / 1e3:.4g} kJ; "
                    f"unreachable demands {result.attrs['unreachable_steps']} of {result.attrs['allocation_calls']}; "
                    f"simulation {run.wall_seconds:.2f} s (allocation {run.allocation_seconds:.2f} s)")
+    if controller_kind == "mpc" and controller_file is None:
+        solve = np.array(controller.solve_seconds) * 1e3
+        click.echo(f"MPC QP solves: median {np.median(solve):.3f} ms, 99th percentile {np.percentile(solve, 99):.3f} ms")
     click.echo(f"wrote {out}")
 
 

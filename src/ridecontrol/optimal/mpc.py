@@ -232,17 +232,12 @@ def mpc_problem(pred: Prediction, objective: MotionObjective, model: ActuationMo
     """
     h = len(pred.durations)
     w = np.tile(objective.weights, pred.psi.shape[0] // len(OUTPUTS)) * pred.sample_weight
-    diff = np.zeros((3 * h, model.n_states))
-    penalty_u = np.zeros((3 * h, 3 * h))
-    for i in range(h):  # Σ_i T_i ρ |u_i − δ̃_i|², δ̃_i = D_s s₀ + D_u U
-        rows = slice(3 * i, 3 * i + 3)
-        sel = np.zeros((3, 3 * h))
-        sel[:, rows] = np.eye(3)
-        k = sel - pred.delta_input[i]
-        penalty_u += command_penalty * pred.durations[i] * k.T @ k
-        diff[rows] = -command_penalty * pred.durations[i] * pred.delta_state[i]
-    hessian = 2.0 * (pred.theta.T @ (w[:, None] * pred.theta) + penalty_u)
-    q_state = 2.0 * (pred.theta.T @ (w[:, None] * pred.psi) + _penalty_cross(pred, diff))
+    # Σ_i T_i ρ |u_i − δ̃_i|² with δ̃_i = D_s,i s₀ + D_u,i U: rows K U − D_s s₀, K = I − D_u.
+    k = np.eye(3 * h) - pred.delta_input.reshape(3 * h, -1)
+    d_s = pred.delta_state.reshape(3 * h, -1)
+    rho = np.repeat(command_penalty * pred.durations, 3)
+    hessian = 2.0 * (pred.theta.T @ (w[:, None] * pred.theta) + k.T @ (rho[:, None] * k))
+    q_state = 2.0 * (pred.theta.T @ (w[:, None] * pred.psi) - k.T @ (rho[:, None] * d_s))
     q_dist = 2.0 * pred.theta.T @ (w[:, None] * pred.xi)
     slew_rows = sp.eye(3 * h, format="csr") - sp.eye(3 * h, k=-3, format="csr")
     gap_rows = sp.hstack([sp.eye(3), sp.csr_matrix((3, 3 * (h - 1)))])
@@ -251,17 +246,6 @@ def mpc_problem(pred: Prediction, objective: MotionObjective, model: ActuationMo
     return MpcProblem(p=sp.csc_matrix(0.5 * (hessian + hessian.T)), q_state=q_state, q_disturbance=q_dist, a=a,
                       box_lower=np.tile(model.lower, h), box_upper=np.tile(model.upper, h), gap=model.command_gap,
                       slew=slew, delta0=pred.delta_state[0])
-
-
-def _penalty_cross(pred: Prediction, diff: np.ndarray) -> np.ndarray:
-    """Cross term of the command penalty between U and s₀: Σ_i T_i ρ (sel_i − D_u,i)ᵀ(−D_s,i)."""
-    h = len(pred.durations)
-    out = np.zeros((3 * h, diff.shape[1]))
-    for i in range(h):
-        sel = np.zeros((3, 3 * h))
-        sel[:, 3 * i:3 * i + 3] = np.eye(3)
-        out += (sel - pred.delta_input[i]).T @ diff[3 * i:3 * i + 3]
-    return out
 
 
 class MpcController:
@@ -359,7 +343,7 @@ class MpcController:
         lower, upper = self.problem.bounds(delta0, self.previous)
         start, cpu = time.perf_counter(), time.thread_time()
         self._solver.update(q=q, l=lower, u=upper)
-        result = self._solver.solve()
+        result = self._solver.solve(raise_error=False)
         self.solve_seconds.append(time.perf_counter() - start)
         self.solve_cpu_seconds.append(time.thread_time() - cpu)
         u0 = _feasible_first(np.asarray(result.x[:3]) if result.x is not None else self.previous, lower, upper)

@@ -230,7 +230,7 @@ class OsqpSolver:
                      problem.lower, problem.upper, verbose=False,
                      eps_abs=self.tolerance, eps_rel=self.tolerance, max_iter=self.max_iterations,
                      polishing=True, adaptive_rho=True)
-        result = solver.solve()
+        result = solver.solve(raise_error=False)
         seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
         status = str(result.info.status)
         if "solved" not in status or "inaccurate" in status:

@@ -14,6 +14,9 @@ from ..metrics.tables import to_csv, to_markdown, to_text
 from ..plots.timeseries import ACTUATOR_PANELS, MOTION_PANELS, plot_panels
 from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario
+from ..optimal.mpc_file import load_any_controller
+from ..optimal.qp import ClarabelSolver
+from ..study.attainable import comparison_tables, limits_for_runs
 from ..study.controllers import DesignPoint, cached_controllers
 from ..study.evaluation import ALLOCATORS, AllocatorChoice
 from ..study.paper_case import RunSpec, compare
@@ -44,13 +47,13 @@ def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window) -> 
     point = DesignPoint(speed=speed, sea_state=sea)
     click.echo(f"vessel {vessel.name}: SSN 5 (Hs {sea.hs} m, Tp {sea.tp} s), head seas, {speed / KNOT:.1f} kn "
                f"({speed:.2f} m/s full scale, model {speed / 22**0.5:.3f} m/s at 1:22)")
-    files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache, say=click.echo)
+    files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms", "mpc"), design_cache, say=click.echo)
     mu, pd, pd_rms = (load_controller(files[k]) for k in ("mu", "pd", "pd-rms"))
     click.echo(design_summary(mu.metadata))
     scenario = Scenario(sea, speed, duration=duration, seed=seed, dt=0.01)
     exact = AllocatorChoice(ALLOCATORS["exact"])
     specs = [RunSpec("none", None, exact), RunSpec("pd", pd, exact), RunSpec("pd-rms", pd_rms, exact),
-             RunSpec("mu", mu, exact)]
+             RunSpec("mu", mu, exact), RunSpec("mpc", load_any_controller(files["mpc"]), exact)]
     if ga:
         specs.append(RunSpec("mu+ga", mu, AllocatorChoice(ALLOCATORS["ga"], (("seed", seed),))))
     settings = LoopSettings()
@@ -75,6 +78,12 @@ def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window) -> 
     click.echo(limits_summary(result.summary))
     if ga:
         click.echo(allocator_summary(result))
+    attainable = limits_for_runs(vessel, scenario, {k: v for k, v in result.runs.items() if k != "mu+ga"},
+                                 ClarabelSolver(), settings=settings, start_time=result.summary.attrs["start_time"])
+    for table_title, table_headers, table_rows in comparison_tables(attainable):
+        click.echo(table_title)
+        click.echo(to_text(table_headers, table_rows))
+    write_text(to_markdown(*comparison_tables(attainable)[0][1:]), out / "paper_case_attainable.md")
     click.echo(f"wrote {out}/paper_case.md, paper_case.csv, fig10_motions.png, fig11_actuators.png, runs/*.nc "
                f"({time.perf_counter() - t0:.0f} s)")
 

@@ -40,6 +40,21 @@ def _case(vessel_name: str, speed_kn: float | None, speed: float | None, sea_sta
     return design_case(vessel, u, sea.hs, sea.tp, spectrum=spectrum, sea_state_number=sea.number)
 
 
+def _save_mpc(case, out: Path) -> None:
+    """``--controller mpc``: save the MPC design of the case (the matrices are built per run)."""
+    from ..optimal.mpc_file import MpcDesign
+    from ..waves import SeaState
+
+    d = case.description
+    sea = SeaState(hs=d["hs_m"], tp=d["tp_s"], number=d["sea_state"])
+    design = MpcDesign(name=f"{d['vessel']}-{d['speed_ms']:.2f}ms-mpc", speed=d["speed_ms"], sea_state=sea)
+    design.save(out)
+    s = design.settings
+    click.echo(f"controller: mpc, objective {s.objective}, horizon {s.horizon:g} s, blocks of {s.block} control steps, "
+               f"command penalty {s.command_penalty:g}")
+    click.echo(f"saved {out}")
+
+
 def _print_rms(case, K, authority) -> None:
     """Linear prediction of the RMS motion reduction and demand (output-disturbance model)."""
     from ..robust.design import closed_loop_rms
@@ -64,8 +79,9 @@ def _print_rms(case, K, authority) -> None:
 @click.option("--hs", type=float, default=None, help="Significant wave height [m] (overrides the preset).")
 @click.option("--tp", type=float, default=None, help="Modal period [s] (overrides the preset).")
 @click.option("--spectrum", default="ittc", show_default=True, help="Wave spectrum: ittc or jonswap.")
-@click.option("--controller", "kind", type=click.Choice(["mu", "pd", "pid"]), default="mu", show_default=True,
-              help="mu: D-K mu-synthesis; pd/pid: baseline tuned on the same weighted objective.")
+@click.option("--controller", "kind", type=click.Choice(["mu", "pd", "pid", "mpc"]), default="mu", show_default=True,
+              help="mu: D-K mu-synthesis; pd/pid: baseline tuned on the same weighted objective; mpc: the "
+                   "constraint-aware MPC (its design point and tuning; built for each run's loop).")
 @click.option("--uncertainty", type=float, default=0.2, show_default=True,
               help="Relative perturbation of A33..B55 (0.2 = +-20 %).")
 @click.option("--performance-target", type=float, default=0.5, show_default=True,
@@ -94,6 +110,9 @@ def design(vessel_name: str, speed_kn: float | None, speed: float | None, sea_st
           f"({d['spectrum']}); coefficients at encounter frequency {d['design_encounter_omega_rad_s']:.3f} rad/s")
     factor = (authority_factor, authority_factor)
     out = Path(output)
+    if kind == "mpc":
+        _save_mpc(case, out)
+        return
     if kind == "mu":
         res = design_mu_controller(case, uncertainty=uncertainty, performance_target=performance_target,
                                    authority_factor=factor, max_iter=max_iter,

@@ -15,6 +15,7 @@ from ..io import save_figure, write_netcdf, write_text
 from ..metrics.summary import motion_statistics
 from ..metrics.tables import to_csv, to_markdown, to_text
 from ..optimal.mpc_design import design_mpc
+from ..optimal.mpc_file import load_any_controller
 from ..plots.rao import plot_raos
 from ..plots.timeseries import ACTUATOR_PANELS, MOTION_PANELS, plot_panels
 from ..simulation.closedloop import LoopSettings
@@ -110,7 +111,7 @@ def simulate(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model
 def _controller(vessel, scenario: Scenario, kind: str | None, path: str | None, cache: str, progress: bool):
     """The controller of the run: from a file, designed (and cached), or None."""
     if path is not None:
-        controller = load_controller(path)
+        controller = load_any_controller(path)
         # A plain H-infinity design is accepted as "mu" (both come from ridecontrol design).
         if kind not in (None, controller.kind) and not (kind == "mu" and controller.kind == "hinf"):
             raise InputError("controller", f"--controller {kind} but {path} holds a {controller.kind!r} controller")

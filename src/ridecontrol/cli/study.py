@@ -72,8 +72,8 @@ def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, sch
 
     def controllers_for(case: GridCase) -> dict[str, str]:
         point = DesignPoint(speed=case.speed, sea_state=design_sea)
-        files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache, say=click.echo)
-        return {"pd": str(files["pd"]), "pd-rms": str(files["pd-rms"]), "mu": str(files["mu"])}
+        files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms", "mpc"), design_cache, say=click.echo)
+        return {"pd": str(files["pd"]), "pd-rms": str(files["pd-rms"]), "mu": str(files["mu"]), "mpc": str(files["mpc"])}
 
     settings = GridSettings(vessel=vessel_name, duration=duration, seed=seed,
                             allocator=AllocatorChoice(ALLOCATORS[allocator_name]))
@@ -109,14 +109,14 @@ def robustness(vessel_name, samples, seed, wave_seed, uncertainty, duration, spe
     speed = vessel.check_speed(speed_kn * KNOT, field="speed_kn")
     sea = nato_sea_state(sea_state)
     point = DesignPoint(speed=speed, sea_state=sea, uncertainty=uncertainty)
-    files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache, say=click.echo)
+    files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms", "mpc"), design_cache, say=click.echo)
     delta, mu_peak, omega = worst_case_delta(vessel, point, files["mu"])
     click.echo(f"μ-analysis worst case: robust-stability μ lower bound {mu_peak:.3f} at {omega:.3f} rad/s; "
                f"δ on the box boundary = [{', '.join(f'{d:+.2f}' for d in delta)}]")
     settings = RobustnessSettings(vessel=vessel_name, scenario=Scenario(sea, speed, duration=duration,
                                                                         seed=wave_seed, dt=0.01),
                                   uncertainty=uncertainty, allocator=AllocatorChoice(ALLOCATORS["exact"]))
-    mc = monte_carlo({k: str(files[k]) for k in ("pd", "pd-rms", "mu")}, settings, n_samples=samples, seed=seed,
+    mc = monte_carlo({k: str(files[k]) for k in ("pd", "pd-rms", "mu", "mpc")}, settings, n_samples=samples, seed=seed,
                      extra_points={"nominal": [0.0] * 8, "mu_worst": delta}, n_jobs=jobs)
     headers, rows = spread_rows(mc, mc.sel(sample="nominal"))
     out = Path(outdir)

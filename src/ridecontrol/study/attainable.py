@@ -96,6 +96,38 @@ def attainable_comparison(vessel: Vessel, scenario: Scenario, controllers: dict,
     return AttainableComparison(runs, limits, _summary(runs, limits, start_time))
 
 
+def limits_for_runs(vessel: Vessel, scenario: Scenario, runs: dict[str, ClosedLoopRun], solver: QPSolver, *,
+                    settings: LoopSettings = LoopSettings(), start_time: float = 30.0,
+                    objectives: tuple[str, ...] = ("pitch", "heave", "bow-acc")) -> AttainableComparison:
+    """Add the limits of the record to runs already flown (e.g. the paper's case) and compare.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    scenario : Scenario
+        The runs' scenario.
+    runs : dict
+        Label → ClosedLoopRun, including ``"none"``.
+    solver : QPSolver
+        QP solver.
+    settings : LoopSettings
+        The runs' loop settings.
+    start_time : float
+        Statistics start [s].
+    objectives : tuple of str
+        Limits to compute.
+
+    Returns
+    -------
+    AttainableComparison
+        Runs, limits and the summary.
+    """
+    limits = {name: clairvoyant_limit(vessel, scenario, name, solver, settings=settings, start_time=start_time)
+              for name in objectives}
+    return AttainableComparison(dict(runs), limits, _summary(runs, limits, start_time))
+
+
 def _summary(runs: dict, limits: dict, start_time: float) -> xr.Dataset:
     """Figures, shares and the bound check as one Dataset."""
     datasets = {label: run.dataset for label, run in runs.items()}

@@ -80,7 +80,7 @@ def cached_controllers(vessel: Vessel, point: DesignPoint, kinds: tuple[str, ...
     point : DesignPoint
         Design point.
     kinds : tuple of str
-        Any of ``"mu"``, ``"pd"``, ``"pid"``, ``"pd-rms"``.
+        Any of ``"mu"``, ``"pd"``, ``"pid"``, ``"pd-rms"``, ``"mpc"`` (an MPC design file; needs no μ design).
     cache_dir : path-like
         Folder of the cached files ``<key>-<kind>.nc``.
     say : callable, optional
@@ -98,6 +98,11 @@ def cached_controllers(vessel: Vessel, point: DesignPoint, kinds: tuple[str, ...
     folder.mkdir(parents=True, exist_ok=True)
     paths = {k: folder / f"{point.key(vessel)}-{k}.nc" for k in kinds}
     missing = [k for k in kinds if not paths[k].exists()]
+    if "mpc" in missing:
+        from ..optimal.mpc_file import MpcDesign
+
+        MpcDesign(name=f"{point.key(vessel)}-mpc", speed=point.speed, sea_state=point.sea_state).save(paths["mpc"])
+        missing.remove("mpc")
     if not missing:
         return paths
     say = say or (lambda _msg: None)
@@ -128,6 +133,8 @@ def load_all(paths: dict[str, Path]) -> dict[str, LinearController]:
     Returns
     -------
     dict
-        Label → LinearController.
+        Label → LinearController (or MpcDesign for an MPC file).
     """
-    return {k: load_controller(p) for k, p in paths.items()}
+    from ..optimal.mpc_file import load_any_controller
+
+    return {k: load_any_controller(p) for k, p in paths.items()}

@@ -84,7 +84,7 @@ def run_controller(vessel: Vessel, scenario: Scenario, controller: LinearControl
         The vessel.
     scenario : Scenario
         The sea and speed.
-    controller : LinearController, MpcController or None
+    controller : LinearController, MpcController, MpcDesign or None
         None: actuators idle.
     allocator : AllocatorChoice
         The allocator to use (not used by the MPC, which decides the angles).
@@ -101,6 +101,8 @@ def run_controller(vessel: Vessel, scenario: Scenario, controller: LinearControl
         The run.
     """
     actuators = ActuatorSet.default(speed=scenario.speed, layout=vessel.actuator_layout, rho=vessel.rho)
+    if hasattr(controller, "build"):  # an MPC design (ridecontrol.optimal.mpc_file): its matrices depend on the loop
+        controller = controller.build(vessel, scenario.dt, settings)
     # An angle-deciding controller (the MPC) allocates itself.
     alloc = allocator.build(actuators) if isinstance(controller, LinearController) else None
     servo = Servo.for_actuators(actuators) if controller is not None else None

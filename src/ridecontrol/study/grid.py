@@ -17,7 +17,7 @@ from pathlib import Path
 import xarray as xr
 
 from ..constants import KNOT
-from ..controller import load_controller
+from ..optimal.mpc_file import load_any_controller
 from ..io import write_netcdf
 from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario
@@ -119,7 +119,7 @@ def evaluate_case(case: GridCase, controller_files: dict[str, str], settings: Gr
     rows = {"none": summarise(run_controller(vessel, scenario, None, settings.allocator).dataset,
                               settings.start_time)}
     for label, path in controller_files.items():
-        run = run_controller(vessel, scenario, load_controller(path), settings.allocator, settings.loop)
+        run = run_controller(vessel, scenario, load_any_controller(path), settings.allocator, settings.loop)
         rows[label] = summarise(run.dataset, settings.start_time)
     attrs = {"case_id": case.case_id, "sea_state": case.sea_state, "hs": sea.hs, "tp": sea.tp,
              "speed_kn": case.speed_kn, "speed": case.speed, "duration": settings.duration, "seed": settings.seed,

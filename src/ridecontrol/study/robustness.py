@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from ..controller import load_controller
+from ..optimal.mpc_file import load_any_controller
 from ..errors import UnstableSystemError
 from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario, design_coefficients
@@ -77,7 +77,7 @@ def evaluate_sample(delta: np.ndarray, controller_files: dict[str, str], setting
     out["summary"]["none"] = summarise(ds, settings.start_time)
     for label, path in controller_files.items():
         try:
-            run = run_controller(vessel, settings.scenario, load_controller(path), settings.allocator, settings.loop,
+            run = run_controller(vessel, settings.scenario, load_any_controller(path), settings.allocator, settings.loop,
                                  true, nominal)
         except UnstableSystemError:
             out["stable"][label], out["summary"][label] = False, None

@@ -12,7 +12,7 @@ from ridecontrol.constants import KNOT
 from ridecontrol.errors import InputError
 from ridecontrol.optimal.actuation import actuation_model, simulate_model
 from ridecontrol.optimal.clairvoyant import clairvoyant_limit, flown_plant
-from ridecontrol.optimal.limit import limit_problem, solve_limit, wave_outputs
+from ridecontrol.optimal.limit import limit_problem, solve_limit, solve_limit_windowed, wave_outputs
 from ridecontrol.optimal.objectives import motion_objective
 from ridecontrol.optimal.qp import ClarabelSolver, OsqpSolver, QuadraticProgram, kkt_residuals
 from ridecontrol.simulation.closedloop import LoopSettings
@@ -144,3 +144,15 @@ def test_unknown_objective_is_an_input_error():
     """An objective outside the allowed names raises InputError naming the field and the allowed values."""
     with pytest.raises(InputError, match="objective.*pitch, heave, bow-acc, blend"):
         motion_objective("roll", np.ones(5))
+
+
+def test_windows_with_long_preview_reproduce_the_whole_record_limit(vessel, scenario):
+    """Receding 10 s windows with 15 s preview give the whole-record objective to 1e-4 (relative), and a
+    0.2 s preview is worse but by less than 5 % (the limit leans on knowing the present sea, not the far future)."""
+    model, wave, mask, ref = _pieces(vessel, scenario)
+    goal = motion_objective("pitch", ref)
+    full = solve_limit(model, wave, goal, mask, ClarabelSolver())
+    long = solve_limit_windowed(model, wave, goal, mask, ClarabelSolver(), 10.0, 15.0)
+    short = solve_limit_windowed(model, wave, goal, mask, ClarabelSolver(), 10.0, 0.2)
+    assert long.objective == pytest.approx(full.objective, rel=1e-4)
+    assert full.objective < short.objective < 1.05 * full.objective

@@ -8,12 +8,13 @@ import click
 import numpy as np
 
 from ..errors import require_range
-from ..io import output_set, write_netcdf, write_text
+from ..io import output_set, save_figure, write_netcdf, write_text
 from ..metrics.tables import to_markdown, to_text
 from ..optimal.actuation import OUTPUTS
 from ..optimal.clairvoyant import LimitRun, clairvoyant_limit
 from ..optimal.objectives import OBJECTIVES
 from ..optimal.qp import QP_SOLVERS, make_solver
+from ..plots.timeseries import ACTUATOR_PANELS, plot_panels
 from ..simulation.closedloop import LoopSettings
 from ..simulation.results import to_model_scale
 from ..simulation.scenario import Scenario
@@ -41,13 +42,15 @@ _REPORTED = (("heave", "RMS heave [m]", 1.0), ("pitch", "RMS pitch [deg]", 180.0
               help="Samples before this time [s] do not count (as in the study statistics).")
 @click.option("--output", type=click.Path(dir_okay=False), default="limit.nc", show_default=True,
               help="NetCDF of the optimal histories replayed through the simulator; a metrics table beside it.")
+@click.option("--window", nargs=2, type=float, default=None,
+              help="KEPT PREVIEW [s]: solve in receding windows with a finite preview instead of one QP.")
 @click.option("--compare", is_flag=True, default=False,
               help="Instead: fly none, pd, pd-rms, mu and mpc on the record and compute every objective's limit; "
                    "print each controller's share of the attainable reduction and the bound check.")
 @click.option("--design-cache", type=click.Path(file_okay=False), default=DEFAULT_CACHE, show_default=True,
               help="Folder of designed controllers (with --compare).")
 def limit(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model_scale, duration, dt, seed,
-          objective, solver_names, control_rate, start_time, output, compare, design_cache) -> None:
+          objective, solver_names, control_rate, start_time, output, window, compare, design_cache) -> None:
     """Best motion any controller could reach on this record with these actuators (whole-record preview)."""
     vessel = load_vessel(vessel_name)
     sea = resolve_sea_input(vessel, sea_state, hs, tp, speed_kn, speed_ms, model_scale)
@@ -65,13 +68,18 @@ def limit(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model_sc
         return
     table_path = out.with_name(out.stem + "_metrics.md")
     with output_set(out.parent, planned=(out, table_path)) as files:
+        if window is not None:
+            require_range("window", window[0], settings.control_dt, None, unit="s")
+            require_range("preview", window[1], 0.0, None, unit="s")
+            window = tuple(sea.scale.time_to_full(w) for w in window)
         runs = [clairvoyant_limit(vessel, scenario, objective, make_solver(name), settings=settings,
-                                  start_time=sea.scale.time_to_full(start_time)) for name in solver_names]
+                                  start_time=sea.scale.time_to_full(start_time), window=window)
+                for name in solver_names]
         headers, rows = _table(runs, start_time)
         write_netcdf(to_model_scale(runs[0].dataset, sea.scale.ratio), files.path(out))
         write_text(to_markdown(headers, rows), files.path(table_path))
     click.echo(f"clairvoyant limit, objective {objective}; {scenario.duration:g} s, seed {seed}, "
-               f"{runs[0].solution.commands.shape[0]} control steps")
+               f"{runs[0].solution.commands.shape[0]} control steps; preview: {runs[0].dataset.attrs['limit_preview']}")
     click.echo(to_text(headers, rows))
     best = runs[0]
     click.echo(f"lift linearisation error (RMS, relative): force {best.dataset.attrs['lift_linearisation_error_force']:.2%}, "
@@ -113,12 +121,19 @@ def _compare(vessel, scenario: Scenario, settings: LoopSettings, solver, start_t
     controllers = load_all(cached_controllers(vessel, point, ("pd", "pd-rms", "mu"), cache, say=click.echo))
     controllers["mpc"] = design_mpc(vessel, scenario.speed, scenario.sea_state, dt=scenario.dt, loop=settings)
     tables_path = out.with_name(out.stem + "_compare.md")
-    with output_set(out.parent, planned=(out, tables_path)) as files:
+    figure_path = out.with_name(out.stem + "_actuators.png")
+    with output_set(out.parent, planned=(out, tables_path, figure_path)) as files:
         result = attainable_comparison(vessel, scenario, controllers, AllocatorChoice(ALLOCATORS["exact"]), solver,
                                        settings=settings, start_time=start_time, say=click.echo)
         tables = comparison_tables(result)
         write_netcdf(result.summary, files.path(out))
         write_text("\n\n".join(to_markdown(h, r) for _, h, r in tables), files.path(tables_path))
+        shown = {f"limit ({name})": run.dataset for name, run in result.limits.items() if name == "pitch"}
+        shown.update({label: result.runs[label].dataset for label in ("mu", "mpc") if label in result.runs})
+        window = (min(600.0, 0.5 * scenario.duration), min(660.0, scenario.duration))
+        save_figure(plot_panels(shown, ACTUATOR_PANELS, window=window,
+                                title=f"actuators: clairvoyant limit (pitch) vs causal controllers, seed {scenario.seed}"),
+                    files.path(figure_path))
     for title, headers, rows in tables:
         click.echo(title)
         click.echo(to_text(headers, rows))

@@ -22,7 +22,7 @@ from ..simulation.plant import LinearPlant
 from ..simulation.scenario import Scenario, design_coefficients, wave_forcing
 from ..vessel.vessel import Vessel
 from .actuation import actuation_model
-from .limit import LimitSolution, solve_limit, wave_outputs
+from .limit import LimitSolution, solve_limit, solve_limit_windowed, wave_outputs
 from .objectives import MotionObjective, motion_objective, output_records
 from .qp import QPSolver
 from .replay import ScheduleAllocator, schedule_controller
@@ -78,7 +78,7 @@ class LimitRun:
 
 def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver: QPSolver, *,
                       settings: LoopSettings = LoopSettings(), start_time: float = 30.0,
-                      plant: LinearPlant | None = None) -> LimitRun:
+                      plant: LinearPlant | None = None, window: tuple[float, float] | None = None) -> LimitRun:
     """The best any controller could do on this record with these actuators, replayed through the simulator.
 
     Parameters
@@ -97,6 +97,9 @@ def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver
         Samples before this time [s] do not count (as in the study statistics).
     plant : LinearPlant, optional
         Plant to optimise on (default :func:`flown_plant`); the replay flies the simulator's own plant.
+    window : (float, float), optional
+        ``(kept, preview)`` seconds: solve in receding windows with this preview
+        (:func:`~ridecontrol.optimal.limit.solve_limit_windowed`); default one QP over the whole record.
 
     Returns
     -------
@@ -113,7 +116,8 @@ def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver
     mask = (forcing.time >= start_time).astype(float)
     reference = np.sqrt(np.mean(wave[mask > 0] ** 2, axis=0))
     goal = motion_objective(objective, reference)
-    solution = solve_limit(model, wave, goal, mask, solver)
+    solution = (solve_limit(model, wave, goal, mask, solver) if window is None
+                else solve_limit_windowed(model, wave, goal, mask, solver, *window))
     run = simulate_closed_loop(vessel, scenario, schedule_controller(f"limit-{objective}"),
                                ScheduleAllocator(actuators, solution.commands), Servo.for_actuators(actuators),
                                settings=settings)
@@ -121,6 +125,8 @@ def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver
     replayed = goal.value(output_records(ds)[mask > 0])
     errors = _linearisation_error(ds, model.jacobian, settings.rest_angles)
     ds = _annotate(ds, solution, goal, replayed, errors, start_time)
+    ds.attrs["limit_preview"] = ("whole record (one QP)" if window is None
+                                 else f"windows of {window[0]:g} s with {window[1]:g} s preview")
     return LimitRun(dataset=ds, solution=solution, objective=goal, replayed_objective=replayed,
                     reference_rms=reference, linearisation_error=errors[0])
 
@@ -147,7 +153,6 @@ def _annotate(ds: xr.Dataset, solution: LimitSolution, goal: MotionObjective, re
         "limit_objective_value": solution.objective, "limit_replayed_objective": replayed,
         "limit_solver": solution.solver, "limit_solve_seconds": solution.seconds, "limit_solve_cpu_seconds": solution.cpu_seconds,
         "limit_iterations": solution.iterations, "limit_start_time": float(start_time),
-        "limit_preview": "whole record (one QP)",
         "lift_linearisation_error_force": errors[0], "lift_linearisation_error_moment": errors[1],
     })
     return ds

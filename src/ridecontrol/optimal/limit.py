@@ -93,7 +93,7 @@ class LimitProblem:
 
 
 def limit_problem(model: ActuationModel, wave: np.ndarray, objective: MotionObjective,
-                  weight_mask: np.ndarray) -> LimitProblem:
+                  weight_mask: np.ndarray, initial: np.ndarray | None = None) -> LimitProblem:
     """Assemble the limit's QP for a record.
 
     Parameters
@@ -106,6 +106,8 @@ def limit_problem(model: ActuationModel, wave: np.ndarray, objective: MotionObje
         Weights of the outputs.
     weight_mask : ndarray, shape (n,)
         1 on the samples the statistics count, 0 elsewhere (start-up).
+    initial : ndarray, shape (ns,), optional
+        Model state ``s[0]`` (default: at rest).
 
     Returns
     -------
@@ -129,6 +131,8 @@ def limit_problem(model: ActuationModel, wave: np.ndarray, objective: MotionObje
     blocks = blocks + _command_penalty(model, typical)
     p = sp.block_diag(list(blocks), format="csc")
     a, lo, hi = _constraints(model, n_steps)
+    if initial is not None:
+        lo[:model.n_states] = hi[:model.n_states] = initial
     qp = QuadraticProgram(p=p, q=linear.ravel(), a=a, lower=lo, upper=hi, constant=constant)
     return LimitProblem(qp=qp, model=model, n_steps=n_steps)
 
@@ -171,6 +175,8 @@ class LimitSolution:
     ----------
     commands : ndarray, shape (N, 3)
         Commanded (fin, flap, tab) of each control step [rad].
+    states : ndarray, shape (N, ns)
+        Model state at the start of each control step.
     outputs : ndarray, shape (n, len(OUTPUTS))
         Predicted total outputs (wave + control, linear lift) at every integration step.
     achieved_angles : ndarray, shape (n, 3)
@@ -190,6 +196,7 @@ class LimitSolution:
     """
 
     commands: np.ndarray
+    states: np.ndarray
     outputs: np.ndarray
     achieved_angles: np.ndarray
     objective: float
@@ -201,7 +208,7 @@ class LimitSolution:
 
 
 def solve_limit(model: ActuationModel, wave: np.ndarray, objective: MotionObjective, weight_mask: np.ndarray,
-                solver: QPSolver) -> LimitSolution:
+                solver: QPSolver, initial: np.ndarray | None = None) -> LimitSolution:
     """Solve the limit's QP for a record and predict its outputs.
 
     Parameters
@@ -216,6 +223,8 @@ def solve_limit(model: ActuationModel, wave: np.ndarray, objective: MotionObject
         Samples counted by the statistics.
     solver : QPSolver
         The QP solver.
+    initial : ndarray, shape (ns,), optional
+        Model state at the start (default: at rest).
 
     Returns
     -------
@@ -224,7 +233,7 @@ def solve_limit(model: ActuationModel, wave: np.ndarray, objective: MotionObject
     """
     if wave.shape[0] < 2 * model.steps:
         raise InputError("duration", "the record must span at least two control steps")
-    problem = limit_problem(model, wave, objective, weight_mask)
+    problem = limit_problem(model, wave, objective, weight_mask, initial)
     sol = solver.solve(problem.qp)
     commands = problem.commands(sol.x)
     states = problem.states(sol.x)
@@ -233,7 +242,8 @@ def solve_limit(model: ActuationModel, wave: np.ndarray, objective: MotionObject
                + np.einsum("joc,kc->kjo", model.n_out, commands - model.rest)).reshape(-1, len(OUTPUTS))[:n]
     outputs = wave + control
     counted = weight_mask > 0
-    return LimitSolution(commands=commands, outputs=outputs, achieved_angles=_achieved(model, states, commands, n),
+    return LimitSolution(commands=commands, states=states, outputs=outputs,
+                         achieved_angles=_achieved(model, states, commands, n),
                          objective=objective.value(outputs[counted]),
                          qp_objective=sol.objective, seconds=sol.seconds, cpu_seconds=sol.cpu_seconds,
                          solver=sol.solver,
@@ -246,3 +256,66 @@ def _achieved(model: ActuationModel, states: np.ndarray, commands: np.ndarray, n
     decay = (1.0 - model.servo_gain) ** np.arange(model.steps)
     out = commands[:, None, :] + (delta - commands)[:, None, :] * decay[None, :, None]
     return out.reshape(-1, 3)[:n]
+
+
+def solve_limit_windowed(model: ActuationModel, wave: np.ndarray, objective: MotionObjective,
+                         weight_mask: np.ndarray, solver: QPSolver, window: float, preview: float) -> LimitSolution:
+    """The limit with a finite preview: receding windows, each seeing ``preview`` seconds beyond what it keeps.
+
+    Window ``i`` starts from the state the previous windows reached, optimises
+    ``window + preview`` seconds of record and keeps the first ``window`` seconds of
+    commands. With ``preview`` long against the vessel's memory this converges to
+    the whole-record solution (:func:`solve_limit`); short previews show how much
+    foresight the limit relies on.
+
+    Parameters
+    ----------
+    model : ActuationModel
+        Control-step model.
+    wave : ndarray, shape (n, len(OUTPUTS))
+        Wave-driven outputs.
+    objective : MotionObjective
+        The objective.
+    weight_mask : ndarray, shape (n,)
+        Samples counted by the statistics.
+    solver : QPSolver
+        The QP solver.
+    window, preview : float
+        Kept and look-ahead length of each window [s] (window ≥ one control step, preview ≥ 0).
+
+    Returns
+    -------
+    LimitSolution
+        The stitched solution (its times are the sums over the windows).
+    """
+    m = model.steps
+    keep = max(1, int(round(window / model.control_dt))) * m
+    look = max(0, int(round(preview / model.control_dt))) * m
+    n = wave.shape[0]
+    state = np.zeros(model.n_states)
+    commands, seconds, cpu, iterations = [], 0.0, 0.0, 0
+    for start in range(0, n, keep):
+        stop = min(n, start + keep + look)
+        if stop - start < 2 * m:
+            stop = min(n, start + 2 * m)
+        part = solve_limit(model, wave[start:stop], objective, weight_mask[start:stop], solver, initial=state)
+        kept = min(keep, n - start) // m if start + keep < n else part.commands.shape[0]
+        commands.append(part.commands[:kept])
+        seconds, cpu, iterations = seconds + part.seconds, cpu + part.cpu_seconds, iterations + part.iterations
+        state = part.states[kept] if kept < part.states.shape[0] else state
+    return _evaluate(model, wave, objective, weight_mask, np.concatenate(commands), seconds, cpu, part.solver,
+                     iterations)
+
+
+def _evaluate(model: ActuationModel, wave: np.ndarray, objective: MotionObjective, weight_mask: np.ndarray,
+              commands: np.ndarray, seconds: float, cpu: float, solver: str, iterations: int) -> LimitSolution:
+    """Run the model with given commands from rest and package the result."""
+    from .actuation import simulate_model
+
+    states, control = simulate_model(model, commands - model.rest)
+    outputs = wave + control[:wave.shape[0]]
+    counted = weight_mask > 0
+    value = objective.value(outputs[counted])
+    return LimitSolution(commands=commands, states=states, outputs=outputs,
+                         achieved_angles=_achieved(model, states, commands, wave.shape[0]), objective=value,
+                         qp_objective=value, seconds=seconds, cpu_seconds=cpu, solver=solver, iterations=iterations)

@@ -127,17 +127,19 @@ def test_model_outputs_match_the_qp_prediction(vessel, scenario):
 
 def test_replay_through_the_simulator_matches_the_limit(vessel, scenario):
     """Replayed through the closed-loop simulator: achieved angles equal the planned ones to 1e-7 rad (the
-    servo never saturates), no angle or rate limit is exceeded, and the objective is within 3 % of the QP's
-    (the lift linearisation; the RMS within 1.5 %)."""
+    servo never saturates), no angle or rate limit is exceeded, and with one lift-correction pass the
+    objective is within 1 % of the QP's (RMS within 0.5 %); without it, pitch within 3 %."""
     run = clairvoyant_limit(vessel, scenario, "pitch", ClarabelSolver(), start_time=5.0)
+    linear = clairvoyant_limit(vessel, scenario, "pitch", ClarabelSolver(), start_time=5.0, lift_passes=0)
+    assert linear.replayed_objective == pytest.approx(linear.solution.objective, rel=0.03)
     ds = run.dataset
     for name in ("fin", "flap", "tab"):
         assert np.max(np.abs(ds[f"planned_{name}_angle"].values - ds[f"{name}_angle"].values)) <= 1e-7
     actuators = ActuatorSet.default(speed=scenario.speed)
     angles = np.stack([ds[n].values for n in ("fin_angle", "flap_angle", "tab_angle")], axis=1)
     assert np.max(actuators.limit_violation(angles[:-1], angles[1:], scenario.dt)) <= 1e-12
-    assert run.replayed_objective == pytest.approx(run.solution.objective, rel=0.03)
-    assert np.sqrt(run.replayed_objective / run.solution.objective) == pytest.approx(1.0, abs=0.015)
+    assert run.replayed_objective == pytest.approx(run.solution.objective, rel=0.01)
+    assert np.sqrt(run.replayed_objective / run.solution.objective) == pytest.approx(1.0, abs=0.005)
 
 
 def test_unknown_objective_is_an_input_error():

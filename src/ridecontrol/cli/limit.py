@@ -44,13 +44,16 @@ _REPORTED = (("heave", "RMS heave [m]", 1.0), ("pitch", "RMS pitch [deg]", 180.0
               help="NetCDF of the optimal histories replayed through the simulator; a metrics table beside it.")
 @click.option("--window", nargs=2, type=float, default=None,
               help="KEPT PREVIEW [s]: solve in receding windows with a finite preview instead of one QP.")
+@click.option("--lift-passes", type=click.IntRange(0, 5), default=1, show_default=True,
+              help="Re-solves with the full lift curves' residual as a known force (0: linearised lift only).")
 @click.option("--compare", is_flag=True, default=False,
               help="Instead: fly none, pd, pd-rms, mu and mpc on the record and compute every objective's limit; "
                    "print each controller's share of the attainable reduction and the bound check.")
 @click.option("--design-cache", type=click.Path(file_okay=False), default=DEFAULT_CACHE, show_default=True,
               help="Folder of designed controllers (with --compare).")
 def limit(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model_scale, duration, dt, seed,
-          objective, solver_names, control_rate, start_time, output, window, compare, design_cache) -> None:
+          objective, solver_names, control_rate, start_time, output, window, lift_passes, compare,
+          design_cache) -> None:
     """Best motion any controller could reach on this record with these actuators (whole-record preview)."""
     vessel = load_vessel(vessel_name)
     sea = resolve_sea_input(vessel, sea_state, hs, tp, speed_kn, speed_ms, model_scale)
@@ -73,7 +76,8 @@ def limit(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model_sc
             require_range("preview", window[1], 0.0, None, unit="s")
             window = tuple(sea.scale.time_to_full(w) for w in window)
         runs = [clairvoyant_limit(vessel, scenario, objective, make_solver(name), settings=settings,
-                                  start_time=sea.scale.time_to_full(start_time), window=window)
+                                  start_time=sea.scale.time_to_full(start_time), window=window,
+                                  lift_passes=lift_passes)
                 for name in solver_names]
         headers, rows = _table(runs, start_time)
         write_netcdf(to_model_scale(runs[0].dataset, sea.scale.ratio), files.path(out))

@@ -10,6 +10,7 @@ and the gap between the two (the lift linearisation error).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,7 +19,7 @@ import xarray as xr
 from ..actuators.actuator_set import ActuatorSet
 from ..actuators.servo import Servo
 from ..simulation.closedloop import LoopSettings, simulate_closed_loop
-from ..simulation.plant import LinearPlant
+from ..simulation.plant import FirstOrderHold, LinearPlant, propagate_linear, zero_order_hold
 from ..simulation.scenario import Scenario, design_coefficients, wave_forcing
 from ..vessel.vessel import Vessel
 from .actuation import actuation_model
@@ -78,7 +79,8 @@ class LimitRun:
 
 def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver: QPSolver, *,
                       settings: LoopSettings = LoopSettings(), start_time: float = 30.0,
-                      plant: LinearPlant | None = None, window: tuple[float, float] | None = None) -> LimitRun:
+                      plant: LinearPlant | None = None, window: tuple[float, float] | None = None,
+                      lift_passes: int = 1) -> LimitRun:
     """The best any controller could do on this record with these actuators, replayed through the simulator.
 
     Parameters
@@ -100,6 +102,9 @@ def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver
     window : (float, float), optional
         ``(kept, preview)`` seconds: solve in receding windows with this preview
         (:func:`~ridecontrol.optimal.limit.solve_limit_windowed`); default one QP over the whole record.
+    lift_passes : int
+        Re-solves with the full lift curves' residual along the previous solution added as a
+        known force (a fixed-point correction of the linearised lift; 0 = linear lift only).
 
     Returns
     -------
@@ -116,8 +121,16 @@ def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver
     mask = (forcing.time >= start_time).astype(float)
     reference = np.sqrt(np.mean(wave[mask > 0] ** 2, axis=0))
     goal = motion_objective(objective, reference)
-    solution = (solve_limit(model, wave, goal, mask, solver) if window is None
-                else solve_limit_windowed(model, wave, goal, mask, solver, *window))
+    solve = (lambda known: solve_limit(model, known, goal, mask, solver)) if window is None \
+        else (lambda known: solve_limit_windowed(model, known, goal, mask, solver, *window))
+    solution = solve(wave)
+    seconds, cpu = solution.seconds, solution.cpu_seconds
+    for _ in range(lift_passes):
+        # The full lift curves' departure from the linear model along the last solution, as a known input.
+        residual = _lift_residual(actuators, model, solution.achieved_angles, settings.rest_angles)
+        solution = solve(wave + force_response(plant, residual, scenario.dt, vessel.x_bow))
+        seconds, cpu = seconds + solution.seconds, cpu + solution.cpu_seconds
+    solution = dataclasses.replace(solution, seconds=seconds, cpu_seconds=cpu)
     run = simulate_closed_loop(vessel, scenario, schedule_controller(f"limit-{objective}"),
                                ScheduleAllocator(actuators, solution.commands), Servo.for_actuators(actuators),
                                settings=settings)
@@ -129,6 +142,38 @@ def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver
                                  else f"windows of {window[0]:g} s with {window[1]:g} s preview")
     return LimitRun(dataset=ds, solution=solution, objective=goal, replayed_objective=replayed,
                     reference_rms=reference, linearisation_error=errors[0])
+
+
+def _lift_residual(actuators: ActuatorSet, model, angles: np.ndarray, rest) -> np.ndarray:
+    """Full-lift minus linearised-lift force and moment of achieved angles, shape (n, 2)."""
+    full = np.asarray(actuators.force_moment(angles)) - np.array(actuators.force_moment_of(*rest))
+    return full - (angles - np.asarray(rest)) @ model.jacobian.T
+
+
+def force_response(plant: LinearPlant, force: np.ndarray, dt: float, x_bow: float) -> np.ndarray:
+    """Objective outputs of the plant driven from rest by a control force held over each step (the simulator's ZOH).
+
+    Parameters
+    ----------
+    plant : LinearPlant
+        Vessel dynamics.
+    force : ndarray, shape (n, 2)
+        Control force [N] and moment [N m] at each integration step.
+    dt : float
+        Integration step [s].
+    x_bow : float
+        Bow position [m].
+
+    Returns
+    -------
+    ndarray, shape (n, len(OUTPUTS))
+        Heave, pitch, heave/pitch acceleration, bow acceleration.
+    """
+    phi, gamma = zero_order_hold(plant.a, plant.b_control, dt)
+    hold = FirstOrderHold(phi=phi, gamma0=gamma, gamma1=np.zeros_like(gamma), dt=dt)
+    states = propagate_linear(hold, force, np.zeros(plant.n_states))
+    acc = plant.accelerations(states, np.zeros_like(force), force)
+    return np.stack([states[:, 2], states[:, 3], acc[:, 0], acc[:, 1], acc[:, 0] - x_bow * acc[:, 1]], axis=1)
 
 
 def _linearisation_error(ds: xr.Dataset, jacobian: np.ndarray, rest) -> tuple[float, float]:

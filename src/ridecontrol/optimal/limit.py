@@ -11,8 +11,10 @@ subject to
 * the servo's rate limit, as ``|c − δ| g ≤ rate·dt`` at the start of each control
   step, which keeps the servo out of rate saturation so that its lag stays linear;
 * the servo lag and the plant dynamics, as equality constraints;
-* the lift linearised about the rest angles (the error is reported after the
-  solve, from the achieved angles through the full lift curves).
+* the lift linearised about the rest angles (fitted over each angle's travel); the
+  full curves' residual along a solution can be added back as a known force and
+  the QP solved again (:func:`ridecontrol.optimal.clairvoyant.clairvoyant_limit`,
+  ``lift_passes``), which brings the replay through the simulator within 1 %.
 
 This is one sparse convex QP over the record (variables ``[s[K]; c̃[K]]`` per control
 step, block-banded constraints), solved directly: at 20 Hz control and 30 minutes

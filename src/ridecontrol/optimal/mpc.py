@@ -52,7 +52,9 @@ class MpcSettings:
         the design's disturbance model, a relative-degree-one band-pass on the motion whose
         second derivative is not predictable (see docs/limit-mpc.md).
     horizon : float
-        Prediction horizon [s] (a few encounter periods).
+        Prediction horizon [s]; default 8 s, two encounter periods at the design case
+        (41 kn, SSN 5: peak encounter period ≈ 4 s). 6, 12 and 20 s gave the same RMS
+        pitch within 0.1 point on a 300 s record; longer horizons only cost solve time.
     block : int
         Control steps per held command after the first step.
     command_penalty : float
@@ -60,7 +62,7 @@ class MpcSettings:
     """
 
     objective: str = "pitch"
-    horizon: float = 12.0
+    horizon: float = 8.0
     block: int = 8
     command_penalty: float = 1.0
 

@@ -44,7 +44,7 @@ class AttainableComparison:
         Objective → LimitRun.
     summary : xarray.Dataset
         ``value(run, figure)`` for controllers and limits, ``share(run, figure)``
-        (share of the attainable reduction), ``objective(run, objective)`` and
+        (share of the attainable reduction), ``run_objective(run, objective)`` and
         ``bound_margin(run, objective)`` = controller objective − limit objective (≥ 0 for a bound).
     """
 
@@ -148,7 +148,7 @@ def _summary(runs: dict, limits: dict, start_time: float) -> xr.Dataset:
     return xr.Dataset(
         {"value": (("run", "figure"), value), "share": (("run", "figure"), share,
                                                           {"long_name": "(none - run) / (none - limit)"}),
-         "objective": (("run", "objective"), obj), "limit_qp_objective": ("objective", qp),
+         "run_objective": (("run", "objective"), obj), "limit_qp_objective": ("objective", qp),
          "bound_margin": (("run", "objective"), obj - limit_best[None, :],
                           {"long_name": "run objective - limit objective (QP or replay, the lower); >= 0 for a bound"})},
         coords={"run": labels, "figure": names, "objective": objs}, attrs={"start_time": float(start_time)})
@@ -180,7 +180,7 @@ def comparison_tables(result: AttainableComparison) -> list[tuple[str, list[str]
             row.append(f"{v:.4g} ({100 * share:.1f} %)")
         rows.append(row)
     bound_headers = ["run"] + [f"J_{o} (margin over limit)" for o in s["objective"].values]
-    bound_rows = [[str(r)] + [f"{float(s['objective'].sel(run=r, objective=o)):.5g} "
+    bound_rows = [[str(r)] + [f"{float(s['run_objective'].sel(run=r, objective=o)):.5g} "
                               f"({float(s['bound_margin'].sel(run=r, objective=o)):+.3g})"
                               for o in s["objective"].values] for r in s["run"].values]
     bound_rows.append(["limit QP"] + [f"{float(v):.5g}" for v in s["limit_qp_objective"].values])

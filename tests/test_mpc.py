@@ -136,3 +136,23 @@ def test_bad_mpc_settings_are_input_errors():
         MpcSettings(horizon=0.0)
     with pytest.raises(InputError, match="block"):
         MpcSettings(block=1.5)
+
+
+def test_mpc_design_file_round_trip_and_dispatch(tmp_path):
+    """An MpcDesign saved and read back is equal (speed, sea, tuning); load_any_controller returns it for an MPC
+    file and a LinearController for a PD file; a non-controller file is a DataFileError."""
+    from ridecontrol.baseline.pid import pid_controller
+    from ridecontrol.errors import DataFileError
+    from ridecontrol.io import write_netcdf
+    from ridecontrol.optimal.mpc_file import MpcDesign, load_any_controller
+    import xarray as xr
+
+    design = MpcDesign(name="x-mpc", speed=SPEED, sea_state=nato_sea_state(5),
+                       settings=MpcSettings(objective="blend", horizon=6.0, block=4, command_penalty=0.5))
+    design.save(tmp_path / "m.nc")
+    assert load_any_controller(tmp_path / "m.nc") == design
+    pid_controller([1e6, 1e8], [1e5, 1e7], 0.1).save(tmp_path / "pd.nc")
+    assert load_any_controller(tmp_path / "pd.nc").kind == "pd"
+    write_netcdf(xr.Dataset(attrs={"format": "something else"}), tmp_path / "other.nc")
+    with pytest.raises(DataFileError):
+        load_any_controller(tmp_path / "other.nc")

@@ -23,7 +23,7 @@ from ..simulation.plant import FirstOrderHold, LinearPlant, propagate_linear, ze
 from ..simulation.scenario import Scenario, design_coefficients, wave_forcing
 from ..vessel.vessel import Vessel
 from .actuation import actuation_model
-from .limit import LimitSolution, solve_limit, solve_limit_windowed, wave_outputs
+from .limit import LimitSolution, motion_outputs, solve_limit, solve_limit_windowed, wave_outputs
 from .objectives import MotionObjective, motion_objective, output_records
 from .qp import QPSolver
 from .replay import ScheduleAllocator, schedule_controller
@@ -172,8 +172,7 @@ def force_response(plant: LinearPlant, force: np.ndarray, dt: float, x_bow: floa
     phi, gamma = zero_order_hold(plant.a, plant.b_control, dt)
     hold = FirstOrderHold(phi=phi, gamma0=gamma, gamma1=np.zeros_like(gamma), dt=dt)
     states = propagate_linear(hold, force, np.zeros(plant.n_states))
-    acc = plant.accelerations(states, np.zeros_like(force), force)
-    return np.stack([states[:, 2], states[:, 3], acc[:, 0], acc[:, 1], acc[:, 0] - x_bow * acc[:, 1]], axis=1)
+    return motion_outputs(plant, states, np.zeros_like(force), force, x_bow)
 
 
 def _linearisation_error(ds: xr.Dataset, jacobian: np.ndarray, rest) -> tuple[float, float]:

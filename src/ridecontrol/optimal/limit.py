@@ -62,7 +62,30 @@ def wave_outputs(plant: LinearPlant, forcing: WaveForcing, dt: float, x_bow: flo
         Heave, pitch, heave/pitch accelerations and bow acceleration of the uncontrolled vessel.
     """
     states = propagate_linear(first_order_hold(plant.a, plant.b_wave, dt), forcing.force, np.zeros(plant.n_states))
-    acc = plant.accelerations(states, forcing.force)
+    return motion_outputs(plant, states, forcing.force, np.zeros_like(forcing.force), x_bow)
+
+
+def motion_outputs(plant: LinearPlant, states: np.ndarray, wave_force: np.ndarray, control_force: np.ndarray,
+                   x_bow: float) -> np.ndarray:
+    """The objective outputs of state samples: heave, pitch, ``[ξ3'', ξ5''] = (A x + B_w F + B_u u)[:2]``, bow acc.
+
+    Parameters
+    ----------
+    plant : LinearPlant
+        Vessel dynamics.
+    states : ndarray, shape (n, n_states)
+        State samples.
+    wave_force, control_force : ndarray, shape (n, 2)
+        Input samples.
+    x_bow : float
+        Bow position [m].
+
+    Returns
+    -------
+    ndarray, shape (n, len(OUTPUTS))
+        The outputs.
+    """
+    acc = states @ plant.a[:2].T + wave_force @ plant.b_wave[:2].T + control_force @ plant.b_control[:2].T
     return np.stack([states[:, 2], states[:, 3], acc[:, 0], acc[:, 1], acc[:, 0] - x_bow * acc[:, 1]], axis=1)
 
 

@@ -149,8 +149,8 @@ def test_unknown_objective_is_an_input_error():
 
 
 def test_windows_with_long_preview_reproduce_the_whole_record_limit(vessel, scenario):
-    """Receding 10 s windows with 15 s preview give the whole-record objective to 1e-4 (relative), and a
-    0.2 s preview is worse but by less than 5 % (the limit leans on knowing the present sea, not the far future)."""
+    """Receding 10 s windows with 15 s preview give the whole-record objective to 1e-4 (relative); with a
+    0.2 s preview (the end of each window decided almost blind) the objective is worse, by less than 5 %."""
     model, wave, mask, ref = _pieces(vessel, scenario)
     goal = motion_objective("pitch", ref)
     full = solve_limit(model, wave, goal, mask, ClarabelSolver())

@@ -269,7 +269,7 @@ def solve_limit(model: ActuationModel, wave: np.ndarray, objective: MotionObject
     counted = weight_mask > 0
     return LimitSolution(commands=commands, states=states, outputs=outputs,
                          achieved_angles=_achieved(model, states, commands, n),
-                         objective=objective.value(outputs[counted]),
+                         objective=objective.value(outputs[counted]) if counted.any() else 0.0,
                          qp_objective=sol.objective, seconds=sol.seconds, cpu_seconds=sol.cpu_seconds,
                          solver=sol.solver,
                          iterations=sol.iterations)

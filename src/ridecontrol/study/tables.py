@@ -81,6 +81,9 @@ def grid_rows(grid: xr.Dataset, controller: str = "mu", baseline: str = "pd") ->
                "μ vs PD heave/pitch/MSI [pts]", "energy PD/μ [kJ]"]
     if fair:
         headers += ["μ vs PD-rms heave/pitch/MSI [pts]"]
+    mpc = "mpc" in [str(r) for r in grid["run"].values]
+    if mpc:
+        headers += ["MPC heave/pitch/MSI red. vs none %"]
     rows = []
     deg = 180.0 / math.pi
     for case in grid["case"].values:
@@ -100,7 +103,9 @@ def grid_rows(grid: xr.Dataset, controller: str = "mu", baseline: str = "pd") ->
             "/".join(f"{val('msi_bow', r):.1f}" for r in ("none", baseline, controller)),
             "/".join(f"{red[m, controller] - red[m, baseline]:.1f}" for m in ("rms_heave", "rms_pitch", "msi_bow")),
             f"{val('driving_energy', baseline) / 1e3:.0f}/{val('driving_energy', controller) / 1e3:.0f}",
-        ] + ([_lead(val, controller, "pd-rms")] if fair else []))
+        ] + ([_lead(val, controller, "pd-rms")] if fair else [])
+          + (["/".join(f"{reduction(val(m, 'mpc'), val(m, 'none')):.1f}" for m in ("rms_heave", "rms_pitch", "msi_bow"))]
+             if mpc else []))
     return headers, rows
 
 

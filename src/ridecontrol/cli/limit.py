@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import click
@@ -46,14 +47,17 @@ _REPORTED = (("heave", "RMS heave [m]", 1.0), ("pitch", "RMS pitch [deg]", 180.0
               help="KEPT PREVIEW [s]: solve in receding windows with a finite preview instead of one QP.")
 @click.option("--lift-passes", type=click.IntRange(0, 5), default=1, show_default=True,
               help="Re-solves with the full lift curves' residual as a known force (0: linearised lift only).")
+@click.option("--effective-angle-limit", type=click.FloatRange(0.0, 90.0), default=15.0, show_default=True,
+              help="Cap on the T-foil's effective angle fin + τ·flap [deg] (0: none; beyond ~15° the T-foil "
+                   "nears stall and the linearised lift over-promises).")
 @click.option("--compare", is_flag=True, default=False,
               help="Instead: fly none, pd, pd-rms, mu and mpc on the record and compute every objective's limit; "
                    "print each controller's share of the attainable reduction and the bound check.")
 @click.option("--design-cache", type=click.Path(file_okay=False), default=DEFAULT_CACHE, show_default=True,
               help="Folder of designed controllers (with --compare).")
 def limit(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model_scale, duration, dt, seed,
-          objective, solver_names, control_rate, start_time, output, window, lift_passes, compare,
-          design_cache) -> None:
+          objective, solver_names, control_rate, start_time, output, window, lift_passes, effective_angle_limit,
+          compare, design_cache) -> None:
     """Best motion any controller could reach on this record with these actuators (whole-record preview)."""
     vessel = load_vessel(vessel_name)
     sea = resolve_sea_input(vessel, sea_state, hs, tp, speed_kn, speed_ms, model_scale)
@@ -77,7 +81,8 @@ def limit(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model_sc
             window = tuple(sea.scale.time_to_full(w) for w in window)
         runs = [clairvoyant_limit(vessel, scenario, objective, make_solver(name), settings=settings,
                                   start_time=sea.scale.time_to_full(start_time), window=window,
-                                  lift_passes=lift_passes)
+                                  lift_passes=lift_passes,
+                                  effective_angle_limit=math.radians(effective_angle_limit) or None)
                 for name in solver_names]
         headers, rows = _table(runs, start_time)
         write_netcdf(to_model_scale(runs[0].dataset, sea.scale.ratio), files.path(out))

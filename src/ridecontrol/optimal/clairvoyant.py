@@ -11,6 +11,7 @@ and the gap between the two (the lift linearisation error).
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,6 +28,13 @@ from .limit import LimitSolution, motion_outputs, solve_limit, solve_limit_windo
 from .objectives import MotionObjective, motion_objective, output_records
 from .qp import QPSolver
 from .replay import ScheduleAllocator, schedule_controller
+
+
+TFOIL_LINEAR_RANGE: float = math.radians(15.0)
+"""Default cap on the T-foil's effective angle ``fin + τ·flap`` in the limit [rad]: the fin's own travel,
+over which the linearised lift is fitted (within ~1 %); fin and flap together could reach ±24°, where
+the NACA 2412 T-foil nears stall, the lift flattens, and a QP on the linear lift chases lift that is not
+there (the 30-minute bow-acceleration limit replayed 53 % above its prediction without the cap)."""
 
 
 def flown_plant(vessel: Vessel, scenario: Scenario) -> LinearPlant:
@@ -80,7 +88,7 @@ class LimitRun:
 def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver: QPSolver, *,
                       settings: LoopSettings = LoopSettings(), start_time: float = 30.0,
                       plant: LinearPlant | None = None, window: tuple[float, float] | None = None,
-                      lift_passes: int = 1) -> LimitRun:
+                      lift_passes: int = 1, effective_angle_limit: float | None = TFOIL_LINEAR_RANGE) -> LimitRun:
     """The best any controller could do on this record with these actuators, replayed through the simulator.
 
     Parameters
@@ -105,6 +113,9 @@ def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver
     lift_passes : int
         Re-solves with the full lift curves' residual along the previous solution added as a
         known force (a fixed-point correction of the linearised lift; 0 = linear lift only).
+    effective_angle_limit : float or None
+        Keep ``|fin + τ·flap|`` within this [rad] (default :data:`TFOIL_LINEAR_RANGE`); None: only the
+        fin and flap limits (up to ±24°, where the T-foil nears stall and the linear lift is wrong).
 
     Returns
     -------
@@ -121,8 +132,9 @@ def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver
     mask = (forcing.time >= start_time).astype(float)
     reference = np.sqrt(np.mean(wave[mask > 0] ** 2, axis=0))
     goal = motion_objective(objective, reference)
-    solve = (lambda known: solve_limit(model, known, goal, mask, solver)) if window is None \
-        else (lambda known: solve_limit_windowed(model, known, goal, mask, solver, *window))
+    cap = None if effective_angle_limit is None else (actuators.tau, float(effective_angle_limit))
+    solve = (lambda known: solve_limit(model, known, goal, mask, solver, effective_cap=cap)) if window is None \
+        else (lambda known: solve_limit_windowed(model, known, goal, mask, solver, *window, effective_cap=cap))
     solution = solve(wave)
     seconds, cpu = solution.seconds, solution.cpu_seconds
     for _ in range(lift_passes):
@@ -138,6 +150,7 @@ def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver
     replayed = goal.value(output_records(ds)[mask > 0])
     errors = _linearisation_error(ds, model.jacobian, settings.rest_angles)
     ds = _annotate(ds, solution, goal, replayed, errors, start_time)
+    ds.attrs["limit_effective_angle_limit"] = -1.0 if effective_angle_limit is None else float(effective_angle_limit)
     ds.attrs["limit_preview"] = ("whole record (one QP)" if window is None
                                  else f"windows of {window[0]:g} s with {window[1]:g} s preview")
     return LimitRun(dataset=ds, solution=solution, objective=goal, replayed_objective=replayed,

@@ -118,7 +118,8 @@ class LimitProblem:
 
 
 def limit_problem(model: ActuationModel, wave: np.ndarray, objective: MotionObjective,
-                  weight_mask: np.ndarray, initial: np.ndarray | None = None) -> LimitProblem:
+                  weight_mask: np.ndarray, initial: np.ndarray | None = None,
+                  effective_cap: tuple[float, float] | None = None) -> LimitProblem:
     """Assemble the limit's QP for a record.
 
     Parameters
@@ -133,6 +134,9 @@ def limit_problem(model: ActuationModel, wave: np.ndarray, objective: MotionObje
         1 on the samples the statistics count, 0 elsewhere (start-up).
     initial : ndarray, shape (ns,), optional
         Model state ``s[0]`` (default: at rest).
+    effective_cap : (float, float), optional
+        ``(τ, α_max)``: keep the T-foil's effective angle ``|fin + τ·flap| ≤ α_max`` [rad]
+        (the lift curve's near-linear range; beyond it the linearised lift is wrong).
 
     Returns
     -------
@@ -155,7 +159,7 @@ def limit_problem(model: ActuationModel, wave: np.ndarray, objective: MotionObje
     typical = float(np.mean(np.diagonal(blocks, axis1=1, axis2=2)[:, model.n_states:]))
     blocks = blocks + _command_penalty(model, typical)
     p = sp.block_diag(list(blocks), format="csc")
-    a, lo, hi = _constraints(model, n_steps)
+    a, lo, hi = _constraints(model, n_steps, effective_cap)
     if initial is not None:
         lo[:model.n_states] = hi[:model.n_states] = initial
     qp = QuadraticProgram(p=p, q=linear.ravel(), a=a, lower=lo, upper=hi, constant=constant)
@@ -171,7 +175,7 @@ def _command_penalty(model: ActuationModel, scale: float) -> np.ndarray:
     return 2.0 * COMMAND_PENALTY * max(scale, 1e-12) * (d.T @ d)
 
 
-def _constraints(model: ActuationModel, n_steps: int):
+def _constraints(model: ActuationModel, n_steps: int, effective_cap: tuple[float, float] | None = None):
     """Dynamics (``s[0] = 0``, ``s[K+1] = F s[K] + E c̃[K]``), angle boxes and the servo's rate bound."""
     ns = model.n_states
     nv = ns + 3
@@ -189,7 +193,15 @@ def _constraints(model: ActuationModel, n_steps: int):
     n_eq = ns * n_steps
     lo = np.concatenate([np.zeros(n_eq), np.tile(model.lower, n_steps), np.tile(-model.command_gap, n_steps)])
     hi = np.concatenate([np.zeros(n_eq), np.tile(model.upper, n_steps), np.tile(model.command_gap, n_steps)])
-    return a, lo, hi
+    if effective_cap is None:
+        return a, lo, hi
+    tau, cap = effective_cap
+    row = np.zeros((1, nv))
+    row[0, ns:ns + 2] = (1.0, tau)  # on the commands: the servo moves δ monotonically towards them
+    rest = model.rest[0] + tau * model.rest[1]
+    cap_rows = sp.kron(sp.identity(n_steps), sp.csr_matrix(row))
+    return (sp.vstack([a, cap_rows], format="csc"), np.concatenate([lo, np.full(n_steps, -cap - rest)]),
+            np.concatenate([hi, np.full(n_steps, cap - rest)]))
 
 
 @dataclass(frozen=True)
@@ -233,7 +245,8 @@ class LimitSolution:
 
 
 def solve_limit(model: ActuationModel, wave: np.ndarray, objective: MotionObjective, weight_mask: np.ndarray,
-                solver: QPSolver, initial: np.ndarray | None = None) -> LimitSolution:
+                solver: QPSolver, initial: np.ndarray | None = None,
+                effective_cap: tuple[float, float] | None = None) -> LimitSolution:
     """Solve the limit's QP for a record and predict its outputs.
 
     Parameters
@@ -250,6 +263,8 @@ def solve_limit(model: ActuationModel, wave: np.ndarray, objective: MotionObject
         The QP solver.
     initial : ndarray, shape (ns,), optional
         Model state at the start (default: at rest).
+    effective_cap : (float, float), optional
+        See :func:`limit_problem`.
 
     Returns
     -------
@@ -258,7 +273,7 @@ def solve_limit(model: ActuationModel, wave: np.ndarray, objective: MotionObject
     """
     if wave.shape[0] < 2 * model.steps:
         raise InputError("duration", "the record must span at least two control steps")
-    problem = limit_problem(model, wave, objective, weight_mask, initial)
+    problem = limit_problem(model, wave, objective, weight_mask, initial, effective_cap)
     sol = solver.solve(problem.qp)
     commands = problem.commands(sol.x)
     states = problem.states(sol.x)
@@ -284,7 +299,8 @@ def _achieved(model: ActuationModel, states: np.ndarray, commands: np.ndarray, n
 
 
 def solve_limit_windowed(model: ActuationModel, wave: np.ndarray, objective: MotionObjective,
-                         weight_mask: np.ndarray, solver: QPSolver, window: float, preview: float) -> LimitSolution:
+                         weight_mask: np.ndarray, solver: QPSolver, window: float, preview: float,
+                         effective_cap: tuple[float, float] | None = None) -> LimitSolution:
     """The limit with a finite preview: receding windows, each seeing ``preview`` seconds beyond what it keeps.
 
     Window ``i`` starts from the state the previous windows reached, optimises
@@ -307,6 +323,8 @@ def solve_limit_windowed(model: ActuationModel, wave: np.ndarray, objective: Mot
         The QP solver.
     window, preview : float
         Kept and look-ahead length of each window [s] (window ≥ one control step, preview ≥ 0).
+    effective_cap : (float, float), optional
+        See :func:`limit_problem`.
 
     Returns
     -------
@@ -323,7 +341,8 @@ def solve_limit_windowed(model: ActuationModel, wave: np.ndarray, objective: Mot
         stop = min(n, start + keep + look)
         if stop - start < 2 * m:
             stop = min(n, start + 2 * m)
-        part = solve_limit(model, wave[start:stop], objective, weight_mask[start:stop], solver, initial=state)
+        part = solve_limit(model, wave[start:stop], objective, weight_mask[start:stop], solver, initial=state,
+                           effective_cap=effective_cap)
         kept = min(keep, n - start) // m if start + keep < n else part.commands.shape[0]
         commands.append(part.commands[:kept])
         seconds, cpu, iterations = seconds + part.seconds, cpu + part.cpu_seconds, iterations + part.iterations

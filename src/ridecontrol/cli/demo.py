@@ -17,6 +17,9 @@ from ..report import write_report
 from ..simulation.closedloop import LoopSettings
 from ..simulation.plant import PLANT_KINDS
 from ..simulation.scenario import Scenario
+from ..optimal.mpc_file import load_any_controller
+from ..optimal.qp import ClarabelSolver
+from ..study.attainable import comparison_tables, limits_for_runs
 from ..study.controllers import DesignPoint, cached_controllers
 from ..study.evaluation import ALLOCATORS, AllocatorChoice
 from ..study.paper_case import RunSpec, compare
@@ -41,7 +44,10 @@ from .options import check_duration, check_seed
               help="Time window of the figures [s].")
 @click.option("--plant", "plant_kind", type=click.Choice(PLANT_KINDS), default="memory", show_default=True,
               help="Time-domain plant: memory (Cummins, frequency-dependent) or constant (paper eq. 5).")
-def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window, plant_kind) -> None:
+@click.option("--limit/--no-limit", default=False, show_default=True,
+              help="Also solve the clairvoyant limits and print each controller's share of the attainable "
+                   "reduction (a few CPU minutes per objective on a 30-minute record; docs/limit-mpc.md).")
+def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window, plant_kind, limit) -> None:
     """The paper's case on the default vessel: SSN 5, head seas, 41 kn; μ vs PD vs uncontrolled."""
     t0 = time.perf_counter()
     out = Path(outdir)
@@ -50,19 +56,19 @@ def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window, pla
     sea = nato_sea_state(5)
     _check_demo_options(duration, seed, plot_window, sea.tp)
     check_output_location(design_cache, field="design_cache")
-    labels = ("none", "pd", "pd-rms", "mu") + (("mu+ga",) if ga else ())
+    labels = ("none", "pd", "pd-rms", "mu", "mpc") + (("mu+ga",) if ga else ())
     files = demo_files(out, labels)
     with output_set(out, files, field="outdir") as outputs:
         point = DesignPoint(speed=speed, sea_state=sea)
         click.echo(f"vessel {vessel.name}: SSN 5 (Hs {sea.hs} m, Tp {sea.tp} s), head seas, {speed / KNOT:.1f} kn "
                    f"({speed:.2f} m/s full scale, model {speed / 22**0.5:.3f} m/s at 1:22)")
-        cached = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache, say=click.echo)
+        cached = cached_controllers(vessel, point, ("mu", "pd", "pd-rms", "mpc"), design_cache, say=click.echo)
         mu, pd, pd_rms = (load_controller(cached[k]) for k in ("mu", "pd", "pd-rms"))
         click.echo(design_summary(mu.metadata))
         scenario = Scenario(sea, speed, duration=duration, seed=seed, dt=0.01)
         exact = AllocatorChoice(ALLOCATORS["exact"])
         specs = [RunSpec("none", None, exact), RunSpec("pd", pd, exact), RunSpec("pd-rms", pd_rms, exact),
-                 RunSpec("mu", mu, exact)]
+                 RunSpec("mu", mu, exact), RunSpec("mpc", load_any_controller(cached["mpc"]), exact)]
         if ga:
             specs.append(RunSpec("mu+ga", mu, AllocatorChoice(ALLOCATORS["ga"], (("seed", seed),))))
         settings = LoopSettings()
@@ -81,6 +87,11 @@ def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window, pla
                                 window=tuple(plot_window), title=title), outputs.path(out / "fig11_actuators.png"))
         if not ga:  # an older --ga run's record must not outlive its set
             outputs.discard(_run_file(out, "mu+ga"))
+        attainable = out / "paper_case_attainable.md"
+        if limit:  # the clairvoyant limits add a few CPU minutes per objective on a 30-minute record
+            _attainable(vessel, scenario, result, settings, outputs.path(attainable))
+        else:
+            outputs.discard(attainable)
     click.echo("")
     click.echo(f"Paper's case on the {plant_kind} plant, {duration:.0f} s record "
                f"(statistics after {result.summary.attrs['start_time']:.0f} s):")
@@ -95,6 +106,17 @@ def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window, pla
     report_file, _ = write_report(out, out / "report.html", design_cache=design_cache,
                                   command=f"ridecontrol demo --outdir {outdir} --duration {duration:g} --seed {seed}")
     click.echo(f"wrote {report_file} (open it in a browser; `ridecontrol report {out}` writes it again)")
+
+
+def _attainable(vessel, scenario: Scenario, result, settings: LoopSettings, path: Path) -> None:
+    """Print and write each controller's share of the attainable reduction (docs/limit-mpc.md)."""
+    attainable = limits_for_runs(vessel, scenario, {k: v for k, v in result.runs.items() if k != "mu+ga"},
+                                 ClarabelSolver(), settings=settings, start_time=result.summary.attrs["start_time"])
+    tables = comparison_tables(attainable)
+    for table_title, table_headers, table_rows in tables:
+        click.echo(table_title)
+        click.echo(to_text(table_headers, table_rows))
+    write_text(to_markdown(*tables[0][1:]), path)
 
 
 def _run_file(out: Path, label: str) -> Path:

@@ -104,6 +104,7 @@ _SUBCOMMANDS: list[tuple[str, str]] = [
     ("study", "table4"),
     ("study", "robustness"),
     ("report_cmd", "report"),
+    ("limit", "limit"),
 ]
 
 

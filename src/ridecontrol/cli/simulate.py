@@ -14,6 +14,8 @@ from ..errors import InputError, require_range
 from ..io import check_output_location, output_set, save_figure, write_netcdf, write_text
 from ..metrics.summary import motion_statistics
 from ..metrics.tables import to_csv, to_markdown, to_text
+from ..optimal.mpc_design import design_mpc
+from ..optimal.mpc_file import load_any_controller
 from ..plots.rao import plot_raos
 from ..plots.timeseries import ACTUATOR_PANELS, MOTION_PANELS, plot_panels
 from ..simulation.closedloop import LoopSettings
@@ -36,8 +38,9 @@ DEFAULT_CACHE = ".ridecontrol/controllers"
 @click.option("--duration", type=float, default=3600.0, show_default=True, help="Record length [s].")
 @click.option("--dt", type=float, default=0.01, show_default=True, help="Integration step [s].")
 @click.option("--seed", type=int, default=1, show_default=True, help="Seed of the wave phases.")
-@click.option("--controller", "controller_kind", type=click.Choice(("none", "pd", "pid", "mu")), default=None,
-              help="Ride control: none (default), PD/PID baseline or the μ controller.")
+@click.option("--controller", "controller_kind", type=click.Choice(("none", "pd", "pid", "mu", "mpc")), default=None,
+              help="Ride control: none (default), PD/PID baseline, the μ controller or the MPC (designed for the "
+                   "run's sea and speed; it decides the angles itself, so --allocator does not apply).")
 @click.option("--controller-file", type=click.Path(dir_okay=False), default=None,
               help="Controller NetCDF (from `ridecontrol design`); without it one is designed and cached.")
 @click.option("--allocator", "allocator_name", type=click.Choice(sorted(ALLOCATORS)), default="exact",
@@ -71,7 +74,10 @@ def simulate(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model
     files = output_files(out, closed_loop=controller_kind not in (None, "none") or controller_file is not None)
     every = output_files(out, closed_loop=True)
     with output_set(out.parent, every.values()) as outputs:
-        controller = _controller(vessel, scenario, controller_kind, controller_file, design_cache, progress)
+        if controller_kind == "mpc" and controller_file is None:  # an MPC is built for this loop, not cached
+            controller = design_mpc(vessel, scenario.speed, scenario.sea_state, dt=scenario.dt, loop=settings)
+        else:
+            controller = _controller(vessel, scenario, controller_kind, controller_file, design_cache, progress)
         coeffs = design_coefficients(vessel, scenario)
         run = run_controller(vessel, scenario, controller, AllocatorChoice(ALLOCATORS[allocator_name]), settings,
                              coefficients=coeffs, show_progress=progress, plant=plant_kind)
@@ -94,6 +100,9 @@ def simulate(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model
         click.echo(f"driving energy {float(result['driving_energy'][-1]) / 1e3:.4g} kJ; "
                    f"unreachable demands {result.attrs['unreachable_steps']} of {result.attrs['allocation_calls']}; "
                    f"simulation {run.wall_seconds:.2f} s (allocation {run.allocation_seconds:.2f} s)")
+    if controller_kind == "mpc" and controller_file is None:
+        solve = np.array(controller.solve_seconds) * 1e3
+        click.echo(f"MPC QP solves: median {np.median(solve):.3f} ms, 99th percentile {np.percentile(solve, 99):.3f} ms")
     click.echo(f"wrote {out}")
 
 
@@ -164,7 +173,7 @@ def _write_outputs(outputs, files: dict[str, Path], vessel, scenario: Scenario, 
 def _controller(vessel, scenario: Scenario, kind: str | None, path: str | None, cache: str, progress: bool):
     """The controller of the run: from a file, designed (and cached), or None."""
     if path is not None:
-        controller = load_controller(path)
+        controller = load_any_controller(path)
         # A plain H-infinity design is accepted as "mu" (both come from ridecontrol design).
         if kind not in (None, controller.kind) and not (kind == "mu" and controller.kind == "hinf"):
             raise InputError("controller", f"--controller {kind} but {path} holds a {controller.kind!r} controller")

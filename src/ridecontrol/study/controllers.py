@@ -134,7 +134,7 @@ def cached_controllers(vessel: Vessel, point: DesignPoint, kinds: tuple[str, ...
     point : DesignPoint
         Design point.
     kinds : tuple of str
-        Any of ``"mu"``, ``"pd"``, ``"pid"``, ``"pd-rms"``.
+        Any of ``"mu"``, ``"pd"``, ``"pid"``, ``"pd-rms"``, ``"mpc"`` (an MPC design file; needs no μ design).
     cache_dir : path-like
         Folder of the cached files (see the module docstring).
     say : callable, optional
@@ -193,8 +193,10 @@ def store_controller(vessel: Vessel, point: DesignPoint, kind: str, controller: 
 
 def _controller_problem(path: Path) -> str | None:
     """None if the file holds a valid controller, else what is wrong with it."""
+    from ..optimal.mpc_file import load_any_controller
+
     try:
-        load_controller(path)
+        load_any_controller(path)
     except DataFileError as exc:
         return f"{path} is not a valid controller ({exc})"
     return None
@@ -206,9 +208,16 @@ def _design(vessel: Vessel, point: DesignPoint, kinds: list[str],
     from ..baseline.tuning import tune_baseline, tune_baseline_rms
     from ..robust.design import closed_loop_rms
 
+    out: dict[str, tuple] = {}
+    if "mpc" in kinds:  # an MPC design file needs no μ design: its matrices are built for each run
+        from ..optimal.mpc_file import MpcDesign
+
+        out["mpc"] = (MpcDesign(name=f"{point.key(vessel)}-mpc", speed=point.speed, sea_state=point.sea_state), 0.0)
+        if kinds == ["mpc"]:
+            return out
     start = time.perf_counter()
     design = design_mu(vessel, point, say)
-    out = {"mu": (design.controller, time.perf_counter() - start)}
+    out["mu"] = (design.controller, time.perf_counter() - start)
     for kind in (k for k in kinds if k in ("pd", "pid")):
         start = time.perf_counter()
         tuned = tune_baseline(design.generalised_plant, kind, name=f"{point.key(vessel)}-{kind}")
@@ -234,6 +243,8 @@ def load_all(paths: dict[str, Path]) -> dict[str, LinearController]:
     Returns
     -------
     dict
-        Label → LinearController.
+        Label → LinearController (or MpcDesign for an MPC file).
     """
-    return {k: load_controller(p) for k, p in paths.items()}
+    from ..optimal.mpc_file import load_any_controller
+
+    return {k: load_any_controller(p) for k, p in paths.items()}

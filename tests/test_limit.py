@@ -11,7 +11,8 @@ from ridecontrol.actuators.servo import Servo
 from ridecontrol.constants import KNOT
 from ridecontrol.errors import InputError
 from ridecontrol.optimal.actuation import actuation_model, simulate_model
-from ridecontrol.optimal.clairvoyant import clairvoyant_limit, flown_plant
+from ridecontrol.optimal.clairvoyant import clairvoyant_limit
+from ridecontrol.simulation.scenario import flown_plant
 from ridecontrol.optimal.limit import limit_problem, solve_limit, solve_limit_windowed, wave_outputs
 from ridecontrol.optimal.objectives import motion_objective
 from ridecontrol.optimal.qp import ClarabelSolver, OsqpSolver, QuadraticProgram, kkt_residuals

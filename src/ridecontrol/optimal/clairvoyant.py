@@ -21,7 +21,7 @@ from ..actuators.actuator_set import ActuatorSet
 from ..actuators.servo import Servo
 from ..simulation.closedloop import LoopSettings, simulate_closed_loop
 from ..simulation.plant import FirstOrderHold, LinearPlant, propagate_linear, zero_order_hold
-from ..simulation.scenario import Scenario, design_coefficients, wave_forcing
+from ..simulation.scenario import Scenario, flown_plant, wave_forcing
 from ..vessel.vessel import Vessel
 from .actuation import actuation_model
 from .limit import LimitSolution, motion_outputs, solve_limit, solve_limit_windowed, wave_outputs
@@ -35,25 +35,6 @@ TFOIL_LINEAR_RANGE: float = math.radians(15.0)
 over which the linearised lift is fitted (within ~1 %); fin and flap together could reach ±24°, where
 the NACA 2412 T-foil nears stall, the lift flattens, and a QP on the linear lift chases lift that is not
 there (the 30-minute bow-acceleration limit replayed 53 % above its prediction without the cap)."""
-
-
-def flown_plant(vessel: Vessel, scenario: Scenario) -> LinearPlant:
-    """The plant ``simulate`` flies by default for a scenario.
-
-    Parameters
-    ----------
-    vessel : Vessel
-        The vessel.
-    scenario : Scenario
-        The scenario.
-
-    Returns
-    -------
-    LinearPlant
-        Today the constant-coefficient plant at the design encounter frequency
-        (what :func:`~ridecontrol.simulation.closedloop.simulate_closed_loop` builds).
-    """
-    return LinearPlant.from_coefficients(design_coefficients(vessel, scenario))
 
 
 @dataclass(frozen=True)

@@ -200,7 +200,7 @@ def test_provenance_lists_sha256_of_the_files_read(study, report_html):
 def test_limits_table_has_a_row_per_controlled_run(report_html):
     page = parse(report_html.read_text())
     limits = next(t for t in page.tables if t["title"].startswith("Actuator angles, rates"))
-    assert [r[0]["text"] for r in limits["rows"]] == ["pd", "pd-rms", "mu"]
+    assert [r[0]["text"] for r in limits["rows"]] == ["pd", "pd-rms", "mu", "mpc"]
     # The dampers stay inside every limit over a 45 s record: excess 0 (last column).
     assert all(float(r[-1]["value"]) == 0.0 for r in limits["rows"])
 

@@ -49,6 +49,13 @@ class MpcDesign:
     settings: MpcSettings = MpcSettings()
     kind = "mpc"
 
+    @property
+    def metadata(self) -> dict:
+        """What the design file records, in the form of a linear controller's metadata."""
+        s = self.settings
+        return {"tuning": f"MPC: objective {s.objective}, horizon {s.horizon:g} s, blocks of {s.block} control "
+                          f"steps, command penalty {s.command_penalty:g} (matrices built for each run)"}
+
     def build(self, vessel: Vessel, dt: float, loop: LoopSettings) -> MpcController:
         """The controller for a loop with integration step ``dt`` and these loop settings.
 

@@ -12,7 +12,8 @@ from pathlib import Path
 
 import xarray as xr
 
-from ..controller import LinearController, load_controller
+from ..controller import LinearController
+from ..optimal.mpc_file import load_any_controller
 from ..errors import InputError, RideControlError
 from .folder import StudyFolder
 from .model import Problem
@@ -259,7 +260,7 @@ def find_controllers(data: StudyData, names: list[str], search: list[Path]) -> N
                                                 "its design figures are left out"))
             continue
         try:
-            controller = load_controller(path)
+            controller = load_any_controller(path)
         except (RideControlError, OSError, ValueError) as exc:
             data.folder.problems.append(Problem(str(path), f"unreadable controller file ({exc})"))
             continue

@@ -211,7 +211,8 @@ def controller_section(data: StudyData) -> Section:
         The section.
     """
     section = Section("controllers", "Controllers compared")
-    rows = [controller_rows(name, f.controller.kind, f.controller.order, f.controller.metadata)
+    # An MPC design file has no fixed order: its matrices are built for each run.
+    rows = [controller_rows(name, f.controller.kind, getattr(f.controller, "order", "—"), f.controller.metadata)
             for name, f in data.controllers.items()]
     if rows:
         headers = ["controller file", "kind", "order [states]", "μ robust stability upper / lower",

@@ -173,12 +173,12 @@ def ridecontrol_cli(folder: Path, *args) -> Process:
 
 
 def table4(folder: Path, outdir: str, *extra) -> Process:
-    return ridecontrol_cli(folder, "table4", "--vessel", "syn.nc", "--cases", CASES, "--duration", "60",
+    return ridecontrol_cli(folder, "table4", "--vessel", "syn.nc", "--cases", CASES, "--duration", "100",
                            "--outdir", outdir, "--design-cache", "cache", *extra)
 
 
 def robustness(folder: Path, outdir: str, *extra) -> Process:
-    return ridecontrol_cli(folder, "robustness", "--vessel", "syn.nc", "--samples", "2", "--duration", "60",
+    return ridecontrol_cli(folder, "robustness", "--vessel", "syn.nc", "--samples", "2", "--duration", "100",
                            "--speed-kn", "41", "--outdir", outdir, "--design-cache", "cache", *extra)
 
 

@@ -142,7 +142,7 @@ def _checked_run(vessel, sea, duration: float, dt: float, seed: int, spectrum: s
     closed_loop = controller_kind not in (None, "none") or controller_file is not None
     control_dt = check_control_rate(control_rate, dt, sea.scale) if closed_loop else LoopSettings().control_dt
     if controller_file is not None:
-        load_controller(controller_file)  # a bad file is refused before any work
+        load_any_controller(controller_file)  # a bad file is refused before any work
     elif closed_loop:
         check_output_location(design_cache, field="design_cache")  # before a design of minutes
     scenario = Scenario(sea_state=sea.sea_state, speed=sea.speed, duration=duration_full, seed=seed,

@@ -163,8 +163,9 @@ def test_cli_flies_an_mpc_design_file(tmp_path, monkeypatch):
     (the pre-run check of controller files reads MPC designs too), within every limit."""
     from click.testing import CliRunner
 
-    from ridecontrol.cli.main import cli
+    from ridecontrol.cli.main import _register, cli
 
+    _register()
     monkeypatch.chdir(tmp_path)
     runner = CliRunner()
     made = runner.invoke(cli, ["design", "--controller", "mpc", "--speed-kn", "41", "--sea-state", "5",

@@ -110,6 +110,12 @@ def design(vessel_name: str, speed_kn: float | None, speed: float | None, sea_st
 
     t0 = time.perf_counter()
     _check_design_options(uncertainty, performance_target, authority_factor, max_iter, hs, tp)
+    if x_point is not None:  # the MSI point must lie on the hull, checked before any design work
+        from .. import load_vessel
+        from ..errors import require_range
+
+        hull = load_vessel(vessel_name)
+        require_range("x_point", x_point, hull.x_transom, hull.x_bow, unit="m")
     from .options import output_file_path
 
     out = output_file_path("output", output)

@@ -44,7 +44,7 @@ from ridecontrol.allocation import ExactAllocator, GeneticPatternAllocator, Pseu
 from ridecontrol.allocation.reference import dense_search_allocate, dense_search_residual
 from ridecontrol.constants import GRAVITY, RHO_SEAWATER
 from ridecontrol.io import write_text
-from ridecontrol.vessel.particulars import WPC86
+from ridecontrol.model.particulars import WPC86
 from ridecontrol.waves.realisation import random_phase_components, synthesise
 from ridecontrol.waves.spectra import ITTCSpectrum, nato_sea_state
 

@@ -13,7 +13,7 @@ from ridecontrol.robust.design import closed_loop_matrix, generalised_plant
 from ridecontrol.robust.lft import freqresp
 from ridecontrol.robust.weights import DisturbanceBand, actuator_authority, design_weights
 from ridecontrol.uncertainty import parameter_box, uncertain_plant
-from ridecontrol.vessel.statespace import HeavePitchCoefficients, state_space_matrices
+from ridecontrol.model.statespace import HeavePitchCoefficients, state_space_matrices
 
 
 def wpc_like_coefficients() -> HeavePitchCoefficients:

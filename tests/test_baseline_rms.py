@@ -6,7 +6,7 @@ import pytest
 from ridecontrol.baseline.tuning import tune_baseline_rms
 from ridecontrol.errors import InputError
 from ridecontrol.robust.design import closed_loop_matrix, closed_loop_rms, design_case
-from ridecontrol.vessel.statespace import state_space_matrices
+from ridecontrol.model.statespace import state_space_matrices
 from ridecontrol.vessel.vessel import Vessel
 
 

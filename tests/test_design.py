@@ -18,7 +18,7 @@ from ridecontrol.robust.lft import freqresp
 from ridecontrol.robust.weights import (DisturbanceBand, actuator_authority, band_pass, design_weights,
                                         disturbance_band, helmbold_lift_slope, inscribed_force_moment_box)
 from ridecontrol.uncertainty import parameter_box, uncertain_plant
-from ridecontrol.vessel.statespace import HeavePitchCoefficients, state_space_matrices
+from ridecontrol.model.statespace import HeavePitchCoefficients, state_space_matrices
 
 MASS = 740e3
 LWL = 85.66

@@ -8,7 +8,7 @@ import pytest
 from ridecontrol.constants import GRAVITY, RHO_SEAWATER
 from ridecontrol.hydro.forward_speed import stf_excitation, stf_radiation
 from ridecontrol.hydro.mesh import catamaran_body, fit_demihull_form, form_lcb, form_volume, form_waterplane_moments
-from ridecontrol.vessel.particulars import WPC86
+from ridecontrol.model.particulars import WPC86
 
 
 @pytest.fixture(scope="module")

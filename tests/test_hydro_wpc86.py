@@ -11,7 +11,7 @@ from ridecontrol.hydro.analysis import (
     wave_slope_normalised_pitch,
 )
 from ridecontrol.hydro.dataset import load_hydro_dataset, wpc86_data_path
-from ridecontrol.vessel.particulars import WPC86, WPC86_ACTUATORS, WPC86_SPEEDS_MS
+from ridecontrol.model.particulars import WPC86, WPC86_ACTUATORS, WPC86_SPEEDS_MS
 
 DATA = wpc86_data_path()
 

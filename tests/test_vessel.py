@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ridecontrol.errors import InputError
-from ridecontrol.vessel.statespace import (HeavePitchCoefficients, frequency_response, natural_frequencies,
+from ridecontrol.model.statespace import (HeavePitchCoefficients, frequency_response, natural_frequencies,
                                            state_space_matrices)
 from ridecontrol.vessel.vessel import Vessel
 

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..constants import RHO_SEAWATER, knots_to_ms
 from ..errors import InputError, require_finite
-from ..vessel.particulars import WPC86_ACTUATORS, WPC86_DESIGN_SPEED_KN, ActuatorLayout
+from ..model.particulars import WPC86_ACTUATORS, WPC86_DESIGN_SPEED_KN, ActuatorLayout
 from .energy import surface_energy
 from .foils import TFoil, TrimTab, default_tfoil, default_trim_tab
 

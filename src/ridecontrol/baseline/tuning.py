@@ -87,7 +87,7 @@ def nominal_objective(gp, controller: LinearController, omega: np.ndarray) -> fl
         ``max_ω σ̄(N(jω))`` (``inf`` if the nominal loop is unstable).
     """
     from ..robust.design import closed_loop_matrix
-    from ..vessel.statespace import state_space_matrices
+    from ..model.statespace import state_space_matrices
 
     a, _, b = state_space_matrices(gp.box.nominal)
     c = np.hstack([np.zeros((2, 2)), np.eye(2)])
@@ -156,7 +156,7 @@ def tune_baseline(gp, kind: str = "pd", *, filter_ratio: float = 5.0, omega: np.
     BaselineTuning
         The best controller found and its objective.
     """
-    from ..vessel.statespace import state_space_matrices
+    from ..model.statespace import state_space_matrices
 
     if kind not in ("pd", "pid"):
         raise InputError("kind", f"baseline must be 'pd' or 'pid', got {kind!r}")
@@ -263,7 +263,7 @@ def tune_baseline_rms(case, demand_budget: np.ndarray, *, filter_ratio: float = 
         The controller and its objective (the normalised mean-square motion).
     """
     from ..robust.design import closed_loop_rms
-    from ..vessel.statespace import state_space_matrices
+    from ..model.statespace import state_space_matrices
 
     if case.encounter_grid is None or case.motion_density is None:
         raise InputError("case", "needs encounter_grid and motion_density (ridecontrol.robust.design.design_case)")

@@ -24,7 +24,7 @@ from ..study.controllers import DesignPoint, cached_controllers
 from ..study.evaluation import ALLOCATORS, AllocatorChoice
 from ..study.paper_case import RunSpec, compare
 from ..study.tables import comparison_rows
-from ..vessel.particulars import WPC86_DESIGN_SPEED_KN
+from ..model.particulars import WPC86_DESIGN_SPEED_KN
 from ..vessel.vessel import load_vessel
 from ..scaling import FroudeScale
 from ..waves.spectra import nato_sea_state

@@ -27,7 +27,7 @@ def check_panel_size(panel_size: float) -> float:
         The panel size.
     """
     from ..errors import require_range
-    from ..vessel.particulars import WPC86
+    from ..model.particulars import WPC86
     from .options import record_memory_limit
 
     size, panels = REFERENCE_PANELS

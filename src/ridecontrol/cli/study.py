@@ -32,7 +32,7 @@ from ..study.evaluation import ALLOCATORS, AllocatorChoice
 from ..study.grid import DEFAULT_GRID, GridCase, GridSettings, run_grid
 from ..study.robustness import RobustnessSettings, monte_carlo, spread_rows
 from ..study.tables import grid_rows
-from ..vessel.particulars import WPC86_DESIGN_SPEED_KN
+from ..model.particulars import WPC86_DESIGN_SPEED_KN
 from ..vessel.vessel import load_vessel
 from ..scaling import FroudeScale
 from ..waves.spectra import nato_sea_state

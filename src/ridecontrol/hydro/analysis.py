@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from ..vessel.statespace import motion_impedance
+from ..model.statespace import motion_impedance
 from .dataset import DOF_NAMES
 
 

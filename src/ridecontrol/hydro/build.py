@@ -15,7 +15,7 @@ import xarray as xr
 
 from ..constants import GRAVITY, RHO_SEAWATER
 from ..errors import require_range
-from ..vessel.particulars import WPC86, WPC86_ACTUATORS, WPC86_SPEEDS_MS, ActuatorLayout, VesselParticulars
+from ..model.particulars import WPC86, WPC86_ACTUATORS, WPC86_SPEEDS_MS, ActuatorLayout, VesselParticulars
 from .bem import HEAD_SEAS, solve_zero_speed
 from .dataset import encounter_frequency, make_hydro_dataset, validate_hydro_dataset
 from .forward_speed import stf_diffraction, stf_excitation, stf_radiation

@@ -31,7 +31,7 @@ from scipy import integrate, optimize
 
 from ..constants import GRAVITY, RHO_SEAWATER
 from ..errors import InputError, require_range
-from ..vessel.particulars import VesselParticulars
+from ..model.particulars import VesselParticulars
 
 DOFS: tuple[str, str] = ("Heave", "Pitch")
 

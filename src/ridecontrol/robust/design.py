@@ -39,7 +39,7 @@ from ..constants import GRAVITY
 from ..controller import LinearController
 from ..errors import InputError, UnstableSystemError
 from ..uncertainty.lft import N_DELTA, ParameterBox, UncertainPlant, parameter_box, uncertain_plant
-from ..vessel.statespace import HeavePitchCoefficients
+from ..model.statespace import HeavePitchCoefficients
 from .weights import (ActuatorAuthority, DesignWeights, DisturbanceBand, actuator_authority, design_weights,
                       disturbance_band, objective_weight)
 
@@ -364,7 +364,7 @@ def design_frequency_grid(coefficients: HeavePitchCoefficients, band: Disturbanc
     ndarray
         Sorted unique frequencies [rad/s].
     """
-    from ..vessel.statespace import state_space_matrices
+    from ..model.statespace import state_space_matrices
 
     a, _, _ = state_space_matrices(coefficients)
     damped = np.abs(np.linalg.eigvals(a).imag)
@@ -425,7 +425,7 @@ def closed_loop_rms(coefficients: HeavePitchCoefficients, K: control.StateSpace,
         ``open`` and ``closed`` RMS [m, rad] (shape (2,)), their ``ratio``, and the RMS
         ``demand`` [N, N m].
     """
-    from ..vessel.statespace import state_space_matrices
+    from ..model.statespace import state_space_matrices
     from .lft import freqresp
 
     w = np.asarray(encounter_omega, dtype=float)

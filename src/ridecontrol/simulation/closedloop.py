@@ -29,7 +29,7 @@ from ..actuators.servo import scalar_servo_step
 from ..allocation.base import Allocator
 from ..controller import LinearController
 from ..errors import InputError, UnstableSystemError
-from ..vessel.statespace import HeavePitchCoefficients
+from ..model.statespace import HeavePitchCoefficients
 from ..vessel.vessel import Vessel
 from .plant import FirstOrderHold, LinearPlant, first_order_hold, propagate_linear, zero_order_hold
 from .results import motion_dataset

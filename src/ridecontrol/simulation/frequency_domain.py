@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..vessel.statespace import HeavePitchCoefficients
+from ..model.statespace import HeavePitchCoefficients
 from ..vessel.vessel import Vessel
 from ..waves.encounter import encounter_frequency
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..vessel.statespace import HeavePitchCoefficients
+from ..model.statespace import HeavePitchCoefficients
 from ..vessel.vessel import Vessel
 from .plant import LinearPlant, first_order_hold, propagate_linear
 from .results import motion_dataset

@@ -18,7 +18,7 @@ import numpy as np
 from scipy.linalg import expm
 
 from ..vessel.radiation import RadiationModel
-from ..vessel.statespace import HeavePitchCoefficients, state_space_matrices
+from ..model.statespace import HeavePitchCoefficients, state_space_matrices
 
 PLANT_KINDS: tuple[str, ...] = ("memory", "constant")
 """Names of the time-domain plants: fluid-memory (default) and paper eq. 5."""

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import xarray as xr
 
-from ..vessel.statespace import HeavePitchCoefficients
+from ..model.statespace import HeavePitchCoefficients
 from ..vessel.vessel import Vessel
 from .scenario import Scenario, WaveForcing
 

@@ -19,7 +19,7 @@ from ..controller import LinearController
 from ..metrics.summary import motion_statistics
 from ..simulation.closedloop import ClosedLoopRun, LoopSettings, simulate_closed_loop
 from ..simulation.scenario import Scenario
-from ..vessel.statespace import HeavePitchCoefficients
+from ..model.statespace import HeavePitchCoefficients
 from ..vessel.vessel import Vessel
 
 SUMMARY_METRICS: dict[str, tuple[str, str]] = {

@@ -37,7 +37,7 @@ import control
 import numpy as np
 
 from ..errors import InputError
-from ..vessel.statespace import HeavePitchCoefficients
+from ..model.statespace import HeavePitchCoefficients
 
 __all__ = [
     "COEFFICIENT_NAMES",

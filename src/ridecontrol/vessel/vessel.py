@@ -22,9 +22,9 @@ from ..hydro.dataset import _speed_bracket as speed_bracket
 from ..hydro.dataset import excitation, load_hydro_dataset, radiation_coefficients
 from ..waves.encounter import encounter_frequency
 from .appendages import foil_damping_matrix, foil_heave_damping, foil_stiffness_matrix, foil_wave_excitation
-from .particulars import ActuatorLayout
+from ..model.particulars import ActuatorLayout
 from .radiation import RadiationModel, cached_fit_radiation, fit_radiation
-from .statespace import HeavePitchCoefficients, frequency_response, motion_impedance
+from ..model.statespace import HeavePitchCoefficients, frequency_response, motion_impedance
 
 BUILTIN_VESSELS: dict[str, str] = {"wpc86": "wpc86.nc", "s175": "s175.nc"}
 """Built-in vessel names and their data files in ``ridecontrol/data``."""
@@ -99,7 +99,7 @@ class Vessel:
         Parameters
         ----------
         name : str
-            Field of :class:`ridecontrol.vessel.particulars.VesselParticulars`, e.g. ``"lwl"``.
+            Field of :class:`ridecontrol.model.particulars.VesselParticulars`, e.g. ``"lwl"``.
 
         Returns
         -------

@@ -10,8 +10,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-DOFS: tuple[str, str] = ("Heave", "Pitch")
-STATE_NAMES: tuple[str, ...] = ("heave_velocity", "pitch_velocity", "heave", "pitch")
+from .dofs import DOFS, STATE_NAMES
+
+__all__ = ["DOFS", "STATE_NAMES", "HeavePitchCoefficients", "state_space_matrices", "frequency_response",
+           "motion_impedance", "natural_frequencies"]
 
 
 @dataclass(frozen=True)

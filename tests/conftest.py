@@ -8,6 +8,7 @@ vessel, simulation and CLI code can be tested independently of the BEM build.
 from __future__ import annotations
 
 import os
+import zlib
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as the CLI does (ridecontrol.cli.main)
 
@@ -17,6 +18,16 @@ import xarray as xr
 
 from ridecontrol.constants import GRAVITY, RHO_SEAWATER
 
+
+
+@pytest.fixture
+def rng(request) -> np.random.Generator:
+    """A generator seeded from the test's own id: the same draws whatever the run order or global seed.
+
+    Every test that draws random numbers takes this fixture (pytest-randomly shuffles the
+    order and reseeds the global generators on each run), so a failure reproduces by name.
+    """
+    return np.random.default_rng(zlib.crc32(request.node.nodeid.encode()))
 
 def make_synthetic_hydro(speeds=(0.0, 10.0, 21.1), n_omega: int = 60) -> xr.Dataset:
     """A 740 t, 85.66 m catamaran-like heave/pitch dataset with analytic coefficients.

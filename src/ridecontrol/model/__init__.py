@@ -9,8 +9,9 @@ on it (layers: ``docs/architecture.md``).
 
 from .dofs import CONTROL_INPUTS, DOFS, MOTIONS, STATE_NAMES, WAVE_INPUTS
 from .particulars import ActuatorLayout, VesselParticulars
-from .statespace import HeavePitchCoefficients, frequency_response, motion_impedance, state_space_matrices
+from .statespace import (HeavePitchCoefficients, frequency_response, motion_impedance, state_space_matrices,
+                         vessel_statespace)
 
 __all__ = ["CONTROL_INPUTS", "DOFS", "MOTIONS", "STATE_NAMES", "WAVE_INPUTS", "ActuatorLayout",
            "VesselParticulars", "HeavePitchCoefficients", "frequency_response", "motion_impedance",
-           "state_space_matrices"]
+           "state_space_matrices", "vessel_statespace"]

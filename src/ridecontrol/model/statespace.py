@@ -8,11 +8,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
+import control
 import numpy as np
 
-from .dofs import DOFS, STATE_NAMES
+from .dofs import CONTROL_INPUTS, DOFS, MOTIONS, STATE_NAMES, WAVE_INPUTS
 
-__all__ = ["DOFS", "STATE_NAMES", "HeavePitchCoefficients", "state_space_matrices", "frequency_response",
+__all__ = ["DOFS", "STATE_NAMES", "HeavePitchCoefficients", "state_space_matrices", "vessel_statespace",
+           "frequency_response",
            "motion_impedance", "natural_frequencies"]
 
 
@@ -103,6 +105,28 @@ def state_space_matrices(coeffs: HeavePitchCoefficients) -> tuple[np.ndarray, np
     b[:2, :] = a1_inv
     return a, b, b.copy()
 
+
+
+def vessel_statespace(coeffs: HeavePitchCoefficients) -> control.StateSpace:
+    """The constant-coefficient vessel of paper eq. 5 as a python-control system with named signals.
+
+    Parameters
+    ----------
+    coeffs : HeavePitchCoefficients
+        Coefficients at the design encounter frequency.
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs ``F3, F5`` (wave force and moment) then ``F_u, M_u`` (control force and
+        moment), states ``heave_velocity, pitch_velocity, heave, pitch``, outputs
+        ``heave, pitch`` [m, rad]. Same matrices as :func:`state_space_matrices`.
+    """
+    a, b_wave, b_control = state_space_matrices(coeffs)
+    c = np.zeros((2, 4))
+    c[0, 2] = c[1, 3] = 1.0
+    return control.ss(a, np.hstack([b_wave, b_control]), c, np.zeros((2, 4)),
+                      inputs=list(WAVE_INPUTS + CONTROL_INPUTS), outputs=list(MOTIONS), states=list(STATE_NAMES))
 
 def frequency_response(coeffs: HeavePitchCoefficients, encounter_omega: np.ndarray) -> np.ndarray:
     """Complex response of (heave, pitch) to a unit force (F3, F5) of the constant model.

@@ -22,6 +22,7 @@ EXAMPLES = {
     DataFileError: lambda: DataFileError("evil.nc", "vessel_name must not be a path"),
     errors.UnstableSystemError: lambda: errors.UnstableSystemError("closed loop unstable: pole +0.3 rad/s"),
     IncompleteRunError: lambda: IncompleteRunError([("ssn5_41.00kn", "InputError: hs: bad")], total=3),
+    errors.MissingDependencyError: lambda: errors.MissingDependencyError("capytaine", "bem", "the BEM solution"),
 }
 
 

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 import pytest
 
 from ridecontrol.constants import GRAVITY, RHO_SEAWATER
+from ridecontrol.errors import MissingDependencyError
 from ridecontrol.hydro.forward_speed import stf_excitation, stf_radiation
 from ridecontrol.hydro.mesh import catamaran_body, fit_demihull_form, form_lcb, form_volume, form_waterplane_moments
 from ridecontrol.model.particulars import WPC86
@@ -14,6 +17,7 @@ from ridecontrol.model.particulars import WPC86
 @pytest.fixture(scope="module")
 def coarse_model():
     """The wpc86 body at 1.5 m panels (about 700 hull panels; built in about a second)."""
+    pytest.importorskip("capytaine")
     return catamaran_body(WPC86, 1.5)
 
 
@@ -79,11 +83,19 @@ def test_stf_excitation_pitch_term():
     assert f[0, 1] == pytest.approx(fk[0, 1] + fd[0, 1] + 10.0 / (2.0j) * fd[0, 0], rel=1e-12)
 
 
+def test_missing_capytaine_is_one_error_naming_the_bem_extra(monkeypatch):
+    """Without Capytaine a BEM path raises MissingDependencyError naming the package and the bem extra."""
+    monkeypatch.setitem(sys.modules, "capytaine", None)  # a None entry makes the import fail
+    with pytest.raises(MissingDependencyError, match=r'capytaine.*pip install "ridecontrol\[bem\]"'):
+        catamaran_body(WPC86, 1.5)
+
+
 def test_hemisphere_heave_against_hulme_1982():
     """Floating hemisphere, deep water, heave: μ = A33/(ρ⅔πR³) and λ = B33/(ρ⅔πR³ω) within 3 % of
     Hulme (1982, JFM 121, Table 1) at KR = 0.5, 1.0, 2.0 (mesh 24×48 before clipping, with a lid)."""
     from ridecontrol.hydro.hemisphere import hemisphere_heave
 
+    pytest.importorskip("capytaine")
     for row in hemisphere_heave((0.5, 1.0, 2.0)):
         assert abs(row.added_mass_error) < 0.03, row
         assert abs(row.damping_error) < 0.03, row
@@ -95,6 +107,7 @@ def test_coarse_build_produces_a_valid_dataset(tmp_path):
     from ridecontrol.hydro.build import BuildSettings, build_hydro_dataset
     from ridecontrol.hydro.dataset import load_hydro_dataset, save_hydro_dataset
 
+    pytest.importorskip("capytaine")
     ds = build_hydro_dataset(BuildSettings.coarse(), progress_bar=False)
     back = load_hydro_dataset(save_hydro_dataset(ds, tmp_path / "coarse.nc"))
     assert dict(back.sizes) == {"forward_speed": 2, "omega": 8, "radiating_dof": 2, "influenced_dof": 2}

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from ridecontrol.hydro.analysis import (
-    natural_frequencies,
+    uncoupled_natural_frequencies,
     response_amplitude_operators,
     wave_slope_normalised_pitch,
 )
@@ -67,7 +67,7 @@ def test_pitch_follows_wave_slope_at_design_speed(ds):
 def test_natural_periods_plausible(ds, speed):
     """Uncoupled natural periods 2π/ω_n with ω_n² (M + A(ω_n)) = C: between 2.5 and 8 s. The simple
     estimate T3 = 2π√((1 + a)∇/(g A_wp)) with ∇/A_wp = 1.4 m and a ≈ 0.5 gives 2.9 s for these particulars."""
-    wn = natural_frequencies(ds, speed)
+    wn = uncoupled_natural_frequencies(ds, speed)
     for dof in ("Heave", "Pitch"):
         assert 2.5 < 2 * np.pi / wn[dof] < 8.0
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ridecontrol.errors import InputError
-from ridecontrol.model.statespace import (HeavePitchCoefficients, frequency_response, natural_frequencies,
+from ridecontrol.model.statespace import (HeavePitchCoefficients, frequency_response, coupled_natural_frequencies,
                                            state_space_matrices)
 from ridecontrol.vessel.vessel import Vessel
 
@@ -47,7 +47,7 @@ def test_long_wave_limits_of_raos(vessel):
 def test_natural_frequencies_uncoupled_limit():
     # With no coupling, ω_n = √(C/(M+A)) for each dof exactly.
     c = HeavePitchCoefficients(np.diag([2.0, 3.0]), np.diag([1.0, 1.0]), np.zeros((2, 2)), np.diag([12.0, 36.0]), 1, 0)
-    np.testing.assert_allclose(natural_frequencies(c), [2.0, 3.0])
+    np.testing.assert_allclose(coupled_natural_frequencies(c), [2.0, 3.0])
 
 
 def test_perturbed_scales_only_added_mass_and_damping():

@@ -10,6 +10,7 @@ Dask or joblib worker reaches the user as itself.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 
@@ -56,6 +57,30 @@ class UnstableSystemError(RideControlError, ValueError):
     """A controller or closed loop that is not internally stable."""
 
 
+class MissingDependencyError(RideControlError, ImportError):
+    """An optional dependency that a requested feature needs is not installed.
+
+    The message names the package, what needs it and the extra of ridecontrol that
+    installs it (``pip install "ridecontrol[<extra>]"``).
+
+    Parameters
+    ----------
+    package : str
+        Import name of the missing package, e.g. ``"capytaine"``.
+    extra : str
+        The ridecontrol extra that installs it, e.g. ``"bem"``.
+    purpose : str
+        What needs it, e.g. ``"the BEM solution of a hull mesh"``.
+    """
+
+    def __init__(self, package: str, extra: str, purpose: str) -> None:
+        self.package = package
+        self.extra = extra
+        self.purpose = purpose
+        super().__init__(f"{purpose} needs the optional package {package}, which is not installed: "
+                         f"pip install \"ridecontrol[{extra}]\"")
+
+
 class IncompleteRunError(RideControlError):
     """Some work units of a study failed; the others finished and are kept.
 
@@ -93,8 +118,6 @@ def require_finite(field: str, value: float) -> float:
     float
         The value as a Python float.
     """
-    import math
-
     v = float(value)
     if not math.isfinite(v):
         raise InputError(field, f"must be a finite number, got {value!r}")
@@ -123,8 +146,6 @@ def require_range(field: str, value: float, low: float | None = None, high: floa
     float
         The value as a Python float.
     """
-    import math
-
     v = float(value)
     too_low = low is not None and (v < low if low_inclusive else v <= low)
     too_high = high is not None and (v > high if high_inclusive else v >= high)

@@ -121,7 +121,7 @@ def save_figure(fig, path: str | os.PathLike[str], dpi: int = 120) -> Path:
     pathlib.Path
         The destination path.
     """
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # optional and slow to import: only figure writers need it
 
     target = Path(path)
     with atomic_path(target) as tmp:

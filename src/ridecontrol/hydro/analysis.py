@@ -16,13 +16,14 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from ..constants import ms_to_knots
+from ..errors import InputError
 from ..model.statespace import motion_impedance
-from .dataset import DOF_NAMES
+from ..model.dofs import DOFS
 
 
 def _speed_index(ds: xr.Dataset, forward_speed: float) -> int:
-    from ..errors import InputError
-
+    """Index of a stored speed; an InputError naming the stored ones for any other."""
     speeds = np.asarray(ds["forward_speed"].values, dtype=float)
     i = int(np.argmin(np.abs(speeds - forward_speed)))
     if not np.isclose(speeds[i], forward_speed, rtol=0.0, atol=1e-6):
@@ -34,6 +35,15 @@ def _speed_index(ds: xr.Dataset, forward_speed: float) -> int:
 def _matrices_kj(ds: xr.Dataset, name: str, i: int) -> np.ndarray:
     """(omega, k, j) from the stored (omega, radiating j, influenced k)."""
     return np.asarray(ds[name].values[i], dtype=float).transpose(0, 2, 1)
+
+
+def _stored_speed(ds: xr.Dataset, forward_speed: float) -> tuple[int, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Index, encounter frequencies, rigid-body inertia, restoring and added mass [ω, k, j] at a stored speed."""
+    i = _speed_index(ds, forward_speed)
+    we = np.asarray(ds["encounter_omega"].values[i], dtype=float)
+    mass = np.asarray(ds["inertia_matrix"].values, dtype=float)
+    stiffness = np.asarray(ds["hydrostatic_stiffness"].values, dtype=float)
+    return i, we, mass, stiffness, _matrices_kj(ds, "added_mass", i)
 
 
 def response_amplitude_operators(ds: xr.Dataset, forward_speed: float) -> np.ndarray:
@@ -51,11 +61,7 @@ def response_amplitude_operators(ds: xr.Dataset, forward_speed: float) -> np.nda
     ndarray, complex, shape (n_omega, 2)
         ``[X3 (m/m), X5 (rad/m)]``.
     """
-    i = _speed_index(ds, forward_speed)
-    we = np.asarray(ds["encounter_omega"].values[i], dtype=float)
-    mass = np.asarray(ds["inertia_matrix"].values, dtype=float)
-    stiffness = np.asarray(ds["hydrostatic_stiffness"].values, dtype=float)
-    a = _matrices_kj(ds, "added_mass", i)
+    i, we, mass, stiffness, a = _stored_speed(ds, forward_speed)
     b = _matrices_kj(ds, "radiation_damping", i)
     f = np.asarray(ds["excitation_force"].values[i])
     return np.linalg.solve(motion_impedance(we, mass + a, b, stiffness), f[..., None])[..., 0]
@@ -67,7 +73,7 @@ def wave_slope_normalised_pitch(ds: xr.Dataset, raos: np.ndarray) -> np.ndarray:
     return np.abs(raos[:, 1]) / k
 
 
-def natural_frequencies(ds: xr.Dataset, forward_speed: float) -> dict[str, float]:
+def uncoupled_natural_frequencies(ds: xr.Dataset, forward_speed: float) -> dict[str, float]:
     """Uncoupled heave and pitch natural encounter frequencies [rad/s] (NaN if none in the data).
 
     Parameters
@@ -82,13 +88,9 @@ def natural_frequencies(ds: xr.Dataset, forward_speed: float) -> dict[str, float
     dict
         ``{"Heave": ω_n3, "Pitch": ω_n5}``.
     """
-    i = _speed_index(ds, forward_speed)
-    we = np.asarray(ds["encounter_omega"].values[i], dtype=float)
-    mass = np.asarray(ds["inertia_matrix"].values, dtype=float)
-    stiffness = np.asarray(ds["hydrostatic_stiffness"].values, dtype=float)
-    a = _matrices_kj(ds, "added_mass", i)
+    _, we, mass, stiffness, a = _stored_speed(ds, forward_speed)
     out = {}
-    for k, dof in enumerate(DOF_NAMES):
+    for k, dof in enumerate(DOFS):
         residual = stiffness[k, k] - we**2 * (mass[k, k] + a[:, k, k])
         crossing = np.nonzero((residual[:-1] > 0.0) & (residual[1:] <= 0.0))[0]
         if crossing.size == 0:
@@ -152,11 +154,11 @@ def summarise_speed(ds: xr.Dataset, forward_speed: float) -> SpeedSummary:
     raos = response_amplitude_operators(ds, forward_speed)
     heave = np.abs(raos[:, 0])
     pitch = wave_slope_normalised_pitch(ds, raos)
-    wn = natural_frequencies(ds, forward_speed)
+    wn = uncoupled_natural_frequencies(ds, forward_speed)
     return SpeedSummary(
         forward_speed=float(forward_speed),
-        heave_period=2.0 * np.pi / wn["Heave"],
-        pitch_period=2.0 * np.pi / wn["Pitch"],
+        heave_period=2.0 * np.pi / wn[DOFS[0]],
+        pitch_period=2.0 * np.pi / wn[DOFS[1]],
         heave_rao_peak=float(np.max(heave)),
         heave_peak_encounter_omega=float(we[np.argmax(heave)]),
         pitch_rao_peak=float(np.max(pitch)),
@@ -193,8 +195,6 @@ def hydro_summary(ds: xr.Dataset) -> str:
         "| at w_e [rad/s] | heave RAO, longest wave | pitch RAO/(ka), longest wave |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    from ..constants import ms_to_knots
-
     for u in ds["forward_speed"].values:
         s = summarise_speed(ds, float(u))
         lines.append(

@@ -25,8 +25,9 @@ from scipy.interpolate import PchipInterpolator
 
 from ..constants import GRAVITY, RHO_SEAWATER
 from ..errors import InputError
+from ..model.dofs import DOFS
+from .optional import import_capytaine
 
-DOFS: tuple[str, str] = ("Heave", "Pitch")
 HEAD_SEAS: float = float(np.pi)
 
 
@@ -165,7 +166,7 @@ def solve_zero_speed(body, radiation_omega: np.ndarray, wave_omega: np.ndarray, 
     -------
     ZeroSpeedRadiation, ZeroSpeedExcitation
     """
-    import capytaine as cpt
+    cpt = import_capytaine("the BEM solution of a hull")
 
     w_rad = np.unique(np.asarray(radiation_omega, dtype=float))
     w_dif = np.unique(np.asarray(wave_omega, dtype=float))

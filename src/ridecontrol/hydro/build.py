@@ -15,11 +15,14 @@ import xarray as xr
 
 from ..constants import GRAVITY, RHO_SEAWATER
 from ..errors import require_range
+from ..model.dofs import DOFS
 from ..model.particulars import WPC86, WPC86_ACTUATORS, WPC86_SPEEDS_MS, ActuatorLayout, VesselParticulars
+from ..waves.encounter import encounter_frequency
 from .bem import HEAD_SEAS, solve_zero_speed
-from .dataset import encounter_frequency, make_hydro_dataset, validate_hydro_dataset
+from .dataset import make_hydro_dataset, validate_hydro_dataset
 from .forward_speed import stf_diffraction, stf_excitation, stf_radiation
 from .mesh import catamaran_body, isolated_demihull_body, mesh_valid_omega
+from .optional import import_capytaine
 
 
 def wave_frequency_grid(low: float = 0.15, high: float = 2.2, n: int = 40) -> np.ndarray:
@@ -100,7 +103,7 @@ def radiation_frequency_grid(wave_omega: np.ndarray, valid_omega: float, n_high:
 
 def _kj_matrix(da) -> np.ndarray:
     """A Capytaine (influenced_dof, radiating_dof) DataArray as a [k, j] array in (Heave, Pitch) order."""
-    dofs = ["Heave", "Pitch"]
+    dofs = list(DOFS)
     return np.asarray(da.sel(influenced_dof=dofs, radiating_dof=dofs).transpose("influenced_dof", "radiating_dof").values)
 
 
@@ -178,7 +181,7 @@ def build_hydro_dataset(settings: BuildSettings | None = None, *,
 
     inertia = _kj_matrix(body.inertia_matrix)
     stiffness = _kj_matrix(body.hydrostatic_stiffness)
-    import capytaine as cpt
+    cpt = import_capytaine("building hydrodynamic data with the BEM")
 
     elapsed = time.perf_counter() - start
     attrs = _particulars_attrs(particulars, actuators)

@@ -15,8 +15,10 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import xarray as xr
 
+from ..constants import GRAVITY, RHO_SEAWATER
 from ..errors import InputError
-from .dataset import DOF_NAMES, make_hydro_dataset, validate_hydro_dataset
+from ..model.dofs import DOFS
+from .dataset import make_hydro_dataset, validate_hydro_dataset
 
 
 def _speed_of(ds: xr.Dataset) -> float:
@@ -85,18 +87,18 @@ def from_capytaine(datasets: Sequence[xr.Dataset], attrs: Mapping[str, object],
         raise InputError("datasets", "give at least one Capytaine dataset")
     parts = sorted(((_speed_of(d), _head_seas(d)) for d in datasets), key=lambda p: p[0])
     omega = np.asarray(parts[0][1]["omega"].values, dtype=float)
-    dofs = {"radiating_dof": list(DOF_NAMES), "influenced_dof": list(DOF_NAMES)}
+    dofs = {"radiating_dof": list(DOFS), "influenced_dof": list(DOFS)}
     added, damping, excitation = [], [], []
     for speed, ds in parts:
         if not np.array_equal(np.asarray(ds["omega"].values, dtype=float), omega):
             raise InputError("omega", f"the dataset at {speed:g} m/s has other wave frequencies than the first")
-        missing = [d for d in DOF_NAMES if d not in list(ds["radiating_dof"].values)]
+        missing = [d for d in DOFS if d not in list(ds["radiating_dof"].values)]
         if missing:
             raise InputError("radiating_dof", f"missing {missing} at {speed:g} m/s")
         order = ("omega", "radiating_dof", "influenced_dof")
         added.append(ds["added_mass"].sel(dofs).squeeze(drop=True).transpose(*order).values)
         damping.append(ds["radiation_damping"].sel(dofs).squeeze(drop=True).transpose(*order).values)
-        excitation.append(_excitation(ds).sel(influenced_dof=list(DOF_NAMES)).squeeze(drop=True)
+        excitation.append(_excitation(ds).sel(influenced_dof=list(DOFS)).squeeze(drop=True)
                           .transpose("omega", "influenced_dof").values)
     first = parts[0][1]
     matrices = {}
@@ -107,8 +109,8 @@ def from_capytaine(datasets: Sequence[xr.Dataset], attrs: Mapping[str, object],
             matrices[name] = first[name].sel(dofs).transpose("influenced_dof", "radiating_dof").values
         else:
             raise InputError(name, "not in the Capytaine dataset: pass it explicitly")
-    rho = float(first["rho"].values) if "rho" in first.coords or "rho" in first else 1025.0
-    g = float(first["g"].values) if "g" in first.coords or "g" in first else 9.81
+    rho = float(first["rho"].values) if "rho" in first.coords or "rho" in first else RHO_SEAWATER
+    g = float(first["g"].values) if "g" in first.coords or "g" in first else GRAVITY
     ds = make_hydro_dataset([p[0] for p in parts], omega, np.stack(added), np.stack(damping), np.stack(excitation),
                             matrices["inertia_matrix"], matrices["hydrostatic_stiffness"], dict(attrs), rho=rho, g=g)
     return validate_hydro_dataset(ds, source="from_capytaine")

@@ -21,10 +21,10 @@ import xarray as xr
 from ..constants import GRAVITY
 from ..errors import DataFileError, InputError
 from ..io import write_netcdf
+from ..model.dofs import DOFS
 from ..waves.encounter import encounter_frequency
 from .physics import check_vessel_physics, file_error as _fail
 
-DOF_NAMES: tuple[str, str] = ("Heave", "Pitch")
 
 RADIATION_DIMS: tuple[str, ...] = ("forward_speed", "omega", "radiating_dof", "influenced_dof")
 EXCITATION_DIMS: tuple[str, ...] = ("forward_speed", "omega", "influenced_dof")
@@ -97,7 +97,7 @@ def make_hydro_dataset(forward_speed: np.ndarray, omega: np.ndarray, added_mass:
     """
     speeds = np.asarray(forward_speed, dtype=float)
     freqs = np.asarray(omega, dtype=float)
-    dofs = list(DOF_NAMES)
+    dofs = list(DOFS)
     coords = {"forward_speed": speeds, "omega": freqs, "radiating_dof": dofs, "influenced_dof": dofs}
     we = np.stack([encounter_frequency(freqs, u, g) for u in speeds])
     ds = xr.Dataset(
@@ -169,8 +169,8 @@ def validate_hydro_dataset(ds: xr.Dataset, source: str = "<memory>") -> xr.Datas
         if tuple(ds[name].dims) != dims:
             raise _fail(source, name, f"dimensions must be {dims}, got {tuple(ds[name].dims)}")
     for name in ("radiating_dof", "influenced_dof"):
-        if [str(v) for v in ds[name].values] != list(DOF_NAMES):
-            raise _fail(source, name, f"must be {list(DOF_NAMES)}, got {list(ds[name].values)}")
+        if [str(v) for v in ds[name].values] != list(DOFS):
+            raise _fail(source, name, f"must be {list(DOFS)}, got {list(ds[name].values)}")
     _check_axis(ds, source, "omega", 0.0, low_inclusive=False)
     _check_axis(ds, source, "forward_speed", 0.0, low_inclusive=True)
     for name in REQUIRED_VARIABLES:
@@ -184,7 +184,7 @@ def validate_hydro_dataset(ds: xr.Dataset, source: str = "<memory>") -> xr.Datas
         if ds[name].shape != (2, 2):
             raise _fail(source, name, f"must be 2x2, got shape {ds[name].shape}")
     damping = np.asarray(ds["radiation_damping"].values)
-    for i, dof in enumerate(DOF_NAMES):
+    for i, dof in enumerate(DOFS):
         diag = damping[:, :, i, i]
         floor = -_DAMPING_TOLERANCE * max(float(np.max(np.abs(diag))), 1e-300)
         if np.min(diag) < floor:
@@ -254,8 +254,26 @@ def save_hydro_dataset(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
 
 
 # ------------------------------------------------------------------ interpolation
-def _speed_bracket(ds: xr.Dataset, forward_speed: float, extrapolate: bool) -> tuple[int, int, float]:
-    """Indices of the stored speeds around U and the linear weight of the upper one."""
+def speed_bracket(ds: xr.Dataset, forward_speed: float, extrapolate: bool) -> tuple[int, int, float]:
+    """Indices of the stored speeds around U and the linear weight of the upper one.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Validated hydrodynamic dataset.
+    forward_speed : float
+        Ship speed U [m/s].
+    extrapolate : bool
+        If True, a speed outside the data is clamped to the nearest stored one
+        instead of raising.
+
+    Returns
+    -------
+    lo, hi : int
+        Indices of the stored speeds below and above U (equal at a stored speed).
+    weight : float
+        Weight of ``hi`` in the linear blend, in [0, 1].
+    """
     speeds = np.asarray(ds["forward_speed"].values, dtype=float)
     u = float(forward_speed)
     if not np.isfinite(u):
@@ -276,9 +294,44 @@ def _speed_bracket(ds: xr.Dataset, forward_speed: float, extrapolate: bool) -> t
     return lo, hi, (u - speeds[lo]) / (speeds[hi] - speeds[lo])
 
 
-def _interp_rows(x: np.ndarray, xp: np.ndarray, table: np.ndarray) -> np.ndarray:
-    """Linear interpolation of every column of ``table`` (n, m) from abscissae xp to x."""
+def _interp_columns(x: np.ndarray, xp: np.ndarray, table: np.ndarray) -> np.ndarray:
+    """Linear interpolation of every column of ``table`` (n, m) from abscissae xp to x (clamped at the ends)."""
     return np.stack([np.interp(x, xp, table[:, c]) for c in range(table.shape[1])], axis=-1)
+
+
+def blend_radiation(ds: xr.Dataset, encounter_omega: np.ndarray, lo: int, hi: int,
+                    weight: float) -> tuple[np.ndarray, np.ndarray]:
+    """A(ω_e) and B(ω_e) interpolated on two stored speeds' grids, blended linearly in speed.
+
+    On each of the stored speeds ``lo`` and ``hi`` the coefficients are interpolated
+    linearly in encounter frequency (clamped at the ends of the data), then mixed as
+    ``(1 − weight)·lo + weight·hi`` (the bracket of :func:`speed_bracket`).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Validated hydrodynamic dataset.
+    encounter_omega : ndarray, shape (n,)
+        Encounter frequencies [rad/s].
+    lo, hi : int
+        Indices of the two stored speeds.
+    weight : float
+        Weight of ``hi``.
+
+    Returns
+    -------
+    added_mass, damping : ndarray, shape (n, 2, 2)
+        Indexed ``[.., influenced k, radiating j]`` = A_kj, B_kj.
+    """
+    we = np.asarray(encounter_omega, dtype=float)
+    grid = np.asarray(ds["encounter_omega"].values, dtype=float)
+    out = []
+    for name in ("added_mass", "radiation_damping"):
+        da = ds[name].transpose("forward_speed", "omega", "influenced_dof", "radiating_dof")
+        data = np.asarray(da.values, dtype=float)
+        rows = [_interp_columns(we, grid[i], data[i].reshape(grid.shape[1], 4)) for i in (lo, hi)]
+        out.append(((1.0 - weight) * rows[0] + weight * rows[1]).reshape(we.size, 2, 2))
+    return out[0], out[1]
 
 
 def radiation_coefficients(ds: xr.Dataset, encounter_omega: float, forward_speed: float,
@@ -307,7 +360,7 @@ def radiation_coefficients(ds: xr.Dataset, encounter_omega: float, forward_speed
     InputError
         ``forward_speed`` or ``encounter_omega`` outside the data, with the range.
     """
-    lo, hi, weight = _speed_bracket(ds, forward_speed, extrapolate)
+    lo, hi, weight = speed_bracket(ds, forward_speed, extrapolate)
     we = float(encounter_omega)
     if not np.isfinite(we):
         raise InputError("encounter_omega", f"must be finite, got {encounter_omega!r}")
@@ -320,16 +373,8 @@ def radiation_coefficients(ds: xr.Dataset, encounter_omega: float, forward_speed
     if (we < low or we > high) and not extrapolate:
         raise InputError("encounter_omega", f"{we:g} rad/s is outside the data range [{low:g}, {high:g}] rad/s "
                          f"at {float(forward_speed):g} m/s (pass extrapolate=True to clamp)")
-    out = []
-    for name in ("added_mass", "radiation_damping"):
-        data = np.asarray(ds[name].values, dtype=float)
-        rows = []
-        for i in (lo, hi):
-            table = data[i].reshape(data.shape[1], 4)
-            rows.append(_interp_rows(np.array([we]), grid[i], table)[0])  # np.interp clamps at the ends
-        value = (1.0 - weight) * rows[0] + weight * rows[1]
-        out.append(value.reshape(2, 2).T)  # stored [radiating j, influenced k] -> [k, j]
-    return out[0], out[1]
+    added_mass, damping = blend_radiation(ds, np.array([we]), lo, hi, weight)
+    return added_mass[0], damping[0]
 
 
 def excitation(ds: xr.Dataset, omega: np.ndarray, forward_speed: float,
@@ -357,7 +402,7 @@ def excitation(ds: xr.Dataset, omega: np.ndarray, forward_speed: float,
     InputError
         ``forward_speed`` or ``omega`` outside the data, with the range.
     """
-    lo, hi, weight = _speed_bracket(ds, forward_speed, extrapolate)
+    lo, hi, weight = speed_bracket(ds, forward_speed, extrapolate)
     w = np.atleast_1d(np.asarray(omega, dtype=float))
     grid = np.asarray(ds["omega"].values, dtype=float)
     if not np.all(np.isfinite(w)):
@@ -369,6 +414,6 @@ def excitation(ds: xr.Dataset, omega: np.ndarray, forward_speed: float,
     rows = []
     for i in (lo, hi):
         table = np.concatenate([data[i].real, data[i].imag], axis=1)
-        values = _interp_rows(w, grid, table)
+        values = _interp_columns(w, grid, table)
         rows.append(values[:, :2] + 1j * values[:, 2:])
     return (1.0 - weight) * rows[0] + weight * rows[1]

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import require_range
+from .optional import import_capytaine
 
 HULME_1982_HEAVE: dict[float, tuple[float, float]] = {
     0.2: (0.7938, 0.2793),
@@ -74,7 +75,7 @@ def hemisphere_body(radius: float = 1.0, resolution: tuple[int, int] = (24, 48),
     -------
     capytaine.FloatingBody
     """
-    import capytaine as cpt
+    cpt = import_capytaine("the hemisphere BEM check")
 
     require_range("radius", radius, 0.0, None, low_inclusive=False, unit="m")
     mesh = cpt.mesh_sphere(radius=radius, center=(0.0, 0.0, 0.0), resolution=resolution).immersed_part()
@@ -105,7 +106,7 @@ def hemisphere_heave(kr_values: tuple[float, ...] = (0.5, 1.0, 2.0), radius: flo
     -------
     list of HemisphereHeave
     """
-    import capytaine as cpt
+    cpt = import_capytaine("the hemisphere BEM check")
 
     body = hemisphere_body(radius, resolution, lid)
     solver = cpt.BEMSolver()

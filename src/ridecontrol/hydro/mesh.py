@@ -27,13 +27,15 @@ from collections.abc import Iterator
 from dataclasses import dataclass, replace
 
 import numpy as np
+import xarray as xr
 from scipy import integrate, optimize
 
 from ..constants import GRAVITY, RHO_SEAWATER
 from ..errors import InputError, require_range
+from ..model.dofs import DOFS
 from ..model.particulars import VesselParticulars
+from .optional import import_capytaine
 
-DOFS: tuple[str, str] = ("Heave", "Pitch")
 
 
 @dataclass(frozen=True)
@@ -322,7 +324,7 @@ def isolated_demihull_mesh(form: DemihullForm, panel_size: float):
     capytaine.ReflectionSymmetricMesh
         The wetted surface of one demihull, normals outwards.
     """
-    import capytaine as cpt
+    cpt = import_capytaine("a Capytaine hull mesh")
 
     vertices, faces = demihull_panels(form, 0.0, panel_size)
     centres_y = vertices[faces].mean(axis=1)[:, 1]
@@ -331,7 +333,7 @@ def isolated_demihull_mesh(form: DemihullForm, panel_size: float):
     return cpt.ReflectionSymmetricMesh(half=port_half, plane="xOz", name="demihull")
 
 
-def catamaran_mesh(form: DemihullForm, hull_spacing: float, panel_size: float):
+def catamaran_mesh(form: DemihullForm, hull_spacing: float, panel_size: float, name: str = "catamaran"):
     """Both demihulls as one Capytaine mesh, stored as the port hull plus its xOz mirror.
 
     Parameters
@@ -342,19 +344,21 @@ def catamaran_mesh(form: DemihullForm, hull_spacing: float, panel_size: float):
         Distance between the demihull centrelines [m].
     panel_size : float
         Target panel edge length [m].
+    name : str
+        Name of the mesh (the vessel's); the port hull is ``<name>_port``.
 
     Returns
     -------
     capytaine.ReflectionSymmetricMesh
         The wetted surface of both hulls, normals outwards.
     """
-    import capytaine as cpt
+    cpt = import_capytaine("a Capytaine hull mesh")
 
     require_range("hull_spacing", hull_spacing, form.beam, None, low_inclusive=False, unit="m")
     vertices, faces = demihull_panels(form, 0.5 * hull_spacing, panel_size)
     with _quiet_capytaine():  # warped quads on a curved hull are expected; do not warn per build
-        port = cpt.Mesh(vertices, faces, name="wpc86_port")
-    return cpt.ReflectionSymmetricMesh(half=port, plane="xOz", name="wpc86")
+        port = cpt.Mesh(vertices, faces, name=f"{name}_port")
+    return cpt.ReflectionSymmetricMesh(half=port, plane="xOz", name=name)
 
 
 def catamaran_lid(mesh, panel_size: float):
@@ -372,14 +376,14 @@ def catamaran_lid(mesh, panel_size: float):
     capytaine.ReflectionSymmetricMesh
         Lid panels at z = 0 inside each waterline.
     """
-    import capytaine as cpt
+    cpt = import_capytaine("a Capytaine hull mesh")
 
     # A lid panel is kept only if all its corners are inside the waterline, so it
     # must be well below the demihull beam or the lid comes out empty.
     port_lid = mesh.half.generate_lid(z=0.0, faces_max_radius=panel_size / math.sqrt(2.0))
     if port_lid.nb_faces == 0:
         raise InputError("lid_panel_size", f"{panel_size:g} m is too coarse for the waterplane: no lid panel fits")
-    return cpt.ReflectionSymmetricMesh(half=port_lid, plane="xOz", name="wpc86_lid")
+    return cpt.ReflectionSymmetricMesh(half=port_lid, plane="xOz", name=f"{mesh.name}_lid")
 
 
 @dataclass(frozen=True)
@@ -466,16 +470,16 @@ def catamaran_body(particulars: VesselParticulars, panel_size: float, *, lid: bo
     CatamaranModel
         Body and build parameters.
     """
-    import capytaine as cpt
+    cpt = import_capytaine("a Capytaine hull mesh")
 
     form = fit_demihull_form(particulars, rho=rho, **shape)
     # Flat panels inscribed in the curved sections lose about 1 % of the volume at
     # 0.75 m panels. Every y of a section is proportional to the beam, so one
     # beam correction makes the mesh displace the vessel's mass exactly without
     # moving its LCB.
-    first = catamaran_mesh(form, particulars.hull_spacing, panel_size)
+    first = catamaran_mesh(form, particulars.hull_spacing, panel_size, particulars.name)
     form = replace(form, beam=form.beam * particulars.mass / (rho * _mesh_volume(first)))
-    mesh = catamaran_mesh(form, particulars.hull_spacing, panel_size)
+    mesh = catamaran_mesh(form, particulars.hull_spacing, panel_size, particulars.name)
     lid_size = min(1.5 * panel_size, particulars.demihull_beam / 5.0)
     lid_mesh = catamaran_lid(mesh, lid_size) if lid else None
     cog = np.array([0.0, 0.0, particulars.z_cg])
@@ -505,7 +509,7 @@ def isolated_demihull_body(model: CatamaranModel, *, lid: bool = True):
     -------
     capytaine.FloatingBody
     """
-    import capytaine as cpt
+    cpt = import_capytaine("a Capytaine hull mesh")
 
     mesh = isolated_demihull_mesh(model.form, model.panel_size)
     lid_size = min(1.5 * model.panel_size, model.form.beam / 5.0)
@@ -522,7 +526,5 @@ def _mesh_volume(mesh) -> float:
 
 def _inertia_matrix(mass: float, pitch_inertia: float):
     """diag(M, I55) as a Capytaine-style DataArray (influenced_dof, radiating_dof)."""
-    import xarray as xr
-
     return xr.DataArray(np.diag([mass, pitch_inertia]), dims=["influenced_dof", "radiating_dof"],
                         coords={"influenced_dof": list(DOFS), "radiating_dof": list(DOFS)})

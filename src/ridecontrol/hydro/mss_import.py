@@ -37,16 +37,19 @@ highest encounter frequency of the data they are continued as
 from __future__ import annotations
 
 import os
+import hashlib
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 from scipy.interpolate import CubicSpline
+from scipy.io import loadmat
 
 from ..errors import DataFileError, InputError
 from ..waves.encounter import encounter_frequency
 from .dataset import make_hydro_dataset, validate_hydro_dataset
+from .forward_speed import stf_radiation
 
 FSD_HEAVE: int = 2
 """Index of heave among the MSS structure's six dofs (0-based)."""
@@ -128,8 +131,6 @@ def read_mss_vessel(path: str | os.PathLike[str]) -> object:
     DataFileError
         Missing or unreadable file, or no ``vessel`` variable in it.
     """
-    from scipy.io import loadmat
-
     p = Path(path)
     if not p.is_file():
         raise DataFileError(str(p), "file does not exist")
@@ -489,8 +490,6 @@ def file_sha256(path: str | os.PathLike[str]) -> str:
     str
         Hex digest.
     """
-    import hashlib
-
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
@@ -588,8 +587,6 @@ def stf_coupling_errors(data: MssHeavePitch, speed_index: int) -> dict[str, floa
     dict
         ``"A35"`` … ``"B55"`` → largest relative difference.
     """
-    from .forward_speed import stf_radiation
-
     if data.speeds[0] != 0.0:
         raise InputError("velocities", "the STF comparison needs zero-speed data as the first speed")
     a_stf, b_stf = stf_radiation(data.added_mass[0], data.damping[0], data.encounter_grid,

@@ -2,8 +2,10 @@
 
 :func:`check_vessel_physics` is called by
 :func:`ridecontrol.hydro.dataset.validate_hydro_dataset`, hence by every loader
-(``load_hydro_dataset``, ``load_vessel``, ``from_capytaine``, ``hydro build``)
-and by ``ridecontrol hydro check``. Each rule raises one
+(``load_hydro_dataset``, ``load_vessel``, ``from_capytaine``, ``hydro build``);
+the last rule, :func:`check_open_loop_stability`, needs the passive damping of the
+T-foils (actuators sit beside hydro, not below it), so the vessel layer runs it:
+:func:`ridecontrol.vessel.checks.check_vessel_data` (``load_vessel``, ``hydro check``). Each rule raises one
 :class:`~ridecontrol.errors.DataFileError` naming the field, the speed and
 frequency where it fails, and the rule. The rules (docs/guarantees.md):
 
@@ -30,6 +32,7 @@ import numpy as np
 import xarray as xr
 
 from ..errors import DataFileError
+from ..model.dofs import DOFS
 
 MAX_NAME_LENGTH = 64
 """Longest vessel name accepted (it becomes part of cache file names)."""
@@ -216,7 +219,7 @@ def check_damping(ds: xr.Dataset, source: str) -> None:
     speeds = np.asarray(ds["forward_speed"].values, dtype=float)
     omega = np.asarray(ds["omega"].values, dtype=float)
     for s, u in enumerate(speeds):
-        for i, dof in enumerate(("Heave", "Pitch")):
+        for i, dof in enumerate(DOFS):
             if not np.max(damping[s, :, i, i]) > 0.0:
                 raise file_error(source, "radiation_damping", f"{dof}-{dof} damping is zero at every frequency at "
                                                          f"{u:g} m/s; an oscillating hull radiates waves (B > 0)")
@@ -323,33 +326,16 @@ def check_open_loop_stability(ds: xr.Dataset, inertia: np.ndarray, stiffness: np
                                 f"the rule is -Re(lambda)/|lambda| >= {MIN_DAMPING_RATIO:g}")
 
 
-def foil_damping_by_speed(ds: xr.Dataset, attributes: dict[str, float]) -> dict[float, np.ndarray]:
-    """Passive damping of the T-foils held still, at each stored speed (as :class:`Vessel` adds it).
-
-    Parameters
-    ----------
-    ds : xarray.Dataset
-        Hydrodynamic dataset (its attributes already checked).
-    attributes : dict
-        Output of :func:`check_vessel_attributes`.
-
-    Returns
-    -------
-    dict
-        Speed [m/s] → 2×2 damping matrix [k, j].
-    """
-    from ..vessel.vessel import Vessel
-
-    vessel = Vessel(name="check", hydro=ds)
-    return {float(u): vessel.appendage_damping(float(u)) for u in ds["forward_speed"].values}
-
-
 MIN_FREQUENCIES = 2
 """Fewest wave frequencies a data file may have (interpolation and the stability check need a curve)."""
 
 
 def check_vessel_physics(ds: xr.Dataset, source: str) -> None:
-    """Run every physical check of the module docstring, in order; raise on the first failure.
+    """Run the physical checks of the hull data, in order; raise on the first failure.
+
+    All rules of the module docstring but the open-loop stability, which needs the
+    foils' passive damping, a vessel-level fact: :func:`ridecontrol.vessel.checks.check_vessel_data`
+    runs this and then :func:`check_open_loop_stability`.
 
     Parameters
     ----------
@@ -365,8 +351,7 @@ def check_vessel_physics(ds: xr.Dataset, source: str) -> None:
     """
     if ds.sizes["omega"] < MIN_FREQUENCIES:
         raise file_error(source, "omega", f"has {ds.sizes['omega']} frequencies; at least {MIN_FREQUENCIES} are needed")
-    attributes = check_vessel_attributes(ds, source)
-    inertia, stiffness = check_matrices(ds, source)
+    check_vessel_attributes(ds, source)
+    inertia, _ = check_matrices(ds, source)
     check_damping(ds, source)
     check_total_inertia(ds, inertia, source)
-    check_open_loop_stability(ds, inertia, stiffness, foil_damping_by_speed(ds, attributes), source)

@@ -14,6 +14,7 @@ the centre of gravity, so the transom is at ``x = -lcg_from_transom``.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 from ..constants import RHO_SEAWATER
@@ -105,6 +106,25 @@ class ActuatorLayout:
     tab_z: float
     n_tfoils: int = 2
     n_tabs: int = 2
+
+    @classmethod
+    def from_attributes(cls, attrs: Mapping[str, object]) -> "ActuatorLayout":
+        """The layout stored in a hydrodynamic data file's global attributes.
+
+        Parameters
+        ----------
+        attrs : mapping
+            Global attributes with ``tfoil_x``, ``tfoil_z``, ``tab_x``, ``tab_z`` and,
+            optionally, ``n_tfoils`` and ``n_tabs`` (default 2: one per demihull).
+
+        Returns
+        -------
+        ActuatorLayout
+            The layout.
+        """
+        return cls(tfoil_x=float(attrs["tfoil_x"]), tfoil_z=float(attrs["tfoil_z"]),
+                   tab_x=float(attrs["tab_x"]), tab_z=float(attrs["tab_z"]),
+                   n_tfoils=int(attrs.get("n_tfoils", 2)), n_tabs=int(attrs.get("n_tabs", 2)))
 
 
 WPC86 = VesselParticulars(

@@ -15,7 +15,7 @@ from .dofs import CONTROL_INPUTS, DOFS, MOTIONS, STATE_NAMES, WAVE_INPUTS
 
 __all__ = ["DOFS", "STATE_NAMES", "HeavePitchCoefficients", "state_space_matrices", "vessel_statespace",
            "frequency_response",
-           "motion_impedance", "natural_frequencies"]
+           "motion_impedance", "coupled_natural_frequencies"]
 
 
 @dataclass(frozen=True)
@@ -171,7 +171,7 @@ def motion_impedance(encounter_omega: np.ndarray, total_inertia: np.ndarray, dam
     return -(w**2) * total_inertia - 1j * w * damping + stiffness
 
 
-def natural_frequencies(coeffs: HeavePitchCoefficients) -> np.ndarray:
+def coupled_natural_frequencies(coeffs: HeavePitchCoefficients) -> np.ndarray:
     """Undamped natural frequencies of the coupled heave/pitch system [rad/s].
 
     Parameters

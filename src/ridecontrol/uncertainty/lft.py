@@ -37,16 +37,8 @@ import control
 import numpy as np
 
 from ..errors import InputError
+from ..model.dofs import CONTROL_INPUTS, MOTIONS, STATE_NAMES, WAVE_INPUTS
 from ..model.statespace import HeavePitchCoefficients
-
-__all__ = [
-    "COEFFICIENT_NAMES",
-    "ParameterBox",
-    "UncertainPlant",
-    "parameter_box",
-    "uncertain_plant",
-    "upper_lft_matrices",
-]
 
 COEFFICIENT_NAMES: tuple[str, ...] = ("A33", "A35", "A53", "A55", "B33", "B35", "B53", "B55")
 """Names of the eight uncertain coefficients, in the order of ``Δ = diag(δ1…δ8)``."""
@@ -201,10 +193,9 @@ class UncertainPlant:
         control.StateSpace
             Inputs ``w1…w8, F3, F5, F_u, M_u``; outputs ``z1…z8, heave, pitch``.
         """
-        inputs = [f"w_{n}" for n in COEFFICIENT_NAMES] + ["F3", "F5", "F_u", "M_u"]
-        outputs = [f"z_{n}" for n in COEFFICIENT_NAMES] + ["heave", "pitch"]
-        return control.ss(self.A, self.B, self.C, self.D, inputs=inputs, outputs=outputs,
-                          states=["heave_velocity", "pitch_velocity", "heave", "pitch"])
+        inputs = [f"w_{n}" for n in COEFFICIENT_NAMES] + [*WAVE_INPUTS, *CONTROL_INPUTS]
+        outputs = [f"z_{n}" for n in COEFFICIENT_NAMES] + list(MOTIONS)
+        return control.ss(self.A, self.B, self.C, self.D, inputs=inputs, outputs=outputs, states=list(STATE_NAMES))
 
     def close(self, delta: Sequence[float] | np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """State-space matrices of ``F_u(P, diag δ)`` from ``[F, u]`` to ``y``.

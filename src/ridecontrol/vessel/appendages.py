@@ -27,6 +27,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..actuators.actuator_set import ActuatorSet
+from ..model.particulars import ActuatorLayout
+
 
 def foil_heave_damping(speed: float, count: int, area: float, lift_slope: float, rho: float) -> float:
     """Damping constant b = n ½ ρ A C_Lα U of fixed foils [N s/m].
@@ -114,3 +117,50 @@ def foil_wave_excitation(omega: np.ndarray, b: float, x_foil: float, z_foil: flo
     orbital = -1j * w * np.exp(k * z_foil) * np.exp(-1j * k * x_foil)
     force = b * orbital
     return np.stack([force, -x_foil * force], axis=1)
+
+
+def default_foil_damper(speed: float, layout: ActuatorLayout, rho: float) -> float:
+    """b = n ½ρ A C_Lα U of the default T-foils held still at a layout (0 at rest).
+
+    The lift slope and area are those of the default actuator models
+    (:meth:`ridecontrol.actuators.actuator_set.ActuatorSet.default`).
+
+    Parameters
+    ----------
+    speed : float
+        Forward speed U [m/s].
+    layout : ActuatorLayout
+        Where the foils sit (and how many there are).
+    rho : float
+        Water density [kg/m³].
+
+    Returns
+    -------
+    float
+        b [N s/m].
+    """
+    if speed <= 0.0:
+        return 0.0
+    act = ActuatorSet.default(speed=speed, layout=layout, rho=rho)
+    return foil_heave_damping(speed, act.tfoil.count, act.tfoil.area, act.tfoil.lift.slope(0.0), rho)
+
+
+def passive_foil_damping(speed: float, layout: ActuatorLayout, rho: float) -> np.ndarray:
+    """Damping matrix of the default T-foils held still (zero at rest).
+
+    Parameters
+    ----------
+    speed : float
+        Forward speed U [m/s].
+    layout : ActuatorLayout
+        Where the foils sit.
+    rho : float
+        Water density [kg/m³].
+
+    Returns
+    -------
+    ndarray, shape (2, 2)
+        B_kj of the foils [N s/m, N s, N m s] (:func:`foil_damping_matrix`).
+    """
+    b = default_foil_damper(speed, layout, rho)
+    return foil_damping_matrix(b, layout.tfoil_x) if b else np.zeros((2, 2))

@@ -32,6 +32,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from scipy.optimize import minimize
 
 
 @dataclass(frozen=True)
@@ -245,8 +246,6 @@ def _final_fit(s, h, poles, w_re, w_im, terms: tuple[bool, bool], passive: bool 
 
 def _passive_solution(rows, rhs, x0, poles, terms, omega, scale) -> np.ndarray:
     """Least squares with B_fit(ω) ≥ 0 on a wide band (scaled unknowns)."""
-    from scipy.optimize import minimize
-
     band = np.concatenate([np.geomspace(omega.min() * 1e-3, omega.max() * 1e3, 200), omega])
     sb = 1j * band
     g = np.concatenate([_basis(sb, poles), _constant_columns(sb, terms)], axis=1).real / scale

@@ -15,16 +15,16 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ..constants import GRAVITY
+from ..constants import GRAVITY, RHO_SEAWATER
 from ..errors import InputError, require_range
-from ..hydro.dataset import _interp_rows as interp_rows
-from ..hydro.dataset import _speed_bracket as speed_bracket
-from ..hydro.dataset import excitation, load_hydro_dataset, radiation_coefficients
-from ..waves.encounter import encounter_frequency
-from .appendages import foil_damping_matrix, foil_heave_damping, foil_stiffness_matrix, foil_wave_excitation
+from ..hydro.dataset import blend_radiation, excitation, radiation_coefficients, speed_bracket
+from ..model.dofs import DOFS
 from ..model.particulars import ActuatorLayout
-from .radiation import RadiationModel, cached_fit_radiation, fit_radiation
 from ..model.statespace import HeavePitchCoefficients, frequency_response, motion_impedance
+from ..waves.encounter import encounter_frequency
+from .appendages import default_foil_damper, foil_stiffness_matrix, foil_wave_excitation, passive_foil_damping
+from .checks import load_vessel_data
+from .radiation import RadiationModel, cached_fit_radiation, fit_radiation
 
 BUILTIN_VESSELS: dict[str, str] = {"wpc86": "wpc86.nc", "s175": "s175.nc"}
 """Built-in vessel names and their data files in ``ridecontrol/data``."""
@@ -91,7 +91,7 @@ class Vessel:
     @property
     def rho(self) -> float:
         """Water density used by the data [kg/m³]."""
-        return float(self.hydro.attrs.get("rho", 1025.0))
+        return float(self.hydro.attrs.get("rho", RHO_SEAWATER))
 
     def particular(self, name: str) -> float:
         """A particular from the data file's attributes (``vessel_<name>``, or ``<name>``).
@@ -131,10 +131,7 @@ class Vessel:
     @property
     def actuator_layout(self) -> ActuatorLayout:
         """Positions of the T-foils and trim tabs from the data file's attributes."""
-        a = self.hydro.attrs
-        return ActuatorLayout(tfoil_x=float(a["tfoil_x"]), tfoil_z=float(a["tfoil_z"]),
-                              tab_x=float(a["tab_x"]), tab_z=float(a["tab_z"]),
-                              n_tfoils=int(a.get("n_tfoils", 2)), n_tabs=int(a.get("n_tabs", 2)))
+        return ActuatorLayout.from_attributes(self.hydro.attrs)
 
     @property
     def speed_range(self) -> tuple[float, float]:
@@ -223,8 +220,9 @@ class Vessel:
         ndarray, shape (2, 2)
             B_kj of the foils [N s/m, N s, N m s].
         """
-        b = self._foil_damper(speed)
-        return foil_damping_matrix(b, self.actuator_layout.tfoil_x) if b else np.zeros((2, 2))
+        if not self.include_foil_damping:
+            return np.zeros((2, 2))
+        return passive_foil_damping(speed, self.actuator_layout, self.rho)
 
     def appendage_stiffness(self, speed: float) -> np.ndarray:
         """Restoring matrix of the fixed T-foils' lift from the pitch angle (zero if disabled or at rest).
@@ -265,12 +263,9 @@ class Vessel:
 
     def _foil_damper(self, speed: float) -> float:
         """b = n ½ρ A C_Lα U of the default T-foils at this layout (0 if disabled or at rest)."""
-        if not self.include_foil_damping or speed <= 0.0:
+        if not self.include_foil_damping:
             return 0.0
-        from ..actuators.actuator_set import ActuatorSet
-
-        act = ActuatorSet.default(speed=speed, layout=self.actuator_layout, rho=self.rho)
-        return foil_heave_damping(speed, act.tfoil.count, act.tfoil.area, act.tfoil.lift.slope(0.0), self.rho)
+        return default_foil_damper(speed, self.actuator_layout, self.rho)
 
     def excitation(self, omega: np.ndarray, speed: float, extrapolate: bool = False) -> np.ndarray:
         """Complex wave excitation per unit amplitude, shape (n, 2) for (F3, F5): hull plus fixed foils.
@@ -379,13 +374,8 @@ class Vessel:
         grid = np.asarray(self.hydro["encounter_omega"].values, dtype=float)
         if within_data:
             we = we[(we >= max(grid[lo, 0], grid[hi, 0])) & (we <= min(grid[lo, -1], grid[hi, -1]))]
-        out = []
-        for name in ("added_mass", "radiation_damping"):
-            da = self.hydro[name].sel(radiating_dof=["Heave", "Pitch"], influenced_dof=["Heave", "Pitch"])
-            data = np.asarray(da.transpose("forward_speed", "omega", "influenced_dof", "radiating_dof").values)
-            rows = [interp_rows(we, grid[i], data[i].reshape(grid.shape[1], 4)) for i in (lo, hi)]
-            out.append(((1.0 - weight) * rows[0] + weight * rows[1]).reshape(we.size, 2, 2))
-        return we, out[0], out[1]
+        added_mass, damping = blend_radiation(self.hydro, we, lo, hi, weight)
+        return we, added_mass, damping
 
     def radiation_model(self, speed: float, added_mass_scale: np.ndarray | None = None,
                         damping_scale: np.ndarray | None = None) -> RadiationModel:
@@ -420,7 +410,7 @@ class Vessel:
             return fit_radiation(we, a, b, speed, orders=orders)
 
     def _dof_matrix(self, variable: str) -> np.ndarray:
-        da = self.hydro[variable].sel(influenced_dof=["Heave", "Pitch"], radiating_dof=["Heave", "Pitch"])
+        da = self.hydro[variable].sel(influenced_dof=list(DOFS), radiating_dof=list(DOFS))
         return np.asarray(da.transpose("influenced_dof", "radiating_dof").values, dtype=float)
 
 
@@ -439,10 +429,10 @@ def load_vessel(name_or_path: str | Path = "wpc86") -> Vessel:
     """
     key = str(name_or_path)
     if key in BUILTIN_VESSELS:
-        return Vessel(name=key, hydro=load_hydro_dataset(builtin_data_path(key)))
+        return Vessel(name=key, hydro=load_vessel_data(builtin_data_path(key)))
     path = Path(key)
     if path.suffix.lower() not in (".nc", ".nc4", ".netcdf") and not path.exists():
         allowed = ", ".join(BUILTIN_VESSELS)
         raise InputError("vessel", f"unknown vessel {key!r}: give a built-in name ({allowed}) or a NetCDF file path")
-    ds = load_hydro_dataset(path)
+    ds = load_vessel_data(path)
     return Vessel(name=str(ds.attrs.get("vessel_name", ds.attrs.get("name", path.stem))), hydro=ds)

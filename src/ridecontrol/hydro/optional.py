@@ -1,0 +1,38 @@
+"""Capytaine, the optional BEM solver: imported only where a hull is solved or meshed.
+
+Capytaine is heavy (it compiles and loads its Green function on import) and a user
+who simulates or designs with the shipped data does not need it, so it is the
+``bem`` extra of ridecontrol (``pip install "ridecontrol[bem]"``) and every BEM
+path asks for it through :func:`import_capytaine`.
+"""
+
+from __future__ import annotations
+
+from types import ModuleType
+
+from ..errors import MissingDependencyError
+
+
+def import_capytaine(purpose: str) -> ModuleType:
+    """The ``capytaine`` module, or one clear error naming the extra that installs it.
+
+    Parameters
+    ----------
+    purpose : str
+        What needs Capytaine, for the message (e.g. ``"the BEM solution of a hull mesh"``).
+
+    Returns
+    -------
+    module
+        ``capytaine``.
+
+    Raises
+    ------
+    MissingDependencyError
+        If Capytaine is not installed.
+    """
+    try:
+        import capytaine  # optional (the bem extra) and slow to import: only the BEM paths need it
+    except ImportError as exc:
+        raise MissingDependencyError("capytaine", "bem", purpose) from exc
+    return capytaine

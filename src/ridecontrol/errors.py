@@ -50,7 +50,15 @@ class InputError(RideControlError, ValueError):
 
 
 class DataFileError(InputError):
-    """A data file that is missing, unreadable or fails validation."""
+    """A data file that is missing, unreadable or fails validation.
+
+    Parameters
+    ----------
+    field : str
+        The file, or ``file:variable`` for one of its fields.
+    message : str
+        What is wrong, with the rule.
+    """
 
 
 class UnstableSystemError(RideControlError, ValueError):

@@ -59,7 +59,18 @@ class ActuatorLimits:
             raise InputError("limits.tab", "trim tabs only push the stern up: lower limit must be >= 0")
 
     def scaled(self, scale: float) -> "ActuatorLimits":
-        """Limits at Froude scale 1:``scale``: angles unchanged, rates ×√λ."""
+        """Limits at Froude scale 1:``scale``: angles unchanged, rates ×√λ.
+
+        Parameters
+        ----------
+        scale : float
+            Froude scale ratio λ (1 = full scale).
+
+        Returns
+        -------
+        ActuatorLimits
+            The scaled limits.
+        """
         r = math.sqrt(scale)
         return ActuatorLimits(self.lower, self.upper, tuple(x * r for x in self.rate))
 
@@ -173,7 +184,18 @@ class ActuatorSet:
                    speed=speed, limits=ActuatorLimits().scaled(scale), rho=rho, scale=scale)
 
     def at_speed(self, speed: float) -> "ActuatorSet":
-        """The same actuators at another speed [m/s]."""
+        """The same actuators at another speed.
+
+        Parameters
+        ----------
+        speed : float
+            Ship speed [m/s] at the set's scale.
+
+        Returns
+        -------
+        ActuatorSet
+            A copy at ``speed``.
+        """
         return ActuatorSet(self.tfoil, self.tab, speed, self.limits, self.rho, self.scale)
 
     # ------------------------------------------------------------ geometry
@@ -187,8 +209,16 @@ class ActuatorSet:
     def lifts(self, angles):
         """Total T-foil lift and total tab lift ``(F_T, F_F)`` [N] for angles (fin, flap, tab).
 
-        Accepts one triple (returns a tuple of floats) or an array of shape (..., 3)
-        (returns an array of shape (..., 2)).
+        Parameters
+        ----------
+        angles : tuple of float or array_like, shape (..., 3)
+            Fin, flap and tab angles [rad]: one triple (returns a tuple of floats)
+            or an array (returns an array of shape (..., 2)).
+
+        Returns
+        -------
+        tuple of float or ndarray
+            ``(F_T, F_F)`` [N].
         """
         if isinstance(angles, (tuple, list)) and len(angles) == 3 and not hasattr(angles[0], "__len__"):
             fin, flap, tab = angles
@@ -222,7 +252,18 @@ class ActuatorSet:
         return np.stack([lifts[..., 0] + lifts[..., 1], -xt * lifts[..., 0] - xf * lifts[..., 1]], axis=-1)
 
     def lifts_for(self, demand: tuple[float, float]) -> tuple[float, float]:
-        """The unique (F_T, F_F) that produce ``demand = (F, M)`` (inverse of the 2×2 lift map)."""
+        """The unique (F_T, F_F) that produce ``demand = (F, M)`` (inverse of the 2×2 lift map).
+
+        Parameters
+        ----------
+        demand : tuple of float
+            Heave force F [N] and pitch moment M [N m].
+
+        Returns
+        -------
+        tuple of float
+            Total T-foil lift F_T and total tab lift F_F [N].
+        """
         f, m = demand
         xt, xf = self.tfoil.x, self.tab.x
         ft = (-m - xf * f) / (xt - xf)
@@ -258,7 +299,20 @@ class ActuatorSet:
     # ------------------------------------------------------------ limits
     def feasible_intervals(self, previous: tuple[float, float, float], dt: float
                            ) -> tuple[tuple[float, float], tuple[float, float], tuple[float, float]]:
-        """Angle intervals reachable in one step: angle limits ∩ rate limits [rad]."""
+        """Angle intervals reachable in one step: angle limits ∩ rate limits [rad].
+
+        Parameters
+        ----------
+        previous : tuple of float
+            Fin, flap and tab angles at the start of the step [rad].
+        dt : float
+            Step length [s].
+
+        Returns
+        -------
+        tuple of (float, float)
+            ``(low, high)`` of fin, flap and tab [rad].
+        """
         lo, hi, r = self.limits.lower, self.limits.upper, self.limits.rate
         out = []
         for i in range(3):
@@ -268,14 +322,40 @@ class ActuatorSet:
         return out[0], out[1], out[2]
 
     def force_moment_of(self, fin: float, flap: float, tab: float) -> tuple[float, float]:
-        """Scalar fast path of :meth:`force_moment` for one (fin, flap, tab) [rad]."""
+        """Scalar fast path of :meth:`force_moment` for one (fin, flap, tab).
+
+        Parameters
+        ----------
+        fin, flap, tab : float
+            Angles [rad].
+
+        Returns
+        -------
+        tuple of float
+            Heave force [N] and pitch moment [N m].
+        """
         ft = self.tfoil_force_per_cl * self.tfoil.lift.value(fin + self.tau * flap)
         ff = self.tab_force_per_cl * self.tab.lift.value(tab)
         return ft + ff, -self.tfoil.x * ft - self.tab.x * ff
 
     def energy_of(self, previous: tuple[float, float, float], fin: float, flap: float, tab: float,
                   dt: float) -> float:
-        """Scalar fast path of :meth:`driving_energy` for one move (``dt`` > 0 assumed)."""
+        """Scalar fast path of :meth:`driving_energy` for one move (``dt`` > 0 assumed).
+
+        Parameters
+        ----------
+        previous : tuple of float
+            Fin, flap and tab angles before the move [rad].
+        fin, flap, tab : float
+            Angles after the move [rad].
+        dt : float
+            Duration of the move [s].
+
+        Returns
+        -------
+        float
+            Driving energy ΔJ [J].
+        """
         k, j, f = self.stiffness, self.inertia, self.friction
         inv = 1.0 / (dt * dt)
         a0, a1, a2 = previous
@@ -286,6 +366,20 @@ class ActuatorSet:
 
     def validate_request(self, demand, previous, dt) -> tuple[float, float, tuple[float, float, float], float]:
         """Check an allocation request and return it as floats.
+
+        Parameters
+        ----------
+        demand : tuple of float
+            Demanded heave force [N] and pitch moment [N m].
+        previous : tuple of float
+            Fin, flap and tab angles of the previous step [rad].
+        dt : float
+            Step length [s].
+
+        Returns
+        -------
+        tuple
+            ``(F, M, previous, dt)`` as floats.
 
         Raises
         ------
@@ -324,8 +418,20 @@ class ActuatorSet:
     def limit_violation(self, previous, angles, dt: float) -> float:
         """Largest violation of an angle or rate limit by the move ``previous → angles`` [rad].
 
-        Zero when every angle is within its limits and every |Δα| ≤ rate·dt. Accepts
-        triples or arrays of shape (..., 3) (returns an array then).
+        Zero when every angle is within its limits and every |Δα| ≤ rate·dt.
+
+        Parameters
+        ----------
+        previous, angles : tuple of float or array_like, shape (..., 3)
+            Fin, flap and tab angles before and after the move [rad] (arrays give
+            an array result).
+        dt : float
+            Duration of the move [s].
+
+        Returns
+        -------
+        float or ndarray
+            The violation [rad].
         """
         a = np.asarray(angles, dtype=float)
         p = np.asarray(previous, dtype=float)
@@ -337,6 +443,17 @@ class ActuatorSet:
         return float(out) if out.ndim == 0 else out
 
     def weighted_residual(self, demand, achieved) -> float:
-        """Residual norm ``sqrt((ΔF/F_s)² + (ΔM/M_s)²)`` with the set's force and moment scales."""
+        """Residual norm ``sqrt((ΔF/F_s)² + (ΔM/M_s)²)`` with the set's force and moment scales.
+
+        Parameters
+        ----------
+        demand, achieved : tuple of float
+            Demanded and achieved heave force [N] and pitch moment [N m].
+
+        Returns
+        -------
+        float
+            The dimensionless residual.
+        """
         return math.hypot((achieved[0] - demand[0]) / self.force_scale,
                           (achieved[1] - demand[1]) / self.moment_scale)

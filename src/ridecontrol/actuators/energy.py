@@ -81,7 +81,18 @@ class HingeMomentModel:
         return 0.5 * rho * speed * speed * area * self.moment_slope * self.lever + self.recovery
 
     def scaled(self, scale: float) -> "HingeMomentModel":
-        """The same surface at Froude scale 1:``scale`` (lever ÷λ, j ÷λ⁵, h ÷λ⁴)."""
+        """The same surface at Froude scale 1:``scale`` (lever ÷λ, j ÷λ⁵, h ÷λ⁴).
+
+        Parameters
+        ----------
+        scale : float
+            Froude scale ratio λ.
+
+        Returns
+        -------
+        HingeMomentModel
+            The scaled model.
+        """
         return HingeMomentModel(self.moment_slope, self.lever / scale, self.inertia / scale**5,
                                 self.recovery / scale**4, self.friction_fraction)
 

@@ -109,11 +109,37 @@ class TFoil:
         return self.flap_chord_ratio * self.mean_chord
 
     def effective_angle(self, fin: float, flap: float) -> float:
-        """α_e = α_fin + τ·α_flap [rad]."""
+        """α_e = α_fin + τ·α_flap [rad].
+
+        Parameters
+        ----------
+        fin, flap : float
+            Fin and flap angles [rad].
+
+        Returns
+        -------
+        float
+            The effective angle of attack [rad].
+        """
         return fin + self.flap_effectiveness * flap
 
     def lift_force(self, fin: float, flap: float, speed: float, rho: float) -> float:
-        """Total upward lift of all ``count`` foils [N] (paper eq. 3)."""
+        """Total upward lift of all ``count`` foils [N] (paper eq. 3).
+
+        Parameters
+        ----------
+        fin, flap : float
+            Fin and flap angles [rad].
+        speed : float
+            Inflow speed [m/s].
+        rho : float
+            Water density [kg/m³].
+
+        Returns
+        -------
+        float
+            Lift [N].
+        """
         return self.count * 0.5 * rho * speed * speed * self.area * self.lift.value(self.effective_angle(fin, flap))
 
 
@@ -156,7 +182,22 @@ class TrimTab:
         return self.span * self.chord
 
     def lift_force(self, angle: float, speed: float, rho: float) -> float:
-        """Total upward lift of all ``count`` tabs [N] (paper eq. 3, Savitsky–Brown)."""
+        """Total upward lift of all ``count`` tabs [N] (paper eq. 3, Savitsky–Brown).
+
+        Parameters
+        ----------
+        angle : float
+            Tab angle [rad].
+        speed : float
+            Ship speed [m/s].
+        rho : float
+            Water density [kg/m³].
+
+        Returns
+        -------
+        float
+            Lift [N].
+        """
         return self.count * 0.5 * rho * speed * speed * self.area * self.lift.value(angle)
 
 

@@ -139,7 +139,18 @@ class LiftCurve:
         return self.angles[0], self.angles[-1]
 
     def value(self, angle: float) -> float:
-        """Lift coefficient at one angle [rad] (scalar, no numpy overhead)."""
+        """Lift coefficient at one angle (scalar, no numpy overhead; clamped at the table's ends).
+
+        Parameters
+        ----------
+        angle : float
+            Angle [rad].
+
+        Returns
+        -------
+        float
+            C_L.
+        """
         a, c = self.angles, self.coefficients
         if angle <= a[0]:
             return c[0]
@@ -150,17 +161,50 @@ class LiftCurve:
         return c[i] + t * (c[i + 1] - c[i])
 
     def values(self, angles: np.ndarray) -> np.ndarray:
-        """Lift coefficients at an array of angles [rad] (vectorised)."""
+        """Lift coefficients at an array of angles (vectorised).
+
+        Parameters
+        ----------
+        angles : array_like
+            Angles [rad].
+
+        Returns
+        -------
+        ndarray
+            C_L at each angle.
+        """
         return np.interp(angles, self.angles, self.coefficients)
 
     def slope(self, angle: float) -> float:
-        """dC_L/dangle [1/rad] of the table segment containing ``angle``."""
+        """dC_L/dangle of the table segment containing ``angle``.
+
+        Parameters
+        ----------
+        angle : float
+            Angle [rad].
+
+        Returns
+        -------
+        float
+            The slope [1/rad].
+        """
         a, c = self.angles, self.coefficients
         i = min(max(bisect.bisect_right(a, angle) - 1, 0), len(a) - 2)
         return (c[i + 1] - c[i]) / (a[i + 1] - a[i])
 
     def range_on(self, low: float, high: float) -> tuple[float, float]:
-        """Minimum and maximum of ``C_L`` over the angle interval ``[low, high]``."""
+        """Minimum and maximum of ``C_L`` over the angle interval ``[low, high]``.
+
+        Parameters
+        ----------
+        low, high : float
+            Ends of the interval [rad].
+
+        Returns
+        -------
+        tuple of float
+            ``(min, max)`` of C_L.
+        """
         v0, v1 = self.value(low), self.value(high)
         lo, hi = (v0, v1) if v0 <= v1 else (v1, v0)
         for x in self.extremum_angles:
@@ -245,7 +289,18 @@ class LiftCurve:
         return cls(tuple(ang), tuple(cl), name=label, monotone=monotone)
 
     def to_csv(self, path: str | os.PathLike[str]) -> Path:
-        """Write the table as CSV (``angle_deg,cl``), atomically."""
+        """Write the table as CSV (``angle_deg,cl``), atomically.
+
+        Parameters
+        ----------
+        path : path-like
+            Destination file.
+
+        Returns
+        -------
+        pathlib.Path
+            The destination path.
+        """
         lines = ["angle_deg,cl"]
         lines += [f"{math.degrees(x):.10g},{c:.10g}" for x, c in zip(self.angles, self.coefficients)]
         return write_text("\n".join(lines) + "\n", path)

@@ -120,13 +120,32 @@ class Servo:
         return cls(actuators.limits, t, initial)
 
     def reset(self, angles) -> None:
-        """Set the achieved angles (clipped to the limits)."""
+        """Set the achieved angles (clipped to the limits).
+
+        Parameters
+        ----------
+        angles : array_like, shape (..., 3)
+            Fin, flap and tab angles [rad].
+        """
         a = np.asarray(angles, dtype=float)
         if a.shape[-1:] != (3,) or not np.all(np.isfinite(a)):
             raise InputError("angles", "expected finite (fin, flap, tab) angles in the last axis")
         self.angles = np.clip(a, self.limits.lower, self.limits.upper)
 
     def step(self, demanded, dt: float) -> np.ndarray:
-        """Advance one step towards ``demanded`` and return the achieved angles (a copy)."""
+        """Advance one step towards ``demanded`` and return the achieved angles (a copy).
+
+        Parameters
+        ----------
+        demanded : array_like, shape (..., 3)
+            Demanded fin, flap and tab angles [rad].
+        dt : float
+            Step length [s].
+
+        Returns
+        -------
+        ndarray
+            The achieved angles [rad].
+        """
         self.angles = servo_step(self.angles, demanded, dt, self.time_constant, self.limits)
         return self.angles.copy()

@@ -25,7 +25,7 @@ from .actuator_set import ActuatorSet
 class StabilityReport:
     """Outcome of the §3 check.
 
-    Attributes
+    Parameters
     ----------
     actuator_moment : float
         Paper's left side: |x_F|·F_F,max + |x_T|·|F_T|max [N m].

@@ -68,7 +68,20 @@ def response_amplitude_operators(ds: xr.Dataset, forward_speed: float) -> np.nda
 
 
 def wave_slope_normalised_pitch(ds: xr.Dataset, raos: np.ndarray) -> np.ndarray:
-    """|X5|/(k a) with the deep-water wavenumber k = ω²/g of each wave frequency."""
+    """|X5|/(k a) with the deep-water wavenumber k = ω²/g of each wave frequency.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Hydrodynamic dataset (its ``omega`` and ``g``).
+    raos : ndarray, complex, shape (n_omega, 2)
+        Output of :func:`response_amplitude_operators`.
+
+    Returns
+    -------
+    ndarray
+        The wave-slope normalised pitch RAO [-].
+    """
     k = np.asarray(ds["omega"].values, dtype=float) ** 2 / float(ds.attrs["g"])
     return np.abs(raos[:, 1]) / k
 

@@ -96,7 +96,18 @@ class ZeroSpeedRadiation:
         return a, b * decay
 
     def scaled(self, factor: float) -> "ZeroSpeedRadiation":
-        """All coefficients multiplied by ``factor`` (e.g. 2 for two non-interacting hulls)."""
+        """All coefficients multiplied by ``factor`` (e.g. 2 for two non-interacting hulls).
+
+        Parameters
+        ----------
+        factor : float
+            The factor.
+
+        Returns
+        -------
+        ZeroSpeedRadiation
+            The scaled coefficients (potentials unchanged).
+        """
         return ZeroSpeedRadiation(self.omega, factor * self.added_mass, factor * self.damping,
                                   factor * self.added_mass_infinite, self.potentials)
 
@@ -128,7 +139,18 @@ class ZeroSpeedExcitation:
     scale: float = 1.0
 
     def scaled(self, factor: float) -> "ZeroSpeedExcitation":
-        """Forces multiplied by ``factor`` (head seas: both hulls see the same wave)."""
+        """Forces multiplied by ``factor`` (head seas: both hulls see the same wave).
+
+        Parameters
+        ----------
+        factor : float
+            The factor.
+
+        Returns
+        -------
+        ZeroSpeedExcitation
+            The scaled forces.
+        """
         return ZeroSpeedExcitation(self.omega, factor * self.froude_krylov, factor * self.diffraction,
                                    self.incident_normal_velocity, self.face_areas, factor * self.scale)
 

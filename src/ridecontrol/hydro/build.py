@@ -93,7 +93,22 @@ class BuildSettings:
 
 
 def radiation_frequency_grid(wave_omega: np.ndarray, valid_omega: float, n_high: int) -> np.ndarray:
-    """Zero-speed radiation frequencies: the wave grid up to the mesh limit, then n_high more up to it."""
+    """Zero-speed radiation frequencies: the wave grid up to the mesh limit, then n_high more up to it.
+
+    Parameters
+    ----------
+    wave_omega : array_like
+        Wave frequencies [rad/s].
+    valid_omega : float
+        Highest frequency the mesh resolves [rad/s].
+    n_high : int
+        Extra frequencies between the top wave frequency below the limit and the limit.
+
+    Returns
+    -------
+    ndarray
+        Strictly increasing radiation frequencies [rad/s].
+    """
     w = np.asarray(wave_omega, dtype=float)
     below = w[w < valid_omega]
     start = below[-1] if below.size else valid_omega
@@ -114,6 +129,22 @@ def _haskind_check(radiation, waves, wave_omega: np.ndarray, rho: float) -> floa
                                             waves.face_areas, wave_omega, rho)
     err = np.abs(haskind - waves.diffraction) / np.maximum(np.abs(waves.diffraction).max(axis=0), 1e-300)
     return float(np.max(err[resolved])) if np.any(resolved) else float("nan")
+
+
+def _forward_speed_coefficients(radiation, waves, wave_omega: np.ndarray, speeds: np.ndarray, rho: float,
+                                g: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """STF added mass, damping (stored [speed, ω, j, k]) and excitation [speed, ω, k] at every speed."""
+    added, damping, forces = [], [], []
+    for u in speeds:
+        we = encounter_frequency(wave_omega, u, g)
+        a0, b0 = radiation.at(we)
+        a, b = stf_radiation(a0, b0, we, u)
+        added.append(a.transpose(0, 2, 1))  # [k, j] -> stored [radiating j, influenced k]
+        damping.append(b.transpose(0, 2, 1))
+        diffraction = waves.scale * stf_diffraction(radiation.potentials_at(we), waves.incident_normal_velocity,
+                                                    waves.face_areas, wave_omega, rho)
+        forces.append(stf_excitation(waves.froude_krylov, diffraction, we, u))
+    return np.stack(added), np.stack(damping), np.stack(forces)
 
 
 def _particulars_attrs(particulars: VesselParticulars, actuators: ActuatorLayout) -> dict:
@@ -160,25 +191,10 @@ def build_hydro_dataset(settings: BuildSettings | None = None, *,
     solved = body if s.hull_interaction else isolated_demihull_body(model, lid=s.lid)
     valid = mesh_valid_omega(solved)
     rad_omega = radiation_frequency_grid(wave_omega, valid, s.n_high_frequency)
-    if s.hull_interaction:
-        radiation, waves = solve_zero_speed(body, rad_omega, wave_omega, rho=rho, g=g, progress_bar=progress_bar)
-    else:
-        single = solved
-        radiation, waves = solve_zero_speed(single, rad_omega, wave_omega, rho=rho, g=g,
-                                            progress_bar=progress_bar)
-        radiation, waves = radiation.scaled(2.0), waves.scaled(2.0)
-
-    added, damping, forces = [], [], []
-    for u in speeds:
-        we = encounter_frequency(wave_omega, u, g)
-        a0, b0 = radiation.at(we)
-        a, b = stf_radiation(a0, b0, we, u)
-        added.append(a.transpose(0, 2, 1))  # [k, j] -> stored [radiating j, influenced k]
-        damping.append(b.transpose(0, 2, 1))
-        diffraction = waves.scale * stf_diffraction(radiation.potentials_at(we), waves.incident_normal_velocity,
-                                                    waves.face_areas, wave_omega, rho)
-        forces.append(stf_excitation(waves.froude_krylov, diffraction, we, u))
-
+    radiation, waves = solve_zero_speed(solved, rad_omega, wave_omega, rho=rho, g=g, progress_bar=progress_bar)
+    if not s.hull_interaction:
+        radiation, waves = radiation.scaled(2.0), waves.scaled(2.0)  # two isolated demihulls
+    added, damping, forces = _forward_speed_coefficients(radiation, waves, wave_omega, speeds, rho, g)
     inertia = _kj_matrix(body.inertia_matrix)
     stiffness = _kj_matrix(body.hydrostatic_stiffness)
     cpt = import_capytaine("building hydrodynamic data with the BEM")
@@ -204,7 +220,6 @@ def build_hydro_dataset(settings: BuildSettings | None = None, *,
                    f"({elapsed:.0f} s, {len(rad_omega) + 1} radiation and {len(wave_omega)} diffraction frequencies)",
         "build_seconds": float(elapsed),
     })
-    ds = make_hydro_dataset(speeds, wave_omega, np.stack(added), np.stack(damping), np.stack(forces),
-                            inertia, stiffness, attrs, rho=rho, g=g)
+    ds = make_hydro_dataset(speeds, wave_omega, added, damping, forces, inertia, stiffness, attrs, rho=rho, g=g)
     ds.attrs["wave_direction"] = HEAD_SEAS
     return validate_hydro_dataset(ds)

@@ -98,11 +98,33 @@ class DemihullForm:
         return self.x_transom + self.length
 
     def xi(self, x: np.ndarray) -> np.ndarray:
-        """Non-dimensional position ξ = (x − x_transom)/L."""
+        """Non-dimensional position ξ = (x − x_transom)/L.
+
+        Parameters
+        ----------
+        x : array_like
+            Longitudinal position [m].
+
+        Returns
+        -------
+        ndarray
+            ξ [-].
+        """
         return (np.asarray(x, dtype=float) - self.x_transom) / self.length
 
     def half_breadth(self, x: np.ndarray) -> np.ndarray:
-        """Waterline half-breadth b(x) [m]; zero outside the hull."""
+        """Waterline half-breadth b(x); zero outside the hull.
+
+        Parameters
+        ----------
+        x : array_like
+            Longitudinal position [m].
+
+        Returns
+        -------
+        ndarray
+            b [m].
+        """
         xi = np.clip(self.xi(x), 0.0, 1.0)
         xm = self.max_section_position
         aft = 1.0 - (1.0 - self.transom_breadth_ratio) * (1.0 - xi / xm) ** 2
@@ -110,7 +132,18 @@ class DemihullForm:
         return 0.5 * self.beam * np.where(xi < xm, aft, fore)
 
     def section_draft(self, x: np.ndarray) -> np.ndarray:
-        """Draft T(x) of the section at x [m] (keel rises aft to the transom and in the forefoot)."""
+        """Draft T(x) of the section at x (keel rises aft to the transom and in the forefoot).
+
+        Parameters
+        ----------
+        x : array_like
+            Longitudinal position [m].
+
+        Returns
+        -------
+        ndarray
+            T [m].
+        """
         xi = np.clip(self.xi(x), 0.0, 1.0)
         xf, xm = self.forefoot_start, self.max_section_position
         rise_fore = (1.0 - self.stem_draft_ratio) * (np.clip(xi - xf, 0.0, None) / (1.0 - xf)) ** 2
@@ -124,7 +157,18 @@ class DemihullForm:
         return math.gamma(1.0 + 1.0 / n) ** 2 / math.gamma(1.0 + 2.0 / n)
 
     def section_area(self, x: np.ndarray) -> np.ndarray:
-        """Immersed section area S(x) = 2 b T·fullness [m²]."""
+        """Immersed section area S(x) = 2 b T·fullness.
+
+        Parameters
+        ----------
+        x : array_like
+            Longitudinal position [m].
+
+        Returns
+        -------
+        ndarray
+            S [m²].
+        """
         return 2.0 * self.half_breadth(x) * self.section_draft(x) * self.section_fullness
 
 
@@ -137,17 +181,44 @@ def _hull_integral(form: DemihullForm, integrand) -> float:
 
 
 def form_volume(form: DemihullForm) -> float:
-    """Displaced volume of one demihull [m³] (exact integral of the section areas)."""
+    """Displaced volume of one demihull (exact integral of the section areas).
+
+    Parameters
+    ----------
+    form : DemihullForm
+        Hull shape.
+
+    Returns
+    -------
+    float
+        Volume [m³].
+    """
     return _hull_integral(form, form.section_area)
 
 
 def form_lcb(form: DemihullForm) -> float:
-    """x of the centre of buoyancy of one demihull [m]."""
+    """x of the centre of buoyancy of one demihull.
+
+    Parameters
+    ----------
+    form : DemihullForm
+        Hull shape.
+
+    Returns
+    -------
+    float
+        LCB [m].
+    """
     return _hull_integral(form, lambda x: x * form.section_area(x)) / form_volume(form)
 
 
 def form_waterplane_moments(form: DemihullForm) -> tuple[float, float, float]:
     """Waterplane area and its first and second moments about y = 0 axis of one demihull.
+
+    Parameters
+    ----------
+    form : DemihullForm
+        Hull shape.
 
     Returns
     -------

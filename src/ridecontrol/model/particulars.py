@@ -14,10 +14,11 @@ the centre of gravity, so the transom is at ``x = -lcg_from_transom``.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from ..constants import RHO_SEAWATER
+from ..constants import KNOT, PAPER_MODEL_SCALE, RHO_SEAWATER
 
 
 @dataclass(frozen=True)
@@ -150,9 +151,16 @@ WPC86_ACTUATORS = ActuatorLayout(
 )
 """Default actuator layout of ``wpc86``."""
 
-WPC86_DESIGN_SPEED_KN: float = 41.0
-"""Design speed [kn]: the paper's model speed 4.497 m/s at scale 22 (21.09 m/s)."""
+PAPER_MODEL_SPEEDS_MS: tuple[float, ...] = (1.952, 2.469, 3.086, 3.704, 4.497)
+"""The paper's five towing-tank model speeds [m/s], at model scale :data:`~ridecontrol.constants.PAPER_MODEL_SCALE`."""
 
-WPC86_SPEEDS_MS: tuple[float, ...] = (0.0, 9.156, 11.581, 14.475, 17.373, 21.093)
-"""Full-scale speeds [m/s] of the shipped hydrodynamic data: zero, and the paper's
-five model speeds 1.952, 2.469, 3.086, 3.704, 4.497 m/s times √22."""
+PAPER_SPEEDS_KN: tuple[float, ...] = tuple(round(v * math.sqrt(PAPER_MODEL_SCALE) / KNOT, 2)
+                                           for v in PAPER_MODEL_SPEEDS_MS)
+"""The paper's five model speeds at full scale [kn], to 0.01 kn: 17.8, 22.51, 28.14, 33.77, 41.0."""
+
+WPC86_DESIGN_SPEED_KN: float = PAPER_SPEEDS_KN[-1]
+"""Design speed [kn]: the paper's model speed 4.497 m/s at scale 22 (21.09 m/s), 41.0 kn."""
+
+WPC86_SPEEDS_MS: tuple[float, ...] = (0.0, *(round(v * math.sqrt(PAPER_MODEL_SCALE), 3) for v in PAPER_MODEL_SPEEDS_MS))
+"""Full-scale speeds [m/s] of the shipped hydrodynamic data, to 1 mm/s: zero, and the paper's
+five model speeds times √22 (9.156, 11.581, 14.475, 17.373, 21.093)."""

@@ -172,6 +172,9 @@ class UncertainPlant:
         State-space matrices of ``P``: shapes (4, 4), (4, 12), (10, 4), (10, 12).
     box : ParameterBox
         The parameter box the Δ channels are normalised to.
+    n_delta, n_wave, n_control, n_output : int
+        Sizes of the signal groups: uncertainty channels (8), wave inputs, control
+        inputs and measured outputs (2 each).
     """
 
     A: np.ndarray

@@ -139,9 +139,9 @@ def require_range(field: str, value: float, low: float | None = None, high: floa
     Parameters
     ----------
     field : str
-        Name of the input, used in the message.
+        Name of the input as the user knows it (the message starts with it).
     value : float
-        The value to check.
+        The value to check against the range.
     low, high : float or None
         Bounds; ``None`` means unbounded on that side.
     low_inclusive, high_inclusive : bool

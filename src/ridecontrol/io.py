@@ -15,7 +15,7 @@ import shutil
 import signal
 import tempfile
 import threading
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
 import xarray as xr
@@ -77,10 +77,7 @@ def write_netcdf(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
     pathlib.Path
         The destination path.
     """
-    target = Path(path)
-    with atomic_path(target) as tmp:
-        ds.to_netcdf(tmp, engine="netcdf4", auto_complex=True)
-    return target
+    return _write_atomically(path, lambda tmp: ds.to_netcdf(tmp, engine="netcdf4", auto_complex=True))
 
 
 def write_text(text: str, path: str | os.PathLike[str]) -> Path:
@@ -91,17 +88,14 @@ def write_text(text: str, path: str | os.PathLike[str]) -> Path:
     text : str
         Content.
     path : path-like
-        Destination file.
+        Destination text file (CSV, Markdown, JSON, ...).
 
     Returns
     -------
     pathlib.Path
-        The destination path.
+        ``path`` as a :class:`~pathlib.Path`.
     """
-    target = Path(path)
-    with atomic_path(target) as tmp:
-        tmp.write_text(text)
-    return target
+    return _write_atomically(path, lambda tmp: tmp.write_text(text))
 
 
 def save_figure(fig, path: str | os.PathLike[str], dpi: int = 120) -> Path:
@@ -123,10 +117,16 @@ def save_figure(fig, path: str | os.PathLike[str], dpi: int = 120) -> Path:
     """
     import matplotlib.pyplot as plt  # optional and slow to import: only figure writers need it
 
+    target = _write_atomically(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format="png", bbox_inches="tight"))
+    plt.close(fig)
+    return target
+
+
+def _write_atomically(path: str | os.PathLike[str], write: Callable[[Path], object]) -> Path:
+    """Run ``write`` on a temporary file beside ``path`` and rename it into place (:func:`atomic_path`)."""
     target = Path(path)
     with atomic_path(target) as tmp:
-        fig.savefig(tmp, dpi=dpi, format="png", bbox_inches="tight")
-    plt.close(fig)
+        write(tmp)
     return target
 
 

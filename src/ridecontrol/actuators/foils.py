@@ -138,7 +138,7 @@ class TFoil:
         Returns
         -------
         float
-            Lift [N].
+            Lift of all the foils together [N].
         """
         return self.count * 0.5 * rho * speed * speed * self.area * self.lift.value(self.effective_angle(fin, flap))
 
@@ -189,14 +189,14 @@ class TrimTab:
         angle : float
             Tab angle [rad].
         speed : float
-            Ship speed [m/s].
+            Ship speed [m/s] (the tab lies in the flow leaving the transom).
         rho : float
             Water density [kg/m³].
 
         Returns
         -------
         float
-            Lift [N].
+            Lift of all the tabs together [N].
         """
         return self.count * 0.5 * rho * speed * speed * self.area * self.lift.value(angle)
 

@@ -139,12 +139,12 @@ class LiftCurve:
         return self.angles[0], self.angles[-1]
 
     def value(self, angle: float) -> float:
-        """Lift coefficient at one angle (scalar, no numpy overhead; clamped at the table's ends).
+        """Lift coefficient at one angle (scalar, no numpy overhead).
 
         Parameters
         ----------
         angle : float
-            Angle [rad].
+            Angle [rad]; beyond the table the end value holds.
 
         Returns
         -------
@@ -181,7 +181,7 @@ class LiftCurve:
         Parameters
         ----------
         angle : float
-            Angle [rad].
+            Angle [rad] in the segment; beyond the table, the end segment's slope.
 
         Returns
         -------

@@ -101,7 +101,7 @@ class ZeroSpeedRadiation:
         Parameters
         ----------
         factor : float
-            The factor.
+            Number of identical hulls that radiate alike.
 
         Returns
         -------
@@ -144,7 +144,7 @@ class ZeroSpeedExcitation:
         Parameters
         ----------
         factor : float
-            The factor.
+            Number of identical hulls in the same incident wave.
 
         Returns
         -------

@@ -103,7 +103,7 @@ class DemihullForm:
         Parameters
         ----------
         x : array_like
-            Longitudinal position [m].
+            Longitudinal position in body axes [m].
 
         Returns
         -------
@@ -118,7 +118,7 @@ class DemihullForm:
         Parameters
         ----------
         x : array_like
-            Longitudinal position [m].
+            Station positions [m]; outside the hull b = 0.
 
         Returns
         -------
@@ -137,7 +137,7 @@ class DemihullForm:
         Parameters
         ----------
         x : array_like
-            Longitudinal position [m].
+            Station positions [m], clipped to the hull's length.
 
         Returns
         -------
@@ -162,7 +162,7 @@ class DemihullForm:
         Parameters
         ----------
         x : array_like
-            Longitudinal position [m].
+            Station positions [m]; outside the hull S = 0.
 
         Returns
         -------

@@ -113,7 +113,7 @@ def vessel_statespace(coeffs: HeavePitchCoefficients) -> control.StateSpace:
     Parameters
     ----------
     coeffs : HeavePitchCoefficients
-        Coefficients at the design encounter frequency.
+        Constant coefficients, e.g. from :meth:`ridecontrol.vessel.vessel.Vessel.coefficients`.
 
     Returns
     -------

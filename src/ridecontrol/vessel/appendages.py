@@ -132,12 +132,12 @@ def default_foil_damper(speed: float, layout: ActuatorLayout, rho: float) -> flo
     layout : ActuatorLayout
         Where the foils sit (and how many there are).
     rho : float
-        Water density [kg/m³].
+        Water density of the data file [kg/m³].
 
     Returns
     -------
     float
-        b [N s/m].
+        b of all the foils [N s/m]; 0 at rest.
     """
     if speed <= 0.0:
         return 0.0

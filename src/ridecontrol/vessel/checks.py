@@ -47,14 +47,14 @@ def check_vessel_data(ds: xr.Dataset, source: str = "<memory>") -> xr.Dataset:
     Parameters
     ----------
     ds : xarray.Dataset
-        Dataset to check.
+        A vessel's hydrodynamic data (hull coefficients and attributes).
     source : str
-        File name (or other label) used in error messages.
+        File name (or other label) that starts each error's field.
 
     Returns
     -------
     xarray.Dataset
-        ``ds`` itself.
+        ``ds`` itself, unchanged.
 
     Raises
     ------

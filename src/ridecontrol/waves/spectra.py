@@ -7,6 +7,7 @@ All spectra are one-sided, in terms of the absolute (wave) circular frequency ω
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
 
 import numpy as np
@@ -120,7 +121,42 @@ def _positive_omega(omega: np.ndarray) -> np.ndarray:
     return w
 
 
-class ITTCSpectrum:
+class _SeaSpectrum(ABC):
+    """A wave spectrum of one sea state: S(ω) [m² s/rad], zero at ω = 0.
+
+    Parameters
+    ----------
+    sea_state : SeaState
+        Hs and modal (peak) period.
+    """
+
+    def __init__(self, sea_state: SeaState) -> None:
+        self.sea_state = sea_state
+
+    @property
+    def hs(self) -> float:
+        """Significant wave height [m]."""
+        return self.sea_state.hs
+
+    @property
+    def tp(self) -> float:
+        """Modal (peak) period [s]."""
+        return self.sea_state.tp
+
+    def __call__(self, omega: np.ndarray) -> np.ndarray:
+        """Spectral density [m² s/rad] at wave frequencies ``omega`` [rad/s]."""
+        w = _positive_omega(omega)
+        out = np.zeros_like(w)
+        pos = w > 0
+        out[pos] = self._density(w[pos])
+        return out
+
+    @abstractmethod
+    def _density(self, w: np.ndarray) -> np.ndarray:
+        """S at strictly positive frequencies (the spectrum's formula)."""
+
+
+class ITTCSpectrum(_SeaSpectrum):
     """ITTC / Bretschneider two-parameter spectrum S(ω) = A ω⁻⁵ exp(−B ω⁻⁴).
 
     A = 487 Hs²/T0⁴, B = 1949/T0⁴ with modal period T0 (SPEC §4).
@@ -133,31 +169,13 @@ class ITTCSpectrum:
 
     name = "ittc"
 
-    def __init__(self, sea_state: SeaState) -> None:
-        self.sea_state = sea_state
-
-    @property
-    def hs(self) -> float:
-        """Significant wave height [m]."""
-        return self.sea_state.hs
-
-    @property
-    def tp(self) -> float:
-        """Modal period [s]."""
-        return self.sea_state.tp
-
-    def __call__(self, omega: np.ndarray) -> np.ndarray:
-        """Spectral density [m² s/rad] at wave frequencies ``omega`` [rad/s]."""
-        w = _positive_omega(omega)
+    def _density(self, w: np.ndarray) -> np.ndarray:
         a = _A_COEFF * self.hs**2 / self.tp**4
         b = _B_COEFF / self.tp**4
-        out = np.zeros_like(w)
-        pos = w > 0
-        out[pos] = a * w[pos] ** -5 * np.exp(-b * w[pos] ** -4)
-        return out
+        return a * w ** -5 * np.exp(-b * w ** -4)
 
 
-class JONSWAPSpectrum:
+class JONSWAPSpectrum(_SeaSpectrum):
     """JONSWAP spectrum normalised to the given Hs.
 
     S(ω) = α ω⁻⁵ exp(−1.25 (ωp/ω)⁴) γ^r, r = exp(−(ω−ωp)²/(2σ²ωp²)),
@@ -175,32 +193,16 @@ class JONSWAPSpectrum:
 
     def __init__(self, sea_state: SeaState, gamma: float = 3.3) -> None:
         require_range("gamma", gamma, 1.0, 7.0)
-        self.sea_state = sea_state
+        super().__init__(sea_state)
         self.gamma = float(gamma)
         self._alpha = 1.0
         self._alpha = sea_state.hs**2 / 16.0 / _zeroth_moment(self, sea_state.peak_frequency)
 
-    @property
-    def hs(self) -> float:
-        """Significant wave height [m]."""
-        return self.sea_state.hs
-
-    @property
-    def tp(self) -> float:
-        """Peak period [s]."""
-        return self.sea_state.tp
-
-    def __call__(self, omega: np.ndarray) -> np.ndarray:
-        """Spectral density [m² s/rad] at wave frequencies ``omega`` [rad/s]."""
-        w = _positive_omega(omega)
+    def _density(self, w: np.ndarray) -> np.ndarray:
         wp = self.sea_state.peak_frequency
-        out = np.zeros_like(w)
-        pos = w > 0
-        wv = w[pos]
-        sigma = np.where(wv <= wp, 0.07, 0.09)
-        r = np.exp(-((wv - wp) ** 2) / (2.0 * sigma**2 * wp**2))
-        out[pos] = self._alpha * wv**-5 * np.exp(-1.25 * (wp / wv) ** 4) * self.gamma**r
-        return out
+        sigma = np.where(w <= wp, 0.07, 0.09)
+        r = np.exp(-((w - wp) ** 2) / (2.0 * sigma**2 * wp**2))
+        return self._alpha * w**-5 * np.exp(-1.25 * (wp / w) ** 4) * self.gamma**r
 
 
 def _zeroth_moment(spectrum, peak_frequency: float) -> float:

@@ -294,12 +294,12 @@ class LiftCurve:
         Parameters
         ----------
         path : path-like
-            Destination file.
+            CSV file to write (read back with :meth:`from_csv`).
 
         Returns
         -------
         pathlib.Path
-            The destination path.
+            ``path`` as a :class:`~pathlib.Path`.
         """
         lines = ["angle_deg,cl"]
         lines += [f"{math.degrees(x):.10g},{c:.10g}" for x, c in zip(self.angles, self.coefficients)]

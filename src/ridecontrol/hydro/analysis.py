@@ -18,7 +18,7 @@ import xarray as xr
 
 from ..constants import ms_to_knots
 from ..errors import InputError
-from ..model.statespace import motion_impedance
+from ..model.coefficients import motion_impedance
 from ..model.dofs import DOFS
 
 

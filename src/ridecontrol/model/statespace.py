@@ -1,110 +1,21 @@
-"""Constant-coefficient heave/pitch state-space model (paper eq. 2, 4, 5).
+"""The constant-coefficient vessel (paper eq. 5) as a python-control ``StateSpace`` with named signals.
 
-State ``x = [ξ3', ξ5', ξ3, ξ5]``, wave input ``F = [F3, F5]``, control input
-``u = [F_u, M_u]``. Matrix layout follows ``docs/conventions.md``.
+This is the one module of :mod:`ridecontrol.model` that loads python-control. The
+coefficient container and its matrices live in :mod:`ridecontrol.model.coefficients`
+and are importable from here as well.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
-
 import control
 import numpy as np
 
+from .coefficients import (HeavePitchCoefficients, coupled_natural_frequencies, frequency_response, motion_impedance,
+                           state_space_matrices)
 from .dofs import CONTROL_INPUTS, DOFS, MOTIONS, STATE_NAMES, WAVE_INPUTS
 
 __all__ = ["DOFS", "STATE_NAMES", "HeavePitchCoefficients", "state_space_matrices", "vessel_statespace",
-           "frequency_response",
-           "motion_impedance", "coupled_natural_frequencies"]
-
-
-@dataclass(frozen=True)
-class HeavePitchCoefficients:
-    """Coefficients of the coupled heave/pitch equations at one encounter frequency.
-
-    Every matrix is 2×2 indexed ``[k, j]`` = force in dof k due to motion of dof j,
-    dofs ordered (heave, pitch).
-
-    Parameters
-    ----------
-    mass_matrix : ndarray
-        Rigid-body inertia ``diag(M, I55)`` [kg, kg m^2].
-    added_mass : ndarray
-        Added mass A_kj [kg, kg m, kg m^2].
-    damping : ndarray
-        Radiation (plus any viscous) damping B_kj [N s/m, N s, N m s].
-    stiffness : ndarray
-        Restoring coefficients C_kj [N/m, N, N m].
-    encounter_omega : float
-        Encounter frequency at which A and B were taken [rad/s].
-    speed : float
-        Forward speed [m/s].
-    """
-
-    mass_matrix: np.ndarray
-    added_mass: np.ndarray
-    damping: np.ndarray
-    stiffness: np.ndarray
-    encounter_omega: float
-    speed: float
-
-    def __post_init__(self) -> None:
-        for name in ("mass_matrix", "added_mass", "damping", "stiffness"):
-            value = np.asarray(getattr(self, name), dtype=float)
-            if value.shape != (2, 2):
-                raise ValueError(f"{name}: expected a 2x2 matrix, got shape {value.shape}")
-            object.__setattr__(self, name, value)
-
-    @property
-    def total_inertia(self) -> np.ndarray:
-        """A1 = M + A (paper eq. 5 with its typo corrected)."""
-        return self.mass_matrix + self.added_mass
-
-    def perturbed(self, added_mass_scale: np.ndarray | None = None,
-                  damping_scale: np.ndarray | None = None) -> "HeavePitchCoefficients":
-        """Return a copy with A_kj and B_kj multiplied element-wise by the given factors.
-
-        Parameters
-        ----------
-        added_mass_scale, damping_scale : ndarray, optional
-            2×2 factors ``(1 + p_kj δ_kj)``; ``None`` leaves the matrix unchanged.
-
-        Returns
-        -------
-        HeavePitchCoefficients
-            The perturbed coefficients.
-        """
-        a = self.added_mass if added_mass_scale is None else self.added_mass * np.asarray(added_mass_scale)
-        b = self.damping if damping_scale is None else self.damping * np.asarray(damping_scale)
-        return replace(self, added_mass=a, damping=b)
-
-
-def state_space_matrices(coeffs: HeavePitchCoefficients) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """State matrix and input matrices of paper eq. 5.
-
-    Parameters
-    ----------
-    coeffs : HeavePitchCoefficients
-        Coefficients at the design encounter frequency.
-
-    Returns
-    -------
-    A : ndarray, shape (4, 4)
-        ``[[-A1⁻¹B1, -A1⁻¹C1], [I, 0]]``.
-    B_wave : ndarray, shape (4, 2)
-        Input matrix of the wave force ``[F3, F5]``: ``[[A1⁻¹], [0]]``.
-    B_control : ndarray, shape (4, 2)
-        Input matrix of the control force ``[F_u, M_u]`` (equal to ``B_wave``).
-    """
-    a1_inv = np.linalg.inv(coeffs.total_inertia)
-    a = np.zeros((4, 4))
-    a[:2, :2] = -a1_inv @ coeffs.damping
-    a[:2, 2:] = -a1_inv @ coeffs.stiffness
-    a[2:, :2] = np.eye(2)
-    b = np.zeros((4, 2))
-    b[:2, :] = a1_inv
-    return a, b, b.copy()
-
+           "frequency_response", "motion_impedance", "coupled_natural_frequencies"]
 
 
 def vessel_statespace(coeffs: HeavePitchCoefficients) -> control.StateSpace:
@@ -127,62 +38,3 @@ def vessel_statespace(coeffs: HeavePitchCoefficients) -> control.StateSpace:
     c[0, 2] = c[1, 3] = 1.0
     return control.ss(a, np.hstack([b_wave, b_control]), c, np.zeros((2, 4)),
                       inputs=list(WAVE_INPUTS + CONTROL_INPUTS), outputs=list(MOTIONS), states=list(STATE_NAMES))
-
-def frequency_response(coeffs: HeavePitchCoefficients, encounter_omega: np.ndarray) -> np.ndarray:
-    """Complex response of (heave, pitch) to a unit force (F3, F5) of the constant model.
-
-    Uses Capytaine's ``e^{-iωt}`` convention: ``H = [−ω²A1 − iωB1 + C1]⁻¹``.
-
-    Parameters
-    ----------
-    coeffs : HeavePitchCoefficients
-        Constant coefficients.
-    encounter_omega : array_like
-        Encounter frequencies [rad/s], shape (n,).
-
-    Returns
-    -------
-    ndarray, shape (n, 2, 2)
-        ``H[i, k, j]``: motion of dof k per unit force in dof j at frequency i.
-    """
-    w = np.atleast_1d(np.asarray(encounter_omega, dtype=float))
-    return np.linalg.inv(motion_impedance(w, coeffs.total_inertia, coeffs.damping, coeffs.stiffness))
-
-
-def motion_impedance(encounter_omega: np.ndarray, total_inertia: np.ndarray, damping: np.ndarray,
-                     stiffness: np.ndarray) -> np.ndarray:
-    """``Z(ω_e) = −ω_e² (M + A) − iω_e B + C`` (Capytaine's e^{−iωt} convention), so that ``Z X = F``.
-
-    Parameters
-    ----------
-    encounter_omega : ndarray, shape (n,)
-        Encounter frequencies [rad/s].
-    total_inertia, damping : ndarray, shape (2, 2) or (n, 2, 2)
-        M + A and B, constant or one matrix per frequency.
-    stiffness : ndarray, shape (2, 2)
-        C.
-
-    Returns
-    -------
-    ndarray, shape (n, 2, 2)
-        The impedance at each frequency.
-    """
-    w = np.asarray(encounter_omega, dtype=float)[:, None, None]
-    return -(w**2) * total_inertia - 1j * w * damping + stiffness
-
-
-def coupled_natural_frequencies(coeffs: HeavePitchCoefficients) -> np.ndarray:
-    """Undamped natural frequencies of the coupled heave/pitch system [rad/s].
-
-    Parameters
-    ----------
-    coeffs : HeavePitchCoefficients
-        Constant coefficients.
-
-    Returns
-    -------
-    ndarray, shape (2,)
-        Ascending natural frequencies from ``det(C − ω² A1) = 0``.
-    """
-    eig = np.linalg.eigvals(np.linalg.solve(coeffs.total_inertia, coeffs.stiffness))
-    return np.sort(np.sqrt(np.abs(eig.real)))

@@ -38,7 +38,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..model.dofs import CONTROL_INPUTS, MOTIONS, STATE_NAMES, WAVE_INPUTS
-from ..model.statespace import HeavePitchCoefficients
+from ..model.coefficients import HeavePitchCoefficients
 
 COEFFICIENT_NAMES: tuple[str, ...] = ("A33", "A35", "A53", "A55", "B33", "B35", "B53", "B55")
 """Names of the eight uncertain coefficients, in the order of ``Δ = diag(δ1…δ8)``."""

@@ -20,7 +20,7 @@ from ..errors import InputError, require_range
 from ..hydro.dataset import blend_radiation, excitation, radiation_coefficients, speed_bracket
 from ..model.dofs import DOFS
 from ..model.particulars import ActuatorLayout
-from ..model.statespace import HeavePitchCoefficients, frequency_response, motion_impedance
+from ..model.coefficients import HeavePitchCoefficients, frequency_response, motion_impedance
 from ..waves.encounter import encounter_frequency
 from .appendages import default_foil_damper, foil_stiffness_matrix, foil_wave_excitation, passive_foil_damping
 from .checks import load_vessel_data

@@ -3,9 +3,11 @@
 import numpy as np
 import pytest
 
-from ridecontrol.errors import InputError
+from ridecontrol.errors import DataFileError, InputError
+from ridecontrol.hydro.dataset import validate_hydro_dataset
 from ridecontrol.model.statespace import (HeavePitchCoefficients, frequency_response, coupled_natural_frequencies,
                                            state_space_matrices)
+from ridecontrol.vessel.checks import check_vessel_data, foil_damping_by_speed
 from ridecontrol.vessel.vessel import Vessel
 
 
@@ -77,3 +79,31 @@ def test_stored_speed_accepts_its_whole_encounter_range(vessel, synthetic_hydro)
     stored = synthetic_hydro["added_mass"].sel(forward_speed=0.0).isel(omega=0)
     assert c.added_mass[0, 0] == pytest.approx(float(stored.sel(radiating_dof="Heave", influenced_dof="Heave")),
                                               rel=1e-12)
+
+
+def _cross_damping_unstable(ds):
+    """A copy with B35 = B53 += 5 sqrt(B33 B55) at the top speed: positive diagonals, unstable vessel."""
+    bad = ds.copy(deep=True)
+    b = bad["radiation_damping"].values
+    x = 5.0 * np.sqrt(b[-1, :, 0, 0] * b[-1, :, 1, 1])
+    b[-1, :, 0, 1] += x
+    b[-1, :, 1, 0] += x
+    return bad
+
+
+def test_hydro_validation_leaves_stability_to_the_vessel_check(synthetic_hydro):
+    """validate_hydro_dataset (hull rules only) accepts a vessel that is unstable with its foils held
+    still; check_vessel_data refuses it with the field 'stability' and the speed."""
+    bad = _cross_damping_unstable(synthetic_hydro)
+    assert validate_hydro_dataset(bad, source="bad.nc") is bad
+    with pytest.raises(DataFileError, match=r"bad\.nc:stability: the uncontrolled vessel is unstable at 21\.1 m/s"):
+        check_vessel_data(bad, source="bad.nc")
+    assert check_vessel_data(synthetic_hydro) is synthetic_hydro
+
+
+def test_foil_damping_of_the_check_is_the_vessels(synthetic_hydro, vessel):
+    """The stability check adds exactly the damping the Vessel adds (zero at rest, the foils' above)."""
+    damping = foil_damping_by_speed(synthetic_hydro)
+    for speed, matrix in damping.items():
+        np.testing.assert_array_equal(matrix, vessel.appendage_damping(speed))
+    assert not np.any(damping[0.0]) and damping[max(damping)][0, 0] > 0.0

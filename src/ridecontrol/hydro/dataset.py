@@ -242,12 +242,12 @@ def save_hydro_dataset(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
     ds : xarray.Dataset
         Dataset of the schema.
     path : path-like
-        Destination file.
+        NetCDF file to write (read back with :func:`load_hydro_dataset`).
 
     Returns
     -------
     pathlib.Path
-        The destination path.
+        ``path`` as a :class:`~pathlib.Path`.
     """
     validate_hydro_dataset(ds, source=str(path))
     return write_netcdf(ds, path)

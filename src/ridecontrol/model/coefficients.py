@@ -80,7 +80,7 @@ def state_space_matrices(coeffs: HeavePitchCoefficients) -> tuple[np.ndarray, np
     Parameters
     ----------
     coeffs : HeavePitchCoefficients
-        Coefficients at the design encounter frequency.
+        Coefficients frozen at one encounter frequency (M, A, B, C).
 
     Returns
     -------

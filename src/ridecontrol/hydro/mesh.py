@@ -541,8 +541,6 @@ def catamaran_body(particulars: VesselParticulars, panel_size: float, *, lid: bo
     CatamaranModel
         Body and build parameters.
     """
-    cpt = import_capytaine("a Capytaine hull mesh")
-
     form = fit_demihull_form(particulars, rho=rho, **shape)
     # Flat panels inscribed in the curved sections lose about 1 % of the volume at
     # 0.75 m panels. Every y of a section is proportional to the beam, so one
@@ -551,11 +549,8 @@ def catamaran_body(particulars: VesselParticulars, panel_size: float, *, lid: bo
     first = catamaran_mesh(form, particulars.hull_spacing, panel_size, particulars.name)
     form = replace(form, beam=form.beam * particulars.mass / (rho * _mesh_volume(first)))
     mesh = catamaran_mesh(form, particulars.hull_spacing, panel_size, particulars.name)
-    lid_size = min(1.5 * panel_size, particulars.demihull_beam / 5.0)
-    lid_mesh = catamaran_lid(mesh, lid_size) if lid else None
-    cog = np.array([0.0, 0.0, particulars.z_cg])
-    dofs = cpt.rigid_body_dofs(only=list(DOFS), rotation_center=cog)
-    body = cpt.FloatingBody(mesh=mesh, lid_mesh=lid_mesh, dofs=dofs, center_of_mass=cog, name=particulars.name)
+    lid_size = min(1.5 * panel_size, particulars.demihull_beam / 5.0) if lid else None
+    body = _heave_pitch_body(mesh, lid_size, particulars.z_cg, particulars.name)
     body.mass = rho * float(body.volume)
     body.inertia_matrix = _inertia_matrix(body.mass, particulars.pitch_inertia)
     body.hydrostatic_stiffness = body.compute_hydrostatic_stiffness(rho=rho, g=g)
@@ -579,15 +574,21 @@ def isolated_demihull_body(model: CatamaranModel, *, lid: bool = True):
     Returns
     -------
     capytaine.FloatingBody
+        The demihull with its lid (if any) and the Heave and Pitch dofs.
     """
-    cpt = import_capytaine("a Capytaine hull mesh")
-
     mesh = isolated_demihull_mesh(model.form, model.panel_size)
-    lid_size = min(1.5 * model.panel_size, model.form.beam / 5.0)
-    lid_mesh = catamaran_lid(mesh, lid_size) if lid else None
-    cog = np.array([0.0, 0.0, model.particulars.z_cg])
+    lid_size = min(1.5 * model.panel_size, model.form.beam / 5.0) if lid else None
+    return _heave_pitch_body(mesh, lid_size, model.particulars.z_cg, "demihull")
+
+
+def _heave_pitch_body(mesh, lid_size: float | None, z_cg: float, name: str):
+    """A Capytaine body of a hull mesh, with a waterplane lid of panel size ``lid_size`` (None: no lid)
+    and the Heave and Pitch dofs about the CG at (0, 0, z_cg)."""
+    cpt = import_capytaine("a Capytaine hull mesh")
+    lid_mesh = catamaran_lid(mesh, lid_size) if lid_size is not None else None
+    cog = np.array([0.0, 0.0, z_cg])
     dofs = cpt.rigid_body_dofs(only=list(DOFS), rotation_center=cog)
-    return cpt.FloatingBody(mesh=mesh, lid_mesh=lid_mesh, dofs=dofs, center_of_mass=cog, name="demihull")
+    return cpt.FloatingBody(mesh=mesh, lid_mesh=lid_mesh, dofs=dofs, center_of_mass=cog, name=name)
 
 
 def _mesh_volume(mesh) -> float:

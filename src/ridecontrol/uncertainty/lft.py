@@ -184,9 +184,9 @@ class UncertainPlant:
     box: ParameterBox
 
     n_delta: int = N_DELTA
-    n_wave: int = 2
-    n_control: int = 2
-    n_output: int = 2
+    n_wave: int = len(WAVE_INPUTS)
+    n_control: int = len(CONTROL_INPUTS)
+    n_output: int = len(MOTIONS)
 
     def statespace(self) -> control.StateSpace:
         """``P`` as a :class:`control.StateSpace` with named signals.

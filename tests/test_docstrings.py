@@ -76,10 +76,11 @@ def test_public_api_is_documented_numpydoc_way(top: str) -> None:
 
 def test_every_module_file_is_imported_by_the_check() -> None:
     # A module pkgutil cannot see (e.g. a folder without __init__.py) would escape the check.
-    files = {p.relative_to(PACKAGE).with_suffix("").as_posix().replace("/", ".").removesuffix(".__init__")
+    files = {".".join(p.relative_to(PACKAGE).with_suffix("").parts).removesuffix("__init__").rstrip(".")
              for p in PACKAGE.rglob("*.py") if p.name != "__main__.py"}
     seen = {m.removeprefix("ridecontrol.") for top in subpackages() for m in modules_of(top)}
-    assert files <= seen | {""}, sorted(files - seen - {""})
+    # "" is the top-level __init__.py, checked by the docstring test of each subpackage's import.
+    assert files - {""} <= seen, sorted(files - seen - {""})
 
 
 def test_checker_catches_an_undocumented_parameter(tmp_path, monkeypatch) -> None:

@@ -52,3 +52,25 @@ def log_progress(logger: logging.Logger, task: str, done: int, total: int) -> No
     """
     if logger.isEnabledFor(logging.DEBUG):
         logger.debug("%s: %d/%d", task, done, total, extra={"progress": Progress(task, done, total)})
+
+
+RECORDS_PER_TASK: int = 100
+"""About how many progress records a long loop sends (enough for a smooth bar, cheap to log)."""
+
+
+def progress_stride(total: int, records: int = RECORDS_PER_TASK) -> int:
+    """Every how many steps of a ``total``-step loop to call :func:`log_progress`.
+
+    Parameters
+    ----------
+    total : int
+        Steps in the whole loop.
+    records : int
+        Most records wanted (the last step is reported as well).
+
+    Returns
+    -------
+    int
+        The stride, at least 1.
+    """
+    return max(1, -(-int(total) // max(1, int(records))))

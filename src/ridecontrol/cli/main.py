@@ -24,7 +24,15 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import click
 
-from ..errors import RideControlError
+from ..errors import InputError, RideControlError
+from .console import Verbosity, configure_logging
+from .demo import demo
+from .design import design
+from .hydro import hydro
+from .limit import limit
+from .report_cmd import report
+from .simulate import simulate
+from .study import robustness, table4
 
 
 EXIT_REFUSED = 2
@@ -80,32 +88,46 @@ class _Group(click.Group):
             sys.exit(EXIT_SIGTERM)
 
 
+def verbosity_of(verbose: bool, quiet: bool) -> Verbosity:
+    """The verbosity the global ``-v``/``-q`` options ask for.
+
+    Parameters
+    ----------
+    verbose : bool
+        ``-v/--verbose``: DEBUG messages too.
+    quiet : bool
+        ``-q/--quiet``: warnings and errors only, no progress bars.
+
+    Returns
+    -------
+    Verbosity
+        The verbosity.
+    """
+    if verbose and quiet:
+        raise InputError("verbose", "give -v/--verbose or -q/--quiet, not both")
+    return Verbosity.VERBOSE if verbose else Verbosity.QUIET if quiet else Verbosity.NORMAL
+
+
 @click.group(cls=_Group)
 @click.version_option(package_name="ridecontrol")
-def cli() -> None:
-    """Design, verify and simulate ride control systems of fast vessels."""
+@click.option("-v", "--verbose", is_flag=True, help="Also print debug messages on stderr.")
+@click.option("-q", "--quiet", is_flag=True, help="Print only warnings and errors on stderr; no progress bars.")
+def cli(verbose: bool, quiet: bool) -> None:
+    """Design, verify and simulate ride control systems of fast vessels.
+
+    Results go to stdout; messages and progress bars to stderr.
+    """
+    configure_logging(verbosity_of(verbose, quiet))
+
+
+_SUBCOMMANDS: tuple[click.Command, ...] = (design, hydro, simulate, demo, table4, robustness, report, limit)
+"""Every subcommand of the tool (``ridecontrol --help`` lists them alphabetically)."""
 
 
 def _register() -> None:
-    """Attach every subcommand module's command to the group."""
-    from importlib import import_module
-
-    for module_name, command_name in _SUBCOMMANDS:
-        module = import_module(f"ridecontrol.cli.{module_name}")
-        cli.add_command(getattr(module, command_name))
-
-
-# (module, click command object name). Add a line per subcommand module.
-_SUBCOMMANDS: list[tuple[str, str]] = [
-    ("design", "design"),
-    ("hydro", "hydro"),
-    ("simulate", "simulate"),
-    ("demo", "demo"),
-    ("study", "table4"),
-    ("study", "robustness"),
-    ("report_cmd", "report"),
-    ("limit", "limit"),
-]
+    """Attach every subcommand to the group (again attaching one is harmless)."""
+    for command in _SUBCOMMANDS:
+        cli.add_command(command)
 
 
 def main() -> None:

@@ -1,0 +1,156 @@
+"""What the command-line tool shows on stderr: the ``ridecontrol`` log as lines and progress bars.
+
+The library only logs (:mod:`ridecontrol.progress`). The CLI installs two handlers
+on the ``"ridecontrol"`` logger: :class:`MessageLines` prints each ordinary record
+as one line, :class:`ProgressBars` draws each task's :class:`~ridecontrol.progress.Progress`
+records as one tqdm bar. The level comes from the global options: ``-q`` warnings and
+errors only (no bars), the default INFO lines and bars, ``-v`` DEBUG lines and bars.
+"""
+
+from __future__ import annotations
+
+import enum
+import logging
+import sys
+
+from tqdm import tqdm
+
+from ..progress import ROOT_LOGGER, Progress
+
+
+class Verbosity(enum.Enum):
+    """How much the CLI prints on stderr."""
+
+    QUIET = "quiet"
+    NORMAL = "normal"
+    VERBOSE = "verbose"
+
+
+_LINE_LEVEL: dict[Verbosity, int] = {Verbosity.QUIET: logging.WARNING, Verbosity.NORMAL: logging.INFO,
+                                     Verbosity.VERBOSE: logging.DEBUG}
+
+
+def progress_of(record: logging.LogRecord) -> Progress | None:
+    """The :class:`~ridecontrol.progress.Progress` a record carries, or None for an ordinary message.
+
+    Parameters
+    ----------
+    record : logging.LogRecord
+        A record of the ``ridecontrol`` log.
+
+    Returns
+    -------
+    Progress or None
+        The record's ``progress`` attribute.
+    """
+    progress = getattr(record, "progress", None)
+    return progress if isinstance(progress, Progress) else None
+
+
+class MessageLines(logging.Handler):
+    """Print each ordinary record as one line on stderr (past any progress bar).
+
+    Parameters
+    ----------
+    level : int
+        Least level printed.
+    """
+
+    def __init__(self, level: int) -> None:
+        super().__init__(level=level)
+        self.setFormatter(logging.Formatter("%(message)s"))
+
+    def emit(self, record: logging.LogRecord) -> None:
+        """Print the record unless it is a progress record (those are bars).
+
+        Parameters
+        ----------
+        record : logging.LogRecord
+            The record.
+        """
+        if progress_of(record) is not None:
+            return
+        try:
+            tqdm.write(self.format(record), file=sys.stderr)  # clears and redraws any bar on stderr
+        except Exception:  # noqa: BLE001 — logging's contract: a broken handler reports, never raises
+            self.handleError(record)
+
+
+class ProgressBars(logging.Handler):
+    """Draw the progress records of each task as one tqdm bar on stderr; other records are ignored."""
+
+    def __init__(self) -> None:
+        super().__init__(level=logging.DEBUG)
+        self._bars: dict[str, tqdm] = {}
+
+    def emit(self, record: logging.LogRecord) -> None:
+        """Move the bar of the record's task to its ``done`` count (a new bar for a new task).
+
+        Parameters
+        ----------
+        record : logging.LogRecord
+            The record.
+        """
+        progress = progress_of(record)
+        if progress is None:
+            return
+        bar = self._bars.get(progress.task)
+        if bar is None or bar.total != progress.total:
+            if bar is not None:
+                bar.close()
+            bar = self._bars[progress.task] = tqdm(total=progress.total, desc=progress.task, file=sys.stderr,
+                                                   leave=False, unit_scale=True, dynamic_ncols=True)
+        bar.update(progress.done - bar.n)
+        if progress.done >= progress.total:
+            self._bars.pop(progress.task).close()
+
+    def close(self) -> None:
+        """Close every open bar, then the handler."""
+        for bar in self._bars.values():
+            bar.close()
+        self._bars.clear()
+        super().close()
+
+
+def configure_logging(verbosity: Verbosity) -> logging.Logger:
+    """Install the CLI's handlers on the ``ridecontrol`` logger (replacing any the CLI installed before).
+
+    Parameters
+    ----------
+    verbosity : Verbosity
+        ``QUIET``: warnings and errors, no bars; ``NORMAL``: INFO lines and bars;
+        ``VERBOSE``: DEBUG lines and bars.
+
+    Returns
+    -------
+    logging.Logger
+        The ``ridecontrol`` logger.
+    """
+    logger = logging.getLogger(ROOT_LOGGER)
+    remove_handlers(logger)
+    logger.addHandler(MessageLines(_LINE_LEVEL[verbosity]))
+    if verbosity is not Verbosity.QUIET:
+        logger.addHandler(ProgressBars())
+    # Progress records are DEBUG: the logger lets them through whenever bars are drawn.
+    logger.setLevel(logging.WARNING if verbosity is Verbosity.QUIET else logging.DEBUG)
+    return logger
+
+
+def remove_handlers(logger: logging.Logger, kinds: tuple[type, ...] = (MessageLines, ProgressBars)) -> None:
+    """Close and remove the handlers of these kinds from ``logger``.
+
+    Parameters
+    ----------
+    logger : logging.Logger
+        The logger.
+    kinds : tuple of type
+        Handler classes to remove.
+    """
+    for handler in [h for h in logger.handlers if isinstance(h, kinds)]:
+        logger.removeHandler(handler)
+        handler.close()
+
+
+def hide_progress_bars() -> None:
+    """Stop drawing progress bars (a command's ``--no-progress``); the message lines stay."""
+    remove_handlers(logging.getLogger(ROOT_LOGGER), (ProgressBars,))

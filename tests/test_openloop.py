@@ -20,9 +20,8 @@ def test_first_order_hold_is_exact_for_ramp_input():
     np.testing.assert_allclose(x[:, 0], t - 1 + np.exp(-t), atol=1e-12)
 
 
-def test_modal_propagation_equals_plain_recursion():
-    # The diagonalised lfilter recursion equals x[k+1] = Φx[k] + Γ0 v[k] + Γ1 v[k+1] (1e-10), chunked or not.
-    rng = np.random.default_rng(1)
+def test_modal_propagation_equals_plain_recursion(rng):
+    # The diagonalised lfilter recursion equals x[k+1] = Φx[k] + Γ0 v[k] + Γ1 v[k+1] (1e-10).
     a = np.array([[-0.3, -2.0], [1.0, 0.0]])
     hold = first_order_hold(a, np.array([[1.0], [0.0]]), 0.1)
     v = rng.normal(size=(500, 1))
@@ -31,7 +30,6 @@ def test_modal_propagation_equals_plain_recursion():
     for k in range(499):
         x[k + 1] = hold.phi @ x[k] + hold.gamma0 @ v[k] + hold.gamma1 @ v[k + 1]
     np.testing.assert_allclose(propagate_linear(hold, v, x[0]), x, atol=1e-10)
-    np.testing.assert_allclose(propagate_linear(hold, v, x[0], n_chunks=7), x, atol=1e-10)
 
 
 @pytest.mark.parametrize("number,speed", [(4, 10.0), (5, 21.1), (6, 10.0), (6, 21.1)])

@@ -18,6 +18,7 @@ and servos are objects passed in.
 
 from __future__ import annotations
 
+import logging
 import time
 from dataclasses import dataclass
 from typing import Protocol
@@ -30,10 +31,14 @@ from ..allocation.base import Allocator
 from ..controller import LinearController
 from ..errors import InputError, UnstableSystemError
 from ..model.statespace import HeavePitchCoefficients
+from ..progress import log_progress, progress_stride
+from ..robust.design import closed_loop_matrix
 from ..vessel.vessel import Vessel
-from .plant import FirstOrderHold, LinearPlant, first_order_hold, propagate_linear, zero_order_hold
-from .results import motion_dataset
-from .scenario import Scenario, design_coefficients, flown_plant, wave_forcing
+from .plant import MEASURED_STATES, FirstOrderHold, LinearPlant, propagate_linear, zero_order_hold
+from .response import wave_response
+from .scenario import Scenario
+
+logger = logging.getLogger(__name__)
 
 
 class Servo(Protocol):
@@ -131,12 +136,8 @@ def check_closed_loop_stability(plant: LinearPlant, controller: LinearController
     UnstableSystemError
         If the linear closed loop has a pole with a non-negative real part.
     """
-    from ..robust.design import closed_loop_matrix
-
-    c_y = np.zeros((2, plant.n_states))
-    c_y[0, 2] = c_y[1, 3] = 1.0
-    worst = float(np.max(np.linalg.eigvals(closed_loop_matrix(plant.a, plant.b_control, c_y,
-                                                              controller.system)).real))
+    loop = closed_loop_matrix(plant.a, plant.b_control, plant.measurement_output(), controller.system)
+    worst = float(np.max(np.linalg.eigvals(loop).real))
     if worst >= 0.0:
         raise UnstableSystemError(f"controller {controller.name!r}: the linear closed loop is unstable "
                                   f"(largest pole real part {worst:.3g} 1/s, must be < 0)")
@@ -167,8 +168,10 @@ def simulate_closed_loop(vessel: Vessel, scenario: Scenario, controller: LinearC
                          settings: LoopSettings = LoopSettings(),
                          coefficients: HeavePitchCoefficients | None = None,
                          true_coefficients: HeavePitchCoefficients | None = None,
-                         show_progress: bool = False, plant: str | LinearPlant = "memory") -> ClosedLoopRun:
+                         plant: str | LinearPlant = "memory") -> ClosedLoopRun:
     """Simulate the vessel with a ride control system in irregular head seas.
+
+    Progress through the loop is logged (:func:`ridecontrol.progress.log_progress`).
 
     Parameters
     ----------
@@ -195,8 +198,6 @@ def simulate_closed_loop(vessel: Vessel, scenario: Scenario, controller: LinearC
         the nominal ones (robustness studies); the wave force stays nominal.
         For a perturbed fluid-memory vessel pass the plant object instead
         (:func:`ridecontrol.simulation.scenario.memory_plant`).
-    show_progress : bool
-        Show a progress bar.
     plant : str or LinearPlant
         ``"memory"`` (Cummins, frequency-dependent; default), ``"constant"``
         (paper eq. 5) or a plant object.
@@ -210,35 +211,20 @@ def simulate_closed_loop(vessel: Vessel, scenario: Scenario, controller: LinearC
         (cumulative servo energy of the achieved moves).
     """
     start = time.perf_counter()
-    nominal = coefficients if coefficients is not None else design_coefficients(vessel, scenario)
-    kind = plant if isinstance(plant, str) else "custom"
-    if true_coefficients is not None and kind != "constant":
-        raise InputError("true_coefficients", "perturbed coefficients define a constant plant: pass "
-                                              "plant='constant', or a perturbed plant object")
-    if isinstance(plant, str):
-        plant = flown_plant(vessel, scenario, plant, true_coefficients if true_coefficients is not None else nominal)
-    forcing = wave_forcing(vessel, scenario)
-    dt = scenario.dt
-    n = forcing.time.size
-    wave_states = propagate_linear(first_order_hold(plant.a, plant.b_wave, dt), forcing.force,
-                                   np.zeros(plant.n_states), output=plant.motion_output())
+    response = wave_response(vessel, scenario, plant, coefficients, true_coefficients)
+    wave_states = response.outputs
     if controller is None:
-        control_states = np.zeros_like(wave_states)
-        log = _idle_log(n)
-        label = "none"
+        control_states, log, label = np.zeros_like(wave_states), _idle_log(wave_states.shape[0]), "none"
     else:
         if servo is None or (allocator is None and isinstance(controller, LinearController)):
             raise InputError("allocator", "a controller needs an allocator and a servo model")
         if isinstance(controller, LinearController):
-            check_closed_loop_stability(plant, controller)
-        control_states, log = _run_loop(plant, wave_states, controller, allocator, servo, settings, dt,
-                                        show_progress)
+            check_closed_loop_stability(response.plant, controller)
+        control_states, log = _run_loop(response.plant, wave_states, controller, allocator, servo, settings,
+                                        scenario.dt)
         label = controller.name
-    outputs = wave_states + control_states
     control_force = np.stack([log["achieved_force"], log["achieved_moment"]], axis=1)
-    acc = plant.accelerations_from_output(outputs, forcing.force, control_force)
-    states = outputs[:, :4]
-    ds = motion_dataset(vessel, scenario, nominal, forcing, states, acc, controller=label, plant=kind)
+    ds = response.dataset(vessel, scenario, wave_states + control_states, label, control_force)
     ds = _add_actuator_log(ds, log, settings, allocator, controller)
     return ClosedLoopRun(ds, time.perf_counter() - start, float(log["allocation_seconds"]))
 
@@ -292,7 +278,7 @@ _LOG_UNITS: dict[str, tuple[str, str]] = {
 
 
 def _run_loop(plant: LinearPlant, wave_states: np.ndarray, controller: LinearController, allocator: Allocator,
-              servo: Servo, settings: LoopSettings, dt: float, show_progress: bool):
+              servo: Servo, settings: LoopSettings, dt: float):
     """Step the control-driven state with the controller, allocator and servo in the loop."""
     actuators = allocator.actuators if allocator is not None else controller.actuators
     n = wave_states.shape[0]
@@ -315,9 +301,10 @@ def _run_loop(plant: LinearPlant, wave_states: np.ndarray, controller: LinearCon
     alloc_seconds, calls, unreachable = 0.0, 0, 0
     force_of = actuators.force_moment_of
     energy_of = actuators.energy_of
-    bar = _bar(show_progress, n)
+    task, stride = f"closed loop ({controller.name})", progress_stride(n // every + 1)
+    measured = list(MEASURED_STATES)
     for k0 in range(0, n, every):
-        y = np.array([wave_states[k0, 2] + xc[2], wave_states[k0, 3] + xc[3]]) + noise[k0 // every]
+        y = wave_states[k0, measured] + xc[measured] + noise[k0 // every]
         t0 = time.perf_counter()
         demand, result = decide(y, commanded)
         alloc_seconds += time.perf_counter() - t0
@@ -337,10 +324,9 @@ def _run_loop(plant: LinearPlant, wave_states: np.ndarray, controller: LinearCon
                 angles = servo_step(angles, commanded)
         if stop - k0 == every:
             xc = lift_phi @ xc + lift_gamma @ forces[k0:stop].ravel()
-        if bar is not None and calls % 200 == 0:
-            bar.update(200 * every)
-    if bar is not None:
-        bar.close()
+        if calls % stride == 0:
+            log_progress(logger, task, min(k0 + every, n), n)
+    log_progress(logger, task, n, n)
     log["achieved_force"], log["achieved_moment"] = forces[:, 0].copy(), forces[:, 1].copy()
     hold = FirstOrderHold(phi=phi, gamma0=gamma, gamma1=np.zeros_like(gamma), dt=dt)
     control_states = propagate_linear(hold, forces, np.zeros(plant.n_states), output=plant.motion_output())
@@ -400,10 +386,3 @@ def _add_actuator_log(ds: xr.Dataset, log: dict, settings: LoopSettings, allocat
     })
     return ds
 
-
-def _bar(enabled: bool, total: int):
-    if not enabled:
-        return None
-    from tqdm import tqdm
-
-    return tqdm(total=total, desc="closed-loop", unit="step", unit_scale=True, leave=False)

@@ -16,12 +16,18 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import expm
+from scipy.signal import lfilter
 
-from ..vessel.radiation import RadiationModel
+from ..model.dofs import MOTIONS, STATE_NAMES
 from ..model.statespace import HeavePitchCoefficients, state_space_matrices
+from ..vessel.radiation import RadiationModel
 
 PLANT_KINDS: tuple[str, ...] = ("memory", "constant")
 """Names of the time-domain plants: fluid-memory (default) and paper eq. 5."""
+
+MEASURED_STATES: tuple[int, ...] = tuple(STATE_NAMES.index(name) for name in MOTIONS)
+"""Indices of the measured motions (heave, pitch) among the states (and the first outputs of
+:meth:`LinearPlant.motion_output`)."""
 
 
 @dataclass(frozen=True)
@@ -118,6 +124,16 @@ class LinearPlant:
     def is_stable(self) -> bool:
         """Whether every eigenvalue of A has a negative real part."""
         return bool(np.all(np.linalg.eigvals(self.a).real < 0))
+
+    def measurement_output(self) -> np.ndarray:
+        """Output matrix of the measured motions ``[ξ3, ξ5]`` (the controllers' inputs).
+
+        Returns
+        -------
+        ndarray, shape (2, n)
+            Rows of the identity at :data:`MEASURED_STATES`.
+        """
+        return np.eye(self.n_states)[list(MEASURED_STATES)]
 
     def motion_output(self) -> np.ndarray:
         """Output matrix of ``[ξ3', ξ5', ξ3, ξ5]`` and the state part of the accelerations ``A[:2] x``.
@@ -229,7 +245,7 @@ def zero_order_hold(a: np.ndarray, b: np.ndarray, dt: float) -> tuple[np.ndarray
 
 
 def propagate_linear(hold: FirstOrderHold, inputs: np.ndarray, x0: np.ndarray,
-                     n_chunks: int = 1, progress=None, output: np.ndarray | None = None) -> np.ndarray:
+                     output: np.ndarray | None = None) -> np.ndarray:
     """States (or outputs) of a linear system driven by sampled inputs, at C speed.
 
     The recursion is diagonalised (Φ = V Λ V⁻¹) and each mode filtered with
@@ -246,10 +262,6 @@ def propagate_linear(hold: FirstOrderHold, inputs: np.ndarray, x0: np.ndarray,
         Input samples v[k].
     x0 : ndarray, shape (n,)
         Initial state.
-    n_chunks : int
-        Split the record into this many pieces (to report progress).
-    progress : callable, optional
-        Called with the number of samples done after each chunk.
     output : ndarray, shape (p, n), optional
         Return ``x[k] @ output.T`` instead of the states (cheaper for large n).
 
@@ -258,8 +270,6 @@ def propagate_linear(hold: FirstOrderHold, inputs: np.ndarray, x0: np.ndarray,
     ndarray, shape (m_samples, n) or (m_samples, p)
         States x[k] (or outputs).
     """
-    from scipy.signal import lfilter
-
     lam, vecs = np.linalg.eig(hold.phi)
     vinv = np.linalg.inv(vecs)
     keep = np.flatnonzero(lam.imag >= 0)
@@ -272,14 +282,9 @@ def propagate_linear(hold: FirstOrderHold, inputs: np.ndarray, x0: np.ndarray,
     n_samples = inputs.shape[0]
     z = np.empty((len(keep), n_samples), dtype=complex)
     z[:, 0] = (vinv @ x0)[keep]
-    bounds = np.linspace(1, n_samples, max(1, n_chunks) + 1).astype(int)
-    for start, stop in zip(bounds[:-1], bounds[1:]):
-        for i, li in enumerate(lam[keep]):
-            # z[k] = λ z[k-1] + d[k-1]; lfilter's zi carries z[start-1] in.
-            z[i, start:stop], _ = lfilter([1.0], [1.0, -li], modal_drive[i, start - 1:stop - 1],
-                                          zi=[li * z[i, start - 1]])
-        if progress is not None:
-            progress(stop - start)
+    for i, li in enumerate(lam[keep]):
+        # z[k] = λ z[k-1] + d[k-1]; lfilter's zi carries z[0] in.
+        z[i, 1:], _ = lfilter([1.0], [1.0, -li], modal_drive[i], zi=[li * z[i, 0]])
     return (c_keep @ z).real.T
 
 

@@ -1,0 +1,107 @@
+"""The part every simulation shares: the flown plant, the seeded wave forcing and the wave-driven response.
+
+The vessel is linear, so a run's motions are the response to the waves (computed
+here for the whole record at once) plus, in closed loop, the response to the
+actuator force (:mod:`ridecontrol.simulation.closedloop`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+
+from ..errors import InputError
+from ..model.statespace import HeavePitchCoefficients
+from ..vessel.vessel import Vessel
+from .plant import LinearPlant, first_order_hold, propagate_linear
+from .results import motion_dataset
+from .scenario import Scenario, WaveForcing, design_coefficients, flown_plant, wave_forcing
+
+
+@dataclass(frozen=True)
+class WaveResponse:
+    """A run's plant, its wave forcing and the plant's response to the waves alone.
+
+    Parameters
+    ----------
+    plant : LinearPlant
+        The plant flown.
+    kind : str
+        ``"memory"``, ``"constant"`` or ``"custom"`` (a plant object was given).
+    coefficients : HeavePitchCoefficients
+        The nominal constant coefficients (recorded in the result).
+    forcing : WaveForcing
+        Sampled wave elevation and force.
+    outputs : ndarray, shape (n, 6)
+        Samples of ``plant.motion_output() @ x`` driven by the waves, from rest.
+    """
+
+    plant: LinearPlant
+    kind: str
+    coefficients: HeavePitchCoefficients
+    forcing: WaveForcing
+    outputs: np.ndarray
+
+    def dataset(self, vessel: Vessel, scenario: Scenario, outputs: np.ndarray, controller: str,
+                control_force: np.ndarray | None = None) -> xr.Dataset:
+        """The motion dataset of the run whose :meth:`LinearPlant.motion_output` samples are ``outputs``.
+
+        Parameters
+        ----------
+        vessel : Vessel
+            The vessel.
+        scenario : Scenario
+            The scenario.
+        outputs : ndarray, shape (n, 6)
+            Output samples of the whole run (waves plus any control).
+        controller : str
+            Name of the controller (``"none"`` for open loop).
+        control_force : ndarray, shape (n, 2), optional
+            Control force and moment samples (closed loop).
+
+        Returns
+        -------
+        xarray.Dataset
+            See :func:`ridecontrol.simulation.results.motion_dataset`.
+        """
+        acc = self.plant.accelerations_from_output(outputs, self.forcing.force, control_force)
+        return motion_dataset(vessel, scenario, self.coefficients, self.forcing, outputs[:, :4], acc,
+                              controller=controller, plant=self.kind)
+
+
+def wave_response(vessel: Vessel, scenario: Scenario, plant: str | LinearPlant = "memory",
+                  coefficients: HeavePitchCoefficients | None = None,
+                  true_coefficients: HeavePitchCoefficients | None = None) -> WaveResponse:
+    """Build the run's plant and forcing and integrate the response to the waves (exact first-order hold).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    scenario : Scenario
+        Sea, speed, duration, seed, integration step.
+    plant : str or LinearPlant
+        ``"memory"`` (Cummins, frequency-dependent), ``"constant"`` (paper eq. 5) or a plant object.
+    coefficients : HeavePitchCoefficients, optional
+        Nominal constant coefficients; default: at the peak of the encounter spectrum.
+    true_coefficients : HeavePitchCoefficients, optional
+        Coefficients of the flown ``constant`` plant where they differ from the nominal ones.
+
+    Returns
+    -------
+    WaveResponse
+        The plant, forcing and wave-driven outputs.
+    """
+    nominal = coefficients if coefficients is not None else design_coefficients(vessel, scenario)
+    kind = plant if isinstance(plant, str) else "custom"
+    if true_coefficients is not None and kind != "constant":
+        raise InputError("true_coefficients", "perturbed coefficients define a constant plant: pass "
+                                              "plant='constant', or a perturbed plant object")
+    if isinstance(plant, str):
+        plant = flown_plant(vessel, scenario, plant, true_coefficients if true_coefficients is not None else nominal)
+    forcing = wave_forcing(vessel, scenario)
+    outputs = propagate_linear(first_order_hold(plant.a, plant.b_wave, scenario.dt), forcing.force,
+                               np.zeros(plant.n_states), output=plant.motion_output())
+    return WaveResponse(plant=plant, kind=kind, coefficients=nominal, forcing=forcing, outputs=outputs)

@@ -9,7 +9,8 @@ settings). The worker returns a result (a summary Dataset); the caller's
 Results are consumed as they complete, in any order: a unit that raises is
 reported at once with its label and its own message (the errors of ridecontrol
 pickle, see :mod:`ridecontrol.errors`), the other units go on, and the failures
-are returned for the caller to summarise. On Dask, a unit whose worker is
+are returned for the caller to summarise. Progress (units stored of the whole
+study) and failures go to the ``logging`` tree (:mod:`ridecontrol.progress`). On Dask, a unit whose worker is
 lost is rescheduled by the scheduler itself (``distributed.scheduler.allowed-failures``,
 3 by default); its future completes once, so it is stored and counted once.
 """
@@ -18,17 +19,23 @@ from __future__ import annotations
 
 import contextlib
 import json
+import logging
 import secrets
-import sys
 from collections.abc import Callable, Iterator, Mapping, Sequence
+from concurrent.futures import as_completed
 from dataclasses import dataclass
+from importlib.metadata import version
 from typing import Any
 
+import control
 import numpy as np
 
 from ..controller import DEMANDS, MEASUREMENTS, LinearController
 from ..errors import InputError
+from ..progress import log_progress, progress_stride
 from .cache import RESULT_FORMAT_VERSION
+
+logger = logging.getLogger(__name__)
 
 CONNECT_TIMEOUT_S = 20.0
 """How long to try to reach a Dask scheduler before giving up [s]."""
@@ -81,8 +88,6 @@ class ControllerData:
         LinearController
             Same matrices, name, kind and metadata.
         """
-        import control
-
         system = control.ss(self.a, self.b, self.c, self.d, inputs=list(MEASUREMENTS), outputs=list(DEMANDS))
         return LinearController(system=system, name=self.name, kind=self.kind,
                                 metadata=json.loads(self.metadata_json))
@@ -139,17 +144,6 @@ class WorkUnit:
     argument: Any
 
 
-def stderr_say(message: str) -> None:
-    """Print a message on stderr at once (the default of every ``say``).
-
-    Parameters
-    ----------
-    message : str
-        One line.
-    """
-    print(message, file=sys.stderr, flush=True)
-
-
 def describe_error(error: BaseException) -> str:
     """One-line description of a worker's error: its class and message.
 
@@ -168,9 +162,12 @@ def describe_error(error: BaseException) -> str:
 
 
 def run_units(units: Sequence[WorkUnit], on_result: Callable[[str, Any], None], *, n_jobs: int = 1,
-              scheduler: str | None = None, total: int | None = None, unit_name: str = "case",
-              show_progress: bool = True, say: Callable[[str], None] | None = None) -> list[tuple[str, str]]:
+              scheduler: str | None = None, total: int | None = None,
+              unit_name: str = "case") -> list[tuple[str, str]]:
     """Run work units and hand each result to ``on_result`` as soon as it arrives.
+
+    Each stored unit is logged as progress of the task ``"<unit_name>s"``; each
+    failure as an error record naming the unit.
 
     Parameters
     ----------
@@ -183,13 +180,9 @@ def run_units(units: Sequence[WorkUnit], on_result: Callable[[str, Any], None], 
     scheduler : str, optional
         Address of a Dask scheduler (e.g. ``tcp://10.0.0.5:8786``) to run the units on.
     total : int, optional
-        Size of the whole study for the progress bar (units already done count as done); default ``len(units)``.
+        Size of the whole study for the progress (units already done count as done); default ``len(units)``.
     unit_name : str
-        What a unit is, for the bar and the messages.
-    show_progress : bool
-        Progress bar (tqdm, on stderr).
-    say : callable, optional
-        Where failure messages go (default: stderr).
+        What a unit is, for the progress and the messages.
 
     Returns
     -------
@@ -202,29 +195,28 @@ def run_units(units: Sequence[WorkUnit], on_result: Callable[[str, Any], None], 
     if n_jobs < 1:
         raise InputError("jobs", f"{n_jobs} worker processes: at least 1 is needed")
     total = len(units) if total is None else total
-    report = _Reporter(show_progress, total, total - len(units), unit_name, say)
+    task, done, stride = f"{unit_name}s", total - len(units), progress_stride(total)
+    log_progress(logger, task, done, total)
     failures: list[tuple[str, str]] = []
-    try:
-        with contextlib.closing(_outcomes(units, n_jobs, scheduler, report)) as outcomes:
-            for label, error, result in outcomes:
-                if error is None:
-                    on_result(label, result)
-                    report.advance()
-                else:
-                    failures.append((label, describe_error(error)))
-                    report.say(f"{unit_name} {label} failed: {failures[-1][1]}")
-    finally:
-        report.close()
+    with contextlib.closing(_outcomes(units, n_jobs, scheduler)) as outcomes:
+        for label, error, result in outcomes:
+            if error is None:
+                on_result(label, result)
+                done += 1
+                if done % stride == 0 or done == total:
+                    log_progress(logger, task, done, total)
+            else:
+                failures.append((label, describe_error(error)))
+                logger.error("%s %s failed: %s", unit_name, label, failures[-1][1])
     return failures
 
 
-def _outcomes(units: Sequence[WorkUnit], n_jobs: int, scheduler: str | None,
-              report: _Reporter) -> Iterator[tuple[str, BaseException | None, Any]]:
+def _outcomes(units: Sequence[WorkUnit], n_jobs: int, scheduler: str | None) -> Iterator[tuple[str, BaseException | None, Any]]:
     """(label, error or None, result) of each unit, in the order they complete."""
     if not units:
         return
     if scheduler:
-        yield from _dask_outcomes(units, scheduler, report)
+        yield from _dask_outcomes(units, scheduler)
     elif n_jobs == 1 or len(units) == 1:
         yield from _serial_outcomes(units)
     else:
@@ -244,8 +236,7 @@ def _serial_outcomes(units: Sequence[WorkUnit]) -> Iterator[tuple[str, BaseExcep
 
 def _process_outcomes(units: Sequence[WorkUnit], n_jobs: int) -> Iterator[tuple[str, BaseException | None, Any]]:
     """Run the units in joblib's loky worker processes, yielding them as they complete."""
-    from concurrent.futures import as_completed
-
+    # joblib is imported here, not at the top: a serial study (n_jobs=1) or a Dask one never starts its pool.
     from joblib.externals.loky import get_reusable_executor
 
     # The reusable pool is joblib's: its workers outlive one call, so repeated studies skip the start-up.
@@ -265,19 +256,17 @@ def _process_outcomes(units: Sequence[WorkUnit], n_jobs: int) -> Iterator[tuple[
             executor.shutdown(wait=False, kill_workers=True)
 
 
-def _dask_outcomes(units: Sequence[WorkUnit], scheduler: str,
-                   report: _Reporter) -> Iterator[tuple[str, BaseException | None, Any]]:
+def _dask_outcomes(units: Sequence[WorkUnit], scheduler: str) -> Iterator[tuple[str, BaseException | None, Any]]:
     """Run the units on a Dask cluster, yielding them as they complete."""
-    from distributed import as_completed
-
-    client = _connect(scheduler)
+    dask = _distributed()
+    client = _connect(dask, scheduler)
     try:
-        _check_workers(client, scheduler, report)
+        _check_workers(client, scheduler)
         tag = secrets.token_hex(4)
         futures = {client.submit(u.function, u.argument, key=f"ridecontrol-{u.label}-{tag}", pure=False): u.label
                    for u in units}
         try:
-            for future in as_completed(futures):
+            for future in dask.as_completed(futures):
                 if future.status == "finished":
                     yield futures[future], None, future.result()
                 else:
@@ -289,12 +278,21 @@ def _dask_outcomes(units: Sequence[WorkUnit], scheduler: str,
         client.close()
 
 
-def _connect(scheduler: str):
-    """A Dask client of the scheduler, or one InputError saying why it cannot be reached."""
-    from distributed import Client
-
+def _distributed():
+    """Dask's ``distributed`` module, or one InputError naming the extra that installs it."""
+    # distributed is the optional ``cluster`` extra and slow to import: only a --scheduler run needs it.
     try:
-        return Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+        import distributed
+    except ImportError:
+        raise InputError("scheduler", "running on a Dask cluster needs Dask's distributed package: "
+                                      "pip install 'ridecontrol[cluster]'") from None
+    return distributed
+
+
+def _connect(dask, scheduler: str):
+    """A Dask client of the scheduler, or one InputError saying why it cannot be reached."""
+    try:
+        return dask.Client(scheduler, timeout=CONNECT_TIMEOUT_S)
     except (OSError, TimeoutError, ValueError, TypeError) as exc:
         raise InputError("scheduler", f"cannot connect to the Dask scheduler at {scheduler!r} within "
                          f"{CONNECT_TIMEOUT_S:g} s: {exc}") from None
@@ -313,14 +311,12 @@ def worker_environment() -> tuple[str, int]:
     Returns
     -------
     (str, int)
-        ``ridecontrol.__version__`` and :data:`ridecontrol.study.cache.RESULT_FORMAT_VERSION`.
+        The installed ridecontrol's version and :data:`ridecontrol.study.cache.RESULT_FORMAT_VERSION`.
     """
-    from .. import __version__
-
-    return __version__, RESULT_FORMAT_VERSION
+    return version("ridecontrol"), RESULT_FORMAT_VERSION
 
 
-def _check_workers(client, scheduler: str, report: _Reporter) -> None:
+def _check_workers(client, scheduler: str) -> None:
     """Fail early if a connected worker cannot import ridecontrol or runs another version of it."""
     expected = worker_environment()
     try:
@@ -333,33 +329,4 @@ def _check_workers(client, scheduler: str, report: _Reporter) -> None:
         raise InputError("scheduler", f"workers run another ridecontrol (version, result format) than this client "
                          f"{expected}: {wrong}; install the same version everywhere (docs/cluster.md)")
     if not seen:
-        report.say(f"the scheduler at {scheduler} has no workers yet; the work waits until workers join")
-
-
-class _Reporter:
-    """Progress bar over units plus messages printed without breaking the bar."""
-
-    def __init__(self, enabled: bool, total: int, done: int, unit_name: str, say: Callable[[str], None] | None):
-        self._say = say or stderr_say
-        self._bar = None
-        if enabled:
-            from tqdm import tqdm
-
-            self._bar = tqdm(total=total, initial=done, desc=f"{unit_name}s", unit=unit_name)
-
-    def advance(self) -> None:
-        if self._bar is not None:
-            self._bar.update(1)
-
-    def say(self, message: str) -> None:
-        if self._bar is None:
-            self._say(message)
-            return
-        from tqdm import tqdm
-
-        with tqdm.external_write_mode(file=sys.stderr):
-            self._say(message)
-
-    def close(self) -> None:
-        if self._bar is not None:
-            self._bar.close()
+        logger.warning("the scheduler at %s has no workers yet; the work waits until workers join", scheduler)

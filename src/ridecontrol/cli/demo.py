@@ -2,32 +2,29 @@
 
 from __future__ import annotations
 
+import math
 import time
 from pathlib import Path
 
 import click
 
-from ..constants import KNOT
-from ..controller import load_controller
+from ..actuators.actuator_set import ActuatorLimits, ActuatorSet
+from ..constants import KNOT, PAPER_MODEL_SCALE
 from ..errors import InputError, require_range
 from ..io import check_output_location, output_set, save_figure, write_netcdf, write_text
 from ..metrics.tables import to_csv, to_markdown, to_text
+from ..optimal.qp import ClarabelSolver
 from ..plots.timeseries import ACTUATOR_PANELS, MOTION_PANELS, plot_panels
 from ..report import write_report
+from ..scaling import FroudeScale
 from ..simulation.closedloop import LoopSettings
 from ..simulation.plant import PLANT_KINDS
 from ..simulation.scenario import Scenario
-from ..optimal.mpc_file import load_any_controller
-from ..optimal.qp import ClarabelSolver
 from ..study.attainable import comparison_tables, limits_for_runs
-from ..study.controllers import DesignPoint, cached_controllers
-from ..study.evaluation import ALLOCATORS, AllocatorChoice
-from ..study.paper_case import RunSpec, compare
+from ..study.paper_case import GA_RUN, TABLE_RUNS, ComparisonResult, paper_design_point, run_paper_case
 from ..study.tables import comparison_rows
-from ..model.particulars import WPC86_DESIGN_SPEED_KN
-from ..vessel.vessel import load_vessel
-from ..scaling import FroudeScale
-from ..waves.spectra import nato_sea_state
+from ..uncertainty.lft import N_DELTA
+from ..vessel.vessel import Vessel, load_vessel
 from .options import check_duration, check_seed
 
 
@@ -52,41 +49,24 @@ def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window, pla
     t0 = time.perf_counter()
     out = Path(outdir)
     vessel = load_vessel(vessel_name)
-    speed = min(WPC86_DESIGN_SPEED_KN * KNOT, vessel.speed_range[1])
-    sea = nato_sea_state(5)
+    point = paper_design_point(vessel)
+    sea, speed = point.sea_state, point.speed
     _check_demo_options(duration, seed, plot_window, sea.tp)
     check_output_location(design_cache, field="design_cache")
-    labels = ("none", "pd", "pd-rms", "mu", "mpc") + (("mu+ga",) if ga else ())
-    files = demo_files(out, labels)
+    files = demo_files(out, TABLE_RUNS + ((GA_RUN,) if ga else ()))
     with output_set(out, files, field="outdir") as outputs:
-        point = DesignPoint(speed=speed, sea_state=sea)
-        click.echo(f"vessel {vessel.name}: SSN 5 (Hs {sea.hs} m, Tp {sea.tp} s), head seas, {speed / KNOT:.1f} kn "
-                   f"({speed:.2f} m/s full scale, model {speed / 22**0.5:.3f} m/s at 1:22)")
-        cached = cached_controllers(vessel, point, ("mu", "pd", "pd-rms", "mpc"), design_cache, say=click.echo)
-        mu, pd, pd_rms = (load_controller(cached[k]) for k in ("mu", "pd", "pd-rms"))
-        click.echo(design_summary(mu.metadata))
+        click.echo(f"vessel {vessel.name}: SSN {sea.number} (Hs {sea.hs} m, Tp {sea.tp} s), head seas, "
+                   f"{speed / KNOT:.1f} kn ({speed:.2f} m/s full scale, model "
+                   f"{FroudeScale(PAPER_MODEL_SCALE).speed_to_model(speed):.3f} m/s at 1:{PAPER_MODEL_SCALE:g})")
         scenario = Scenario(sea, speed, duration=duration, seed=seed, dt=0.01)
-        exact = AllocatorChoice(ALLOCATORS["exact"])
-        specs = [RunSpec("none", None, exact), RunSpec("pd", pd, exact), RunSpec("pd-rms", pd_rms, exact),
-                 RunSpec("mu", mu, exact), RunSpec("mpc", load_any_controller(cached["mpc"]), exact)]
-        if ga:
-            specs.append(RunSpec("mu+ga", mu, AllocatorChoice(ALLOCATORS["ga"], (("seed", seed),))))
         settings = LoopSettings()
-        result = compare(vessel, scenario, specs, settings, say=click.echo, plant=plant_kind)
-        headers, rows = comparison_rows(result.summary, runs=tuple(s.label for s in specs if s.label != "mu+ga"))
-        write_netcdf(result.summary, outputs.path(out / "paper_case_summary.nc"))
-        write_text(to_csv(headers, rows), outputs.path(out / "paper_case.csv"))
-        write_text(to_markdown(headers, rows), outputs.path(out / "paper_case.md"))
-        for label, run in result.runs.items():
-            write_netcdf(run.dataset, outputs.path(_run_file(out, label)))
-        motion_runs = {k: result.runs[k].dataset for k in ("none", "pd", "pd-rms", "mu")}
-        title = f"{vessel.name}, SSN 5, {speed / KNOT:.0f} kn, head seas, seed {seed}, {plant_kind} plant"
-        save_figure(plot_panels(motion_runs, MOTION_PANELS, window=tuple(plot_window), title=title),
-                    outputs.path(out / "fig10_motions.png"))
-        save_figure(plot_panels({k: result.runs[k].dataset for k in ("pd", "pd-rms", "mu")}, ACTUATOR_PANELS,
-                                window=tuple(plot_window), title=title), outputs.path(out / "fig11_actuators.png"))
+        case = run_paper_case(vessel, scenario, design_cache, ga=ga, settings=settings, plant=plant_kind)
+        click.echo(design_summary(case.controllers["mu"].metadata))
+        result = case.comparison
+        headers, rows = comparison_rows(result.summary, runs=TABLE_RUNS)
+        _write_demo_files(outputs, out, vessel, scenario, result, plant_kind, tuple(plot_window))
         if not ga:  # an older --ga run's record must not outlive its set
-            outputs.discard(_run_file(out, "mu+ga"))
+            outputs.discard(_run_file(out, GA_RUN))
         attainable = out / "paper_case_attainable.md"
         if limit:  # the clairvoyant limits add a few CPU minutes per objective on a 30-minute record
             _attainable(vessel, scenario, result, settings, outputs.path(attainable))
@@ -98,7 +78,8 @@ def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window, pla
     click.echo(to_text(headers, rows))
     click.echo("pd: tuned on the μ design's weighted H∞ objective; pd-rms: tuned for the least RMS motion in this "
                "sea with the μ controller's RMS actuator demand as budget.")
-    click.echo(limits_summary(result.summary))
+    click.echo(limits_summary(result.summary, ActuatorSet.default(speed=speed, layout=vessel.actuator_layout,
+                                                                  rho=vessel.rho).limits))
     if ga:
         click.echo(allocator_summary(result))
     click.echo(f"wrote {out}/paper_case.md, paper_case.csv, fig10_motions.png, fig11_actuators.png, runs/*.nc "
@@ -108,9 +89,30 @@ def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window, pla
     click.echo(f"wrote {report_file} (open it in a browser; `ridecontrol report {out}` writes it again)")
 
 
-def _attainable(vessel, scenario: Scenario, result, settings: LoopSettings, path: Path) -> None:
+def _write_demo_files(outputs, out: Path, vessel: Vessel, scenario: Scenario, result: ComparisonResult,
+                      plant_kind: str, window: tuple[float, float]) -> None:
+    """The summary, tables, run records and figures of the case, into the staging folder of ``outputs``."""
+    headers, rows = comparison_rows(result.summary, runs=TABLE_RUNS)
+    write_netcdf(result.summary, outputs.path(out / "paper_case_summary.nc"))
+    write_text(to_csv(headers, rows), outputs.path(out / "paper_case.csv"))
+    write_text(to_markdown(headers, rows), outputs.path(out / "paper_case.md"))
+    for label, run in result.runs.items():
+        write_netcdf(run.dataset, outputs.path(_run_file(out, label)))
+    sea = scenario.sea_state
+    where = f"SSN {sea.number}" if sea.number is not None else f"Hs {sea.hs:g} m, Tp {sea.tp:g} s"
+    title = (f"{vessel.name}, {where}, {scenario.speed / KNOT:.0f} kn, head seas, seed {scenario.seed}, "
+             f"{plant_kind} plant")
+    motion_runs = {k: result.runs[k].dataset for k in ("none", "pd", "pd-rms", "mu")}
+    save_figure(plot_panels(motion_runs, MOTION_PANELS, window=window, title=title),
+                outputs.path(out / "fig10_motions.png"))
+    save_figure(plot_panels({k: result.runs[k].dataset for k in ("pd", "pd-rms", "mu")}, ACTUATOR_PANELS,
+                            window=window, title=title), outputs.path(out / "fig11_actuators.png"))
+
+
+def _attainable(vessel: Vessel, scenario: Scenario, result: ComparisonResult, settings: LoopSettings,
+                path: Path) -> None:
     """Print and write each controller's share of the attainable reduction (docs/limit-mpc.md)."""
-    attainable = limits_for_runs(vessel, scenario, {k: v for k, v in result.runs.items() if k != "mu+ga"},
+    attainable = limits_for_runs(vessel, scenario, {k: v for k, v in result.runs.items() if k != GA_RUN},
                                  ClarabelSolver(), settings=settings, start_time=result.summary.attrs["start_time"])
     tables = comparison_tables(attainable)
     for table_title, table_headers, table_rows in tables:
@@ -120,6 +122,7 @@ def _attainable(vessel, scenario: Scenario, result, settings: LoopSettings, path
 
 
 def _run_file(out: Path, label: str) -> Path:
+    """Record of one run in ``out/runs`` (``+`` is not safe in every file name)."""
     return out / "runs" / f"{label.replace('+', '_')}.nc"
 
 
@@ -139,7 +142,7 @@ def demo_files(out: Path, labels: tuple[str, ...]) -> list[Path]:
         The paths.
     """
     names = ("paper_case_summary.nc", "paper_case.csv", "paper_case.md", "fig10_motions.png", "fig11_actuators.png")
-    return [out / n for n in names] + [_run_file(out, label) for label in (*labels, "mu+ga")]
+    return [out / n for n in names] + [_run_file(out, label) for label in dict.fromkeys((*labels, GA_RUN))]
 
 
 def _check_demo_options(duration: float, seed: int, plot_window: tuple[float, float], tp: float) -> None:
@@ -152,24 +155,70 @@ def _check_demo_options(duration: float, seed: int, plot_window: tuple[float, fl
 
 
 def design_summary(metadata: dict) -> str:
-    """Margins of the μ design from the controller's metadata."""
+    """Margins of the μ design from the controller's metadata.
+
+    Parameters
+    ----------
+    metadata : dict
+        The μ controller's metadata (``mu_peaks``, ``vertex_check``, ``uncertainty``).
+
+    Returns
+    -------
+    str
+        The lines to print.
+    """
     peaks = metadata.get("mu_peaks", {})
     vertices = metadata.get("vertex_check", {})
+    box = f"±{100 * metadata['uncertainty']:.0f} %"
     lines = ["μ design (D–K, best iterate): peak μ upper / lower"]
-    for key, label in (("rs", "robust stability (8 real δ, ±20 %)"), ("np", "nominal performance"),
+    for key, label in (("rs", f"robust stability ({N_DELTA} real δ, {box})"), ("np", "nominal performance"),
                        ("rp", "robust performance")):
         if f"{key}_upper" in peaks:
             lines.append(f"  {label:38s} {peaks[f'{key}_upper']:.3f} / {peaks.get(f'{key}_lower', float('nan')):.3f}")
     if vertices:
-        lines.append(f"  vertices of the ±20 % box stable: {vertices['n_vertices'] - vertices['n_unstable']}"
+        lines.append(f"  vertices of the {box} box stable: {vertices['n_vertices'] - vertices['n_unstable']}"
                      f"/{vertices['n_vertices']}")
     return "\n".join(lines)
 
 
-def limits_summary(summary) -> str:
-    """Largest angle, rate and limit excess of the controlled runs."""
-    import math
+def limits_text(limits: ActuatorLimits) -> str:
+    """The angle and rate limits in degrees, e.g. ``"±15° fin/flap, 0–15° tab, 13.5°/s"``.
 
+    Parameters
+    ----------
+    limits : ActuatorLimits
+        The actuators' limits.
+
+    Returns
+    -------
+    str
+        Fin and flap together where their ranges are equal, one rate where all are.
+    """
+    def span(i: int) -> str:
+        lo, hi = math.degrees(limits.lower[i]), math.degrees(limits.upper[i])
+        return f"±{hi:.3g}°" if math.isclose(lo, -hi) else f"{lo:.3g}–{hi:.3g}°"
+
+    angles = ([f"{span(0)} fin/flap"] if span(0) == span(1) else [f"{span(0)} fin", f"{span(1)} flap"])
+    rates = [f"{math.degrees(r):.3g}°/s" for r in limits.rate]
+    rate = rates[0] if len(set(rates)) == 1 else f"rates fin {rates[0]}, flap {rates[1]}, tab {rates[2]}"
+    return ", ".join([*angles, f"{span(2)} tab", rate])
+
+
+def limits_summary(summary, limits: ActuatorLimits) -> str:
+    """Largest angle, rate and limit excess of the controlled runs.
+
+    Parameters
+    ----------
+    summary : xarray.Dataset
+        Summary metrics over ``run`` (:func:`ridecontrol.study.paper_case.compare`).
+    limits : ActuatorLimits
+        The actuators' limits (named in the heading).
+
+    Returns
+    -------
+    str
+        The lines to print.
+    """
     parts = []
     for run in summary["run"].values:
         if run == "none":
@@ -179,24 +228,35 @@ def limits_summary(summary) -> str:
                      f"max tab {math.degrees(float(s['max_tab_angle'])):.2f}°, "
                      f"max |fin rate| {math.degrees(float(s['max_fin_rate'])):.2f}°/s, "
                      f"limit excess {math.degrees(float(s['limit_violation'])):.2g}°")
-    return "actuator use (limits ±15° fin/flap, 0–15° tab, 13.5°/s):\n" + "\n".join(parts)
+    return f"actuator use (limits {limits_text(limits)}):\n" + "\n".join(parts)
 
 
-def allocator_summary(result) -> str:
-    """Exact vs GA + pattern search: closed-loop RMS difference, energy and time."""
+def allocator_summary(result: ComparisonResult) -> str:
+    """Exact vs GA + pattern search: closed-loop RMS difference, energy and time.
+
+    Parameters
+    ----------
+    result : ComparisonResult
+        A comparison with the runs ``"mu"`` and :data:`ridecontrol.study.paper_case.GA_RUN`.
+
+    Returns
+    -------
+    str
+        The lines to print.
+    """
     s = result.summary
     rows = []
     for metric, label in (("rms_heave", "RMS heave"), ("rms_pitch", "RMS pitch"), ("msi_bow", "bow MSI")):
-        a, b = float(s[metric].sel(run="mu")), float(s[metric].sel(run="mu+ga"))
+        a, b = float(s[metric].sel(run="mu")), float(s[metric].sel(run=GA_RUN))
         rows.append(f"{label} {100 * (b - a) / a:+.2f} %")
-    ex, gen = result.runs["mu"], result.runs["mu+ga"]
+    ex, gen = result.runs["mu"], result.runs[GA_RUN]
     calls = ex.dataset.attrs["allocation_calls"]
     return ("allocators, μ controller — GA+PS vs exact: " + ", ".join(rows) + "\n"
             f"  driving energy exact {float(s['driving_energy'].sel(run='mu')) / 1e3:.1f} kJ, "
-            f"GA+PS {float(s['driving_energy'].sel(run='mu+ga')) / 1e3:.1f} kJ; "
+            f"GA+PS {float(s['driving_energy'].sel(run=GA_RUN)) / 1e3:.1f} kJ; "
             f"time per call exact {1e6 * ex.allocation_seconds / calls:.0f} µs, "
             f"GA+PS {1e3 * gen.allocation_seconds / calls:.2f} ms; "
             f"run time exact {ex.wall_seconds:.1f} s, GA+PS {gen.wall_seconds:.1f} s")
 
 
-__all__ = ["allocator_summary", "demo", "design_summary", "limits_summary"]
+__all__ = ["allocator_summary", "demo", "demo_files", "design_summary", "limits_summary", "limits_text"]

@@ -1,21 +1,61 @@
 """The paper's case (§6, Fig. 10, Fig. 11): SSN 5, head seas, 41 kn full scale.
 
-Uncontrolled, PD and the μ controller (with the exact allocator), and the μ
-controller with the paper's GA + pattern-search allocator, all on the same
-seeded sea.
+Uncontrolled, the two PD baselines, the μ controller and the MPC (with the exact
+allocator), and the μ controller with the paper's GA + pattern-search allocator,
+all on the same seeded sea.
 """
 
 from __future__ import annotations
 
+import logging
+from collections.abc import Mapping
 from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
 
 import xarray as xr
 
-from ..controller import LinearController
+from ..constants import KNOT
+from ..controller import LinearController, load_controller
+from ..model.particulars import WPC86_DESIGN_SPEED_KN
+from ..optimal.mpc_file import load_any_controller
 from ..simulation.closedloop import ClosedLoopRun, LoopSettings
 from ..simulation.scenario import Scenario
 from ..vessel.vessel import Vessel
-from .evaluation import AllocatorChoice, run_controller, summarise, summary_dataset
+from ..waves.spectra import nato_sea_state
+from .controllers import DesignPoint, cached_controllers
+from .evaluation import ALLOCATORS, AllocatorChoice, run_controller, summarise, summary_dataset
+
+logger = logging.getLogger(__name__)
+
+PAPER_SEA_STATE: int = 5
+"""NATO sea state of the paper's case."""
+
+DESIGNED: tuple[str, ...] = ("mu", "pd", "pd-rms", "mpc")
+"""Controllers of the case, designed at its own speed and sea (and cached)."""
+
+GA_RUN: str = "mu+ga"
+"""Label of the run of the μ controller with the paper's GA + pattern-search allocator."""
+
+TABLE_RUNS: tuple[str, ...] = ("none", "pd", "pd-rms", "mu", "mpc")
+"""Runs of the comparison table, in its column order (all with the exact allocator)."""
+
+
+def paper_design_point(vessel: Vessel) -> DesignPoint:
+    """The case's design point: the paper's design speed (within the vessel's data) in its sea state.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel (its data bound the speed).
+
+    Returns
+    -------
+    DesignPoint
+        Speed and sea of the case.
+    """
+    speed = min(WPC86_DESIGN_SPEED_KN * KNOT, vessel.speed_range[1])
+    return DesignPoint(speed=speed, sea_state=nato_sea_state(PAPER_SEA_STATE))
 
 
 @dataclass(frozen=True)
@@ -54,8 +94,8 @@ class ComparisonResult:
 
 
 def compare(vessel: Vessel, scenario: Scenario, specs: list[RunSpec], settings: LoopSettings = LoopSettings(),
-            start_time: float = 30.0, say=None, plant: str = "memory") -> ComparisonResult:
-    """Run each spec on the same sea and summarise.
+            start_time: float = 30.0, plant: str = "memory") -> ComparisonResult:
+    """Run each spec on the same sea and summarise (each run is logged as it starts).
 
     Parameters
     ----------
@@ -69,8 +109,6 @@ def compare(vessel: Vessel, scenario: Scenario, specs: list[RunSpec], settings: 
         Loop timing and noise.
     start_time : float
         Statistics ignore samples before this time [s].
-    say : callable, optional
-        Progress messages.
     plant : str
         Time-domain plant: ``"memory"`` or ``"constant"``.
 
@@ -81,11 +119,83 @@ def compare(vessel: Vessel, scenario: Scenario, specs: list[RunSpec], settings: 
     """
     runs, rows = {}, {}
     for spec in specs:
-        if say is not None:
-            say(f"running {spec.label} ({spec.allocator.label if spec.controller else 'actuators idle'})")
-        run = run_controller(vessel, scenario, spec.controller, spec.allocator, settings,
-                             show_progress=say is not None, plant=plant)
+        logger.info("running %s (%s)", spec.label, spec.allocator.label if spec.controller else "actuators idle")
+        run = run_controller(vessel, scenario, spec.controller, spec.allocator, settings, plant=plant)
         runs[spec.label] = run
         rows[spec.label] = summarise(run.dataset, start_time)
     attrs = {**scenario.attrs(), "start_time": start_time, "control_dt": settings.control_dt, "plant": plant}
     return ComparisonResult(runs=runs, summary=summary_dataset(rows, attrs))
+
+
+def paper_case_specs(controllers: Mapping[str, Any], ga_seed: int | None) -> list[RunSpec]:
+    """The runs of the case: :data:`TABLE_RUNS` with the exact allocator, then μ with the GA if asked.
+
+    Parameters
+    ----------
+    controllers : mapping
+        Label → controller for every label of :data:`DESIGNED`.
+    ga_seed : int or None
+        Seed of the GA run (:data:`GA_RUN`); None leaves that run out.
+
+    Returns
+    -------
+    list of RunSpec
+        The runs, in table order.
+    """
+    exact = AllocatorChoice(ALLOCATORS["exact"])
+    specs = [RunSpec(label, controllers.get(label), exact) for label in TABLE_RUNS]
+    if ga_seed is not None:
+        specs.append(RunSpec(GA_RUN, controllers["mu"], AllocatorChoice(ALLOCATORS["ga"], (("seed", ga_seed),))))
+    return specs
+
+
+@dataclass(frozen=True)
+class PaperCase:
+    """The case's controllers and their comparison.
+
+    Parameters
+    ----------
+    controllers : dict
+        Label → controller of :data:`DESIGNED`.
+    specs : list of RunSpec
+        The runs flown.
+    comparison : ComparisonResult
+        Their records and summary.
+    """
+
+    controllers: dict[str, Any]
+    specs: list[RunSpec]
+    comparison: ComparisonResult
+
+
+def run_paper_case(vessel: Vessel, scenario: Scenario, design_cache: str | Path, *, ga: bool = True,
+                   settings: LoopSettings = LoopSettings(), plant: str = "memory") -> PaperCase:
+    """Design (or load from the cache) the case's controllers and fly them all on the scenario's sea.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    scenario : Scenario
+        Sea, speed and record (the controllers are designed at its speed and sea).
+    design_cache : str or pathlib.Path
+        Folder of the designed controllers.
+    ga : bool
+        Also fly μ with the GA + pattern-search allocator (seeded with the scenario's seed).
+    settings : LoopSettings
+        Loop timing and noise.
+    plant : str
+        Time-domain plant: ``"memory"`` or ``"constant"``.
+
+    Returns
+    -------
+    PaperCase
+        Controllers, runs and summary.
+    """
+    point = DesignPoint(speed=scenario.speed, sea_state=scenario.sea_state)
+    files = cached_controllers(vessel, point, DESIGNED, design_cache)
+    controllers = {label: load_any_controller(path) if label == "mpc" else load_controller(path)
+                   for label, path in files.items()}
+    specs = paper_case_specs(controllers, scenario.seed if ga else None)
+    return PaperCase(controllers=controllers, specs=specs,
+                     comparison=compare(vessel, scenario, specs, settings, plant=plant))

@@ -2,9 +2,20 @@
 
 from __future__ import annotations
 
+import os
+import sys
+from dataclasses import replace
 from pathlib import Path
 
 import click
+
+from ..errors import require_range
+from ..hydro.analysis import hydro_summary
+from ..hydro.build import BuildSettings, build_hydro_dataset
+from ..hydro.dataset import load_hydro_dataset, save_hydro_dataset
+from ..io import output_set
+from ..model.particulars import WPC86
+from .options import output_file_path, record_memory_limit
 
 REFERENCE_PANELS = (0.6, 4088)
 """(panel size [m], hull panels) of the shipped wpc86 mesh: the count scales as 1/size²."""
@@ -26,10 +37,6 @@ def check_panel_size(panel_size: float) -> float:
     float
         The panel size.
     """
-    from ..errors import require_range
-    from ..model.particulars import WPC86
-    from .options import record_memory_limit
-
     size, panels = REFERENCE_PANELS
     smallest = size * (2 * 16 * panels**2 / record_memory_limit()) ** 0.25
     return require_range("panel_size", panel_size, max(smallest, 0.05 * WPC86.draft), WPC86.lwl / 8.0, unit="m")
@@ -54,21 +61,10 @@ def build(output: str, coarse: bool, panel_size: float | None, hull_interaction:
     The shipped file src/ridecontrol/data/wpc86.nc is the output of
     ``ridecontrol hydro build --output src/ridecontrol/data/wpc86.nc``.
     """
-    import os
-    import sys
-    from dataclasses import replace
-
     # Capytaine's Green function is OpenMP-parallel; the build is meant for one core.
-    # libgomp reads OMP_NUM_THREADS when Capytaine is first imported, so set it before.
+    # libgomp reads OMP_NUM_THREADS when Capytaine is first imported (inside the build), so set it before.
     if "capytaine" not in sys.modules:
         os.environ.setdefault("OMP_NUM_THREADS", "1")
-
-    from ..hydro.analysis import hydro_summary
-    from ..hydro.build import BuildSettings, build_hydro_dataset
-    from ..hydro.dataset import save_hydro_dataset
-
-    from ..io import output_set
-
     settings = BuildSettings.coarse() if coarse else BuildSettings()
     if panel_size is not None:
         check_panel_size(panel_size)
@@ -77,8 +73,6 @@ def build(output: str, coarse: bool, panel_size: float | None, hull_interaction:
     command = "ridecontrol hydro build" + (" --coarse" if coarse else "") + (
         f" --panel-size {panel_size:g}" if panel_size is not None else "") + (
         " --hull-interaction" if hull_interaction else "")
-    from .options import output_file_path
-
     output_file_path("output", output)
     with output_set(Path(output).absolute().parent, [output]) as outputs:  # checked before the BEM solve
         ds = build_hydro_dataset(settings, progress_bar=not no_progress, command=command)
@@ -93,9 +87,6 @@ def build(output: str, coarse: bool, panel_size: float | None, hull_interaction:
 @click.argument("path", type=click.Path(dir_okay=False))
 def check(path: str) -> None:
     """Validate the hydrodynamic data file PATH and print its summary."""
-    from ..hydro.analysis import hydro_summary
-    from ..hydro.dataset import load_hydro_dataset
-
     ds = load_hydro_dataset(path)
     click.echo(f"{path}: valid ({ds.attrs.get('source', '?')})")
     click.echo(hydro_summary(ds))

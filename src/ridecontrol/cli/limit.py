@@ -13,18 +13,21 @@ from ..io import output_set, save_figure, write_netcdf, write_text
 from ..metrics.tables import to_markdown, to_text
 from ..optimal.actuation import OUTPUTS
 from ..optimal.clairvoyant import LimitRun, clairvoyant_limit
+from ..optimal.mpc_design import design_mpc
 from ..optimal.objectives import OBJECTIVES
 from ..optimal.qp import QP_SOLVERS, make_solver
 from ..plots.timeseries import ACTUATOR_PANELS, plot_panels
 from ..simulation.closedloop import LoopSettings
 from ..simulation.results import to_model_scale
 from ..simulation.scenario import Scenario
-from ..study.evaluation import summarise
+from ..study.attainable import attainable_comparison, comparison_tables
+from ..study.controllers import DesignPoint, cached_controllers, load_all
+from ..study.evaluation import ALLOCATORS, AllocatorChoice, summarise
 from ..vessel.vessel import load_vessel
 from .options import resolve_sea_input, sea_options
 from .simulate import DEFAULT_CACHE
 
-_REPORTED = (("heave", "RMS heave [m]", 1.0), ("pitch", "RMS pitch [deg]", 180.0 / np.pi),
+_REPORTED = (("heave", "RMS heave [m]", 1.0), ("pitch", "RMS pitch [deg]", math.degrees(1.0)),
              ("bow_acceleration", "RMS bow acceleration [m/s^2]", 1.0))
 
 
@@ -121,19 +124,14 @@ def _table(runs: list[LimitRun], start_time: float) -> tuple[list[str], list[lis
 def _compare(vessel, scenario: Scenario, settings: LoopSettings, solver, start_time: float, cache: str,
              out: Path) -> None:
     """``--compare``: the study's controllers against the limits on one record; tables printed and written."""
-    from ..study.controllers import DesignPoint, cached_controllers, load_all
-    from ..optimal.mpc_design import design_mpc
-    from ..study.attainable import attainable_comparison, comparison_tables
-    from ..study.evaluation import ALLOCATORS, AllocatorChoice
-
     point = DesignPoint(speed=scenario.speed, sea_state=scenario.sea_state)
-    controllers = load_all(cached_controllers(vessel, point, ("pd", "pd-rms", "mu"), cache, say=click.echo))
+    controllers = load_all(cached_controllers(vessel, point, ("pd", "pd-rms", "mu"), cache))
     controllers["mpc"] = design_mpc(vessel, scenario.speed, scenario.sea_state, dt=scenario.dt, loop=settings)
     tables_path = out.with_name(out.stem + "_compare.md")
     figure_path = out.with_name(out.stem + "_actuators.png")
     with output_set(out.parent, planned=(out, tables_path, figure_path)) as files:
         result = attainable_comparison(vessel, scenario, controllers, AllocatorChoice(ALLOCATORS["exact"]), solver,
-                                       settings=settings, start_time=start_time, say=click.echo)
+                                       settings=settings, start_time=start_time)
         tables = comparison_tables(result)
         write_netcdf(result.summary, files.path(out))
         write_text("\n\n".join(to_markdown(h, r) for _, h, r in tables), files.path(tables_path))

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import click
 
+from ..actuators.servo import DEFAULT_TIME_CONSTANT
 from ..constants import KNOT
 from ..errors import InputError, require_range
 from ..scaling import FroudeScale
@@ -238,8 +239,6 @@ def servo_nyquist_rate(scale: FroudeScale) -> float:
     float
         The rate [Hz].
     """
-    from ..actuators.servo import DEFAULT_TIME_CONSTANT
-
     return 1.0 / (math.pi * scale.time_to_model(DEFAULT_TIME_CONSTANT))
 
 

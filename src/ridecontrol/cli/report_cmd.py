@@ -8,6 +8,8 @@ from pathlib import Path
 
 import click
 
+from ..report import write_report
+
 
 def default_output(path: Path) -> Path:
     """Where the report goes by default: ``report.html`` in a folder, ``<stem>_report.html`` beside a file.
@@ -35,8 +37,6 @@ def default_output(path: Path) -> Path:
               help="Vessel of the study when its files do not record it (table4, robustness) [default: wpc86].")
 def report(path: Path, output: Path | None, design_cache: str, vessel_name: str | None) -> None:
     """Write one self-contained HTML report of a demo, table4 or robustness folder, or a simulate NetCDF."""
-    from ..report import write_report
-
     target = output or default_output(path)
     command = "ridecontrol " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[1:2] == ["report"] \
         else f"ridecontrol report {shlex.quote(str(path))}"

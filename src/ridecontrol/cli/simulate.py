@@ -26,6 +26,7 @@ from ..simulation.scenario import Scenario, design_coefficients
 from ..study.controllers import DesignPoint, cached_controllers
 from ..study.evaluation import ALLOCATORS, AllocatorChoice, run_controller
 from ..vessel.vessel import load_vessel
+from .console import hide_progress_bars
 from .options import (check_control_rate, check_duration, check_seed, check_time_step, output_file_path,
                       resolve_sea_input, sea_options)
 from .report import metrics_rows
@@ -56,7 +57,8 @@ DEFAULT_CACHE = ".ridecontrol/controllers"
               help="Length of the time window shown in the time-history figures [s].")
 @click.option("--plant", "plant_kind", type=click.Choice(PLANT_KINDS), default="memory", show_default=True,
               help="Time-domain plant: memory (Cummins, frequency-dependent) or constant (paper eq. 5).")
-@click.option("--progress/--no-progress", default=True, show_default=True)
+@click.option("--progress/--no-progress", default=True, show_default=True,
+              help="Progress bars on stderr (--no-progress hides them; the messages stay, -q hides those too).")
 def simulate(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model_scale, duration, dt, seed,
              controller_kind, controller_file, allocator_name, control_rate, sensor_noise, design_cache, output,
              plot_window, plant_kind, progress) -> None:
@@ -65,6 +67,8 @@ def simulate(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model
     Every option is checked before any work (docs/guarantees.md); the NetCDF,
     the metrics tables and the figures appear together when the run succeeds.
     """
+    if not progress:
+        hide_progress_bars()
     vessel = load_vessel(vessel_name)
     sea = resolve_sea_input(vessel, sea_state, hs, tp, speed_kn, speed_ms, model_scale)
     scenario, settings = _checked_run(vessel, sea, duration, dt, seed, spectrum, control_rate, sensor_noise,
@@ -77,10 +81,10 @@ def simulate(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model
         if controller_kind == "mpc" and controller_file is None:  # an MPC is built for this loop, not cached
             controller = design_mpc(vessel, scenario.speed, scenario.sea_state, dt=scenario.dt, loop=settings)
         else:
-            controller = _controller(vessel, scenario, controller_kind, controller_file, design_cache, progress)
+            controller = _controller(vessel, scenario, controller_kind, controller_file, design_cache)
         coeffs = design_coefficients(vessel, scenario)
         run = run_controller(vessel, scenario, controller, AllocatorChoice(ALLOCATORS[allocator_name]), settings,
-                             coefficients=coeffs, show_progress=progress, plant=plant_kind)
+                             coefficients=coeffs, plant=plant_kind)
         result = run.dataset
         # The frequency-domain prediction of the plant flown: data A(ω), B(ω) for memory, frozen ones for constant.
         predicted = (predicted_rms(vessel, scenario.wave_spectrum(), scenario.speed,
@@ -170,7 +174,7 @@ def _write_outputs(outputs, files: dict[str, Path], vessel, scenario: Scenario, 
     save_figure(plot_raos(raos, lwl=vessel.lwl, title=title), outputs.path(files["rao"]))
 
 
-def _controller(vessel, scenario: Scenario, kind: str | None, path: str | None, cache: str, progress: bool):
+def _controller(vessel, scenario: Scenario, kind: str | None, path: str | None, cache: str):
     """The controller of the run: from a file, designed (and cached), or None."""
     if path is not None:
         controller = load_any_controller(path)
@@ -181,8 +185,7 @@ def _controller(vessel, scenario: Scenario, kind: str | None, path: str | None, 
     if kind in (None, "none"):
         return None
     point = DesignPoint(speed=scenario.speed, sea_state=scenario.sea_state)
-    say = click.echo if progress else None
-    files = cached_controllers(vessel, point, (kind,), cache, say=say)
+    files = cached_controllers(vessel, point, (kind,), cache)
     return load_controller(files[kind])
 
 

@@ -32,6 +32,7 @@ from ..study.evaluation import ALLOCATORS, AllocatorChoice
 from ..study.grid import DEFAULT_GRID, GridCase, GridSettings, run_grid
 from ..study.robustness import RobustnessSettings, monte_carlo, spread_rows
 from ..study.tables import grid_rows
+from ..study.worst_case import worst_case_delta
 from ..model.particulars import WPC86_DESIGN_SPEED_KN
 from ..vessel.vessel import load_vessel
 from ..scaling import FroudeScale
@@ -101,10 +102,6 @@ def interrupt_handling(kept: Path, unit: str) -> Iterator[None]:
         sys.exit(143 if isinstance(exc, Terminated) else 130)
     finally:
         signal.signal(signal.SIGTERM, previous)
-
-
-def _say(message: str) -> None:
-    click.echo(message, err=True)
 
 
 def _prepare_outdir(out: Path, names: list[Path], units: str) -> None:
@@ -177,8 +174,7 @@ def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, sch
     def controllers_for(case: GridCase) -> dict[str, Path]:
         if case.speed not in designs:
             point = DesignPoint(speed=case.speed, sea_state=design_sea)
-            designs[case.speed] = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache,
-                                                     say=click.echo)
+            designs[case.speed] = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache)
         return {k: designs[case.speed][k] for k in ("pd", "pd-rms", "mu")}
 
     settings = GridSettings(vessel=vessel_name, duration=duration, seed=seed,
@@ -186,7 +182,7 @@ def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, sch
     _prepare_outdir(out, names, "cases")
     with interrupt_handling(out / "cases", "case"), output_set(out, planned=names) as outputs:
         result = run_grid(grid_cases, controllers_for, settings, out, n_jobs=jobs, scheduler=scheduler,
-                          vessel=vessel, say=_say)
+                          vessel=vessel)
         headers, rows = grid_rows(result)
         write_netcdf(result, outputs.path(names[0]))
         write_text(to_csv(headers, rows), outputs.path(names[1]))
@@ -214,8 +210,6 @@ def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, sch
 def robustness(vessel_name, samples, seed, wave_seed, uncertainty, duration, speed_kn, sea_state, jobs, scheduler,
                outdir, design_cache, plant_kind) -> None:
     """Monte Carlo over the ±uncertainty coefficient box, plus the μ-analysis worst case."""
-    from ..study.worst_case import worst_case_delta
-
     check_study_options(duration, nato_sea_state(sea_state).tp, jobs, design_cache, seed=seed, wave_seed=wave_seed)
     if samples < 1:
         raise InputError("samples", f"{samples} is outside the allowed range [1, inf) samples")
@@ -228,7 +222,7 @@ def robustness(vessel_name, samples, seed, wave_seed, uncertainty, duration, spe
     point = DesignPoint(speed=speed, sea_state=sea, uncertainty=uncertainty)
     _prepare_outdir(out, names, "samples")
     with interrupt_handling(out / "samples", "sample"), output_set(out, planned=names) as outputs:
-        files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache, say=click.echo)
+        files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache)
         delta, mu_peak, omega = worst_case_delta(vessel, point, files["mu"])
         click.echo(f"μ-analysis worst case: robust-stability μ lower bound {mu_peak:.3f} at {omega:.3f} rad/s; "
                    f"δ on the box boundary = [{', '.join(f'{d:+.2f}' for d in delta)}]")
@@ -237,7 +231,7 @@ def robustness(vessel_name, samples, seed, wave_seed, uncertainty, duration, spe
                                       allocator=AllocatorChoice(ALLOCATORS["exact"]), plant=plant_kind)
         mc = monte_carlo({k: files[k] for k in ("pd", "pd-rms", "mu")}, settings, n_samples=samples, seed=seed,
                          extra_points={"nominal": [0.0] * 8, "mu_worst": delta}, n_jobs=jobs, scheduler=scheduler,
-                         cache_dir=out / "samples", vessel=vessel, say=_say)
+                         cache_dir=out / "samples", vessel=vessel)
         headers, rows = spread_rows(mc, mc.sel(sample="nominal"))
         write_netcdf(mc, outputs.path(names[0]))
         write_text(to_csv(headers, rows), outputs.path(names[1]))

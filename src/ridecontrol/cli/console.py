@@ -9,7 +9,6 @@ errors only (no bars), the default INFO lines and bars, ``-v`` DEBUG lines and b
 
 from __future__ import annotations
 
-import enum
 import logging
 import sys
 
@@ -18,16 +17,11 @@ from tqdm import tqdm
 from ..progress import ROOT_LOGGER, Progress
 
 
-class Verbosity(enum.Enum):
-    """How much the CLI prints on stderr."""
+QUIET, NORMAL, VERBOSE = "quiet", "normal", "verbose"
+"""How much the CLI prints on stderr: warnings and errors; INFO lines and bars; DEBUG lines and bars."""
 
-    QUIET = "quiet"
-    NORMAL = "normal"
-    VERBOSE = "verbose"
-
-
-_LINE_LEVEL: dict[Verbosity, int] = {Verbosity.QUIET: logging.WARNING, Verbosity.NORMAL: logging.INFO,
-                                     Verbosity.VERBOSE: logging.DEBUG}
+LINE_LEVEL: dict[str, int] = {QUIET: logging.WARNING, NORMAL: logging.INFO, VERBOSE: logging.DEBUG}
+"""Least level of the printed lines, by verbosity."""
 
 
 def progress_of(record: logging.LogRecord) -> Progress | None:
@@ -99,7 +93,8 @@ class ProgressBars(logging.Handler):
             if bar is not None:
                 bar.close()
             bar = self._bars[progress.task] = tqdm(total=progress.total, desc=progress.task, file=sys.stderr,
-                                                   leave=False, unit_scale=True, dynamic_ncols=True)
+                                                   leave=False, dynamic_ncols=True,
+                                                   unit_scale=progress.total >= 10_000)  # 180k steps, 8 cases
         bar.update(progress.done - bar.n)
         if progress.done >= progress.total:
             self._bars.pop(progress.task).close()
@@ -112,14 +107,14 @@ class ProgressBars(logging.Handler):
         super().close()
 
 
-def configure_logging(verbosity: Verbosity) -> logging.Logger:
+def configure_logging(verbosity: str) -> logging.Logger:
     """Install the CLI's handlers on the ``ridecontrol`` logger (replacing any the CLI installed before).
 
     Parameters
     ----------
-    verbosity : Verbosity
-        ``QUIET``: warnings and errors, no bars; ``NORMAL``: INFO lines and bars;
-        ``VERBOSE``: DEBUG lines and bars.
+    verbosity : {"quiet", "normal", "verbose"}
+        ``quiet``: warnings and errors, no bars; ``normal``: INFO lines and bars;
+        ``verbose``: DEBUG lines and bars.
 
     Returns
     -------
@@ -128,11 +123,11 @@ def configure_logging(verbosity: Verbosity) -> logging.Logger:
     """
     logger = logging.getLogger(ROOT_LOGGER)
     remove_handlers(logger)
-    logger.addHandler(MessageLines(_LINE_LEVEL[verbosity]))
-    if verbosity is not Verbosity.QUIET:
+    logger.addHandler(MessageLines(LINE_LEVEL[verbosity]))
+    if verbosity != QUIET:
         logger.addHandler(ProgressBars())
     # Progress records are DEBUG: the logger lets them through whenever bars are drawn.
-    logger.setLevel(logging.WARNING if verbosity is Verbosity.QUIET else logging.DEBUG)
+    logger.setLevel(logging.WARNING if verbosity == QUIET else logging.DEBUG)
     return logger
 
 

@@ -25,7 +25,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import click
 
 from ..errors import InputError, RideControlError
-from .console import Verbosity, configure_logging
+from .console import NORMAL, QUIET, VERBOSE, configure_logging
 from .demo import demo
 from .design import design
 from .hydro import hydro
@@ -88,7 +88,7 @@ class _Group(click.Group):
             sys.exit(EXIT_SIGTERM)
 
 
-def verbosity_of(verbose: bool, quiet: bool) -> Verbosity:
+def verbosity_of(verbose: bool, quiet: bool) -> str:
     """The verbosity the global ``-v``/``-q`` options ask for.
 
     Parameters
@@ -100,12 +100,12 @@ def verbosity_of(verbose: bool, quiet: bool) -> Verbosity:
 
     Returns
     -------
-    Verbosity
-        The verbosity.
+    str
+        ``"verbose"``, ``"quiet"`` or ``"normal"`` (:func:`ridecontrol.cli.console.configure_logging`).
     """
     if verbose and quiet:
         raise InputError("verbose", "give -v/--verbose or -q/--quiet, not both")
-    return Verbosity.VERBOSE if verbose else Verbosity.QUIET if quiet else Verbosity.NORMAL
+    return VERBOSE if verbose else QUIET if quiet else NORMAL
 
 
 @click.group(cls=_Group)

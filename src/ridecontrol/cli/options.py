@@ -18,7 +18,18 @@ from ..waves.spectra import SPECTRA, SeaState, nato_sea_state
 
 
 def sea_options(func):
-    """Decorate a click command with the sea-state and speed options."""
+    """Decorate a click command with the vessel, sea-state and speed options (read by :func:`resolve_sea_input`).
+
+    Parameters
+    ----------
+    func : callable
+        The command function.
+
+    Returns
+    -------
+    callable
+        The function with the options attached.
+    """
     options = [
         click.option("--vessel", "vessel_name", default="wpc86", show_default=True,
                      help="Built-in vessel name or hydrodynamic NetCDF file."),

@@ -21,12 +21,11 @@ from __future__ import annotations
 import logging
 import time
 from dataclasses import dataclass
-from typing import Protocol
 
 import numpy as np
 import xarray as xr
 
-from ..actuators.servo import scalar_servo_step
+from ..actuators.servo import Servo, scalar_servo_step
 from ..allocation.base import Allocator
 from ..controller import LinearController
 from ..errors import InputError, UnstableSystemError
@@ -39,18 +38,6 @@ from .response import wave_response
 from .scenario import Scenario
 
 logger = logging.getLogger(__name__)
-
-
-class Servo(Protocol):
-    """Actuator servo dynamics: commanded angles in, achieved angles out."""
-
-    def reset(self, angles: tuple[float, float, float]) -> None:
-        """Set the achieved angles."""
-        ...
-
-    def step(self, commanded: tuple[float, float, float], dt: float) -> tuple[float, float, float]:
-        """Advance by ``dt`` towards ``commanded``; return the achieved angles."""
-        ...
 
 
 @dataclass(frozen=True)
@@ -80,7 +67,18 @@ class LoopSettings:
     rest_angles: tuple[float, float, float] = (0.0, 0.0, 0.1308996938995747)
 
     def steps_per_control(self, dt: float) -> int:
-        """Number of integration steps per control step (checks that it is whole)."""
+        """Number of integration steps per control step (checks that it is whole).
+
+        Parameters
+        ----------
+        dt : float
+            Integration step [s].
+
+        Returns
+        -------
+        int
+            ``control_dt / dt``.
+        """
         ratio = self.control_dt / dt
         n = int(round(ratio))
         if n < 1 or abs(ratio - n) > 1e-9 * ratio:
@@ -110,7 +108,18 @@ class DiscreteController:
         self.state = np.zeros(n)
 
     def step(self, measurement: np.ndarray) -> np.ndarray:
-        """Demand ``u[k] = C z[k] + D y[k]`` and advance ``z[k+1] = A z[k] + B y[k]``."""
+        """Demand ``u[k] = C z[k] + D y[k]`` and advance ``z[k+1] = A z[k] + B y[k]``.
+
+        Parameters
+        ----------
+        measurement : ndarray, shape (2,)
+            Measured heave [m] and pitch [rad], ``y[k]``.
+
+        Returns
+        -------
+        ndarray, shape (2,)
+            Demanded force and moment ``u[k]`` [N, N m].
+        """
         u = self.c @ self.state + self.d @ measurement
         self.state = self.a @ self.state + self.b @ measurement
         return u
@@ -188,7 +197,8 @@ def simulate_closed_loop(vessel: Vessel, scenario: Scenario, controller: LinearC
         Turns the demand into angles (needed with a LinearController); its
         ``actuators`` must be at the scenario's speed.
     servo : Servo or None
-        Servo dynamics (needed with a controller).
+        Servo dynamics (needed with a controller): a :class:`ridecontrol.actuators.servo.Servo`, or any
+        object with ``reset(angles)`` and ``step(commanded, dt) -> achieved`` (3-tuples of angles).
     settings : LoopSettings
         Control rate and sensor noise.
     coefficients : HeavePitchCoefficients, optional
@@ -224,7 +234,7 @@ def simulate_closed_loop(vessel: Vessel, scenario: Scenario, controller: LinearC
                                         scenario.dt)
         label = controller.name
     control_force = np.stack([log["achieved_force"], log["achieved_moment"]], axis=1)
-    ds = response.dataset(vessel, scenario, wave_states + control_states, label, control_force)
+    ds = response.dataset(wave_states + control_states, label, control_force)
     ds = _add_actuator_log(ds, log, settings, allocator, controller)
     return ClosedLoopRun(ds, time.perf_counter() - start, float(log["allocation_seconds"]))
 

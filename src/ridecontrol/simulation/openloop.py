@@ -38,4 +38,4 @@ def simulate_open_loop(vessel: Vessel, scenario: Scenario,
         Time histories (see :func:`ridecontrol.simulation.results.motion_dataset`).
     """
     response = wave_response(vessel, scenario, plant, coefficients)
-    return response.dataset(vessel, scenario, response.outputs, controller="none")
+    return response.dataset(response.outputs, controller="none")

@@ -26,6 +26,10 @@ class WaveResponse:
 
     Parameters
     ----------
+    vessel : Vessel
+        The vessel flown.
+    scenario : Scenario
+        Its sea, speed and record.
     plant : LinearPlant
         The plant flown.
     kind : str
@@ -38,22 +42,19 @@ class WaveResponse:
         Samples of ``plant.motion_output() @ x`` driven by the waves, from rest.
     """
 
+    vessel: Vessel
+    scenario: Scenario
     plant: LinearPlant
     kind: str
     coefficients: HeavePitchCoefficients
     forcing: WaveForcing
     outputs: np.ndarray
 
-    def dataset(self, vessel: Vessel, scenario: Scenario, outputs: np.ndarray, controller: str,
-                control_force: np.ndarray | None = None) -> xr.Dataset:
+    def dataset(self, outputs: np.ndarray, controller: str, control_force: np.ndarray | None = None) -> xr.Dataset:
         """The motion dataset of the run whose :meth:`LinearPlant.motion_output` samples are ``outputs``.
 
         Parameters
         ----------
-        vessel : Vessel
-            The vessel.
-        scenario : Scenario
-            The scenario.
         outputs : ndarray, shape (n, 6)
             Output samples of the whole run (waves plus any control).
         controller : str
@@ -67,7 +68,7 @@ class WaveResponse:
             See :func:`ridecontrol.simulation.results.motion_dataset`.
         """
         acc = self.plant.accelerations_from_output(outputs, self.forcing.force, control_force)
-        return motion_dataset(vessel, scenario, self.coefficients, self.forcing, outputs[:, :4], acc,
+        return motion_dataset(self.vessel, self.scenario, self.coefficients, self.forcing, outputs[:, :4], acc,
                               controller=controller, plant=self.kind)
 
 
@@ -104,4 +105,4 @@ def wave_response(vessel: Vessel, scenario: Scenario, plant: str | LinearPlant =
     forcing = wave_forcing(vessel, scenario)
     outputs = propagate_linear(first_order_hold(plant.a, plant.b_wave, scenario.dt), forcing.force,
                                np.zeros(plant.n_states), output=plant.motion_output())
-    return WaveResponse(plant=plant, kind=kind, coefficients=nominal, forcing=forcing, outputs=outputs)
+    return WaveResponse(vessel=vessel, scenario=scenario, plant=plant, kind=kind, coefficients=nominal, forcing=forcing, outputs=outputs)

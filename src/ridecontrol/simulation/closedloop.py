@@ -33,7 +33,7 @@ from ..model.statespace import HeavePitchCoefficients
 from ..progress import log_progress, progress_stride
 from ..robust.design import closed_loop_matrix
 from ..vessel.vessel import Vessel
-from .plant import MEASURED_STATES, FirstOrderHold, LinearPlant, propagate_linear, zero_order_hold
+from .plant import MEASURED_STATES, FirstOrderHold, LinearPlant, propagate_linear
 from .response import wave_response
 from .scenario import Scenario
 
@@ -293,7 +293,8 @@ def _run_loop(plant: LinearPlant, wave_states: np.ndarray, controller: LinearCon
     actuators = allocator.actuators if allocator is not None else controller.actuators
     n = wave_states.shape[0]
     every = settings.steps_per_control(dt)
-    phi, gamma = zero_order_hold(plant.a, plant.b_control, dt)
+    hold = FirstOrderHold.zero_order(plant.a, plant.b_control, dt)
+    phi, gamma = hold.phi, hold.gamma0
     lift_phi, lift_gamma = _lifted(phi, gamma, every)
     decide = _decision_rule(controller, allocator, settings, actuators.force_moment_of(*settings.rest_angles))
     rng = np.random.default_rng(settings.noise_seed)
@@ -338,7 +339,6 @@ def _run_loop(plant: LinearPlant, wave_states: np.ndarray, controller: LinearCon
             log_progress(logger, task, min(k0 + every, n), n)
     log_progress(logger, task, n, n)
     log["achieved_force"], log["achieved_moment"] = forces[:, 0].copy(), forces[:, 1].copy()
-    hold = FirstOrderHold(phi=phi, gamma0=gamma, gamma1=np.zeros_like(gamma), dt=dt)
     control_states = propagate_linear(hold, forces, np.zeros(plant.n_states), output=plant.motion_output())
     log["rest_force"], log["rest_moment"] = f_rest, m_rest
     log["allocation_seconds"] = alloc_seconds

@@ -189,6 +189,29 @@ class FirstOrderHold:
     gamma1: np.ndarray
     dt: float
 
+    @classmethod
+    def zero_order(cls, a: np.ndarray, b: np.ndarray, dt: float) -> "FirstOrderHold":
+        """The hold of an input constant over each step, ``x[k+1] = Φ x[k] + Γ v[k]`` (``Γ1 = 0``).
+
+        Parameters
+        ----------
+        a : ndarray, shape (n, n)
+            State matrix.
+        b : ndarray, shape (n, m)
+            Input matrix.
+        dt : float
+            Step [s].
+
+        Returns
+        -------
+        FirstOrderHold
+            ``gamma0 = Γ``, ``gamma1 = 0``.
+        """
+        # An input held constant is the linear-between-samples case with equal end values: Γ = Γ0 + Γ1.
+        hold = first_order_hold(a, b, dt)
+        gamma = hold.gamma0 + hold.gamma1
+        return cls(phi=hold.phi, gamma0=gamma, gamma1=np.zeros_like(gamma), dt=dt)
+
 
 def first_order_hold(a: np.ndarray, b: np.ndarray, dt: float) -> FirstOrderHold:
     """Discretise ``x' = A x + B v`` exactly for v linear between samples.
@@ -223,25 +246,24 @@ def first_order_hold(a: np.ndarray, b: np.ndarray, dt: float) -> FirstOrderHold:
 
 
 def zero_order_hold(a: np.ndarray, b: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """Discretise ``x' = A x + B v`` for v held constant over each step.
+    """Φ and Γ of :meth:`FirstOrderHold.zero_order`: ``x[k+1] = Φ x[k] + Γ v[k]`` for v held over each step.
 
     Parameters
     ----------
     a : ndarray, shape (n, n)
-        State matrix.
+        State matrix of ``x' = A x + B v``.
     b : ndarray, shape (n, m)
-        Input matrix.
+        Its input matrix.
     dt : float
-        Step [s].
+        Hold interval [s].
 
     Returns
     -------
     phi, gamma : ndarray
-        ``x[k+1] = Φ x[k] + Γ v[k]``.
+        The discrete matrices.
     """
-    # An input held constant is the linear-between-samples case with equal end values: Γ = Γ0 + Γ1.
-    hold = first_order_hold(a, b, dt)
-    return hold.phi, hold.gamma0 + hold.gamma1
+    hold = FirstOrderHold.zero_order(a, b, dt)
+    return hold.phi, hold.gamma0
 
 
 def propagate_linear(hold: FirstOrderHold, inputs: np.ndarray, x0: np.ndarray,

@@ -80,15 +80,16 @@ def wave_response(vessel: Vessel, scenario: Scenario, plant: str | LinearPlant =
     Parameters
     ----------
     vessel : Vessel
-        The vessel.
+        Its data give the plant (by name) and the wave excitation.
     scenario : Scenario
-        Sea, speed, duration, seed, integration step.
+        The sea and record whose forcing is synthesised; its speed and step.
     plant : str or LinearPlant
-        ``"memory"`` (Cummins, frequency-dependent), ``"constant"`` (paper eq. 5) or a plant object.
+        A name of :data:`ridecontrol.simulation.plant.PLANT_KINDS`, or the plant itself.
     coefficients : HeavePitchCoefficients, optional
-        Nominal constant coefficients; default: at the peak of the encounter spectrum.
+        Recorded in the result (and flown by the ``constant`` plant); default: at the
+        peak of the encounter spectrum.
     true_coefficients : HeavePitchCoefficients, optional
-        Coefficients of the flown ``constant`` plant where they differ from the nominal ones.
+        Flown by the ``constant`` plant instead of ``coefficients`` (robustness studies).
 
     Returns
     -------

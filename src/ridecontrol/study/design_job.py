@@ -104,13 +104,13 @@ def design_controller(vessel: Vessel, speed: float, sea_state: SeaState, spectru
     Parameters
     ----------
     vessel : Vessel
-        The vessel.
+        Its coefficients at the design encounter frequency and its actuator layout are designed on.
     speed : float
-        Full-scale speed [m/s].
+        Design speed, full scale [m/s].
     sea_state : SeaState
-        Full-scale design sea.
+        Design sea, full scale: it sets the disturbance band and the design frequency.
     spectrum : str
-        Wave spectrum name.
+        Wave spectrum name (:data:`ridecontrol.waves.spectra.SPECTRA`).
     settings : DesignSettings
         Kind and tuning.
 

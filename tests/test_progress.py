@@ -51,7 +51,7 @@ def test_progress_records_become_one_bar_per_task_and_messages_become_lines(cli_
     log_progress(logger, "other task", 2, 2)
     out, err = capfd.readouterr()
     assert out == ""
-    assert "test task" in err and "/4 [" in err and "other task" in err
+    assert "test task: 100%" in err and "4/4 [" in err and "other task: 100%" in err and "2/2 [" in err
     assert "a message for the user\n" in err and "a detail" not in err
 
 

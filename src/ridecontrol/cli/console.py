@@ -71,7 +71,10 @@ class MessageLines(logging.Handler):
 
 
 class ProgressBars(logging.Handler):
-    """Draw the progress records of each task as one tqdm bar on stderr; other records are ignored."""
+    """Draw the progress records of each task as one tqdm bar on stderr; other records are ignored.
+
+    A bar is closed, showing its final count, when its task reports ``done == total``.
+    """
 
     def __init__(self) -> None:
         super().__init__(level=logging.DEBUG)
@@ -92,9 +95,9 @@ class ProgressBars(logging.Handler):
         if bar is None or bar.total != progress.total:
             if bar is not None:
                 bar.close()
+            # A finished bar stays on screen (its final count is the task's record); big counts read 180k.
             bar = self._bars[progress.task] = tqdm(total=progress.total, desc=progress.task, file=sys.stderr,
-                                                   leave=False, dynamic_ncols=True,
-                                                   unit_scale=progress.total >= 10_000)  # 180k steps, 8 cases
+                                                   dynamic_ncols=True, unit_scale=progress.total >= 10_000)
         bar.update(progress.done - bar.n)
         if progress.done >= progress.total:
             self._bars.pop(progress.task).close()

@@ -33,7 +33,7 @@ from ..model.statespace import HeavePitchCoefficients
 from ..progress import log_progress, progress_stride
 from ..robust.design import closed_loop_matrix
 from ..vessel.vessel import Vessel
-from .plant import MEASURED_STATES, FirstOrderHold, LinearPlant, propagate_linear
+from .plant import MEASURED_STATES, LinearPlant, first_order_hold, propagate_linear
 from .response import wave_response
 from .scenario import Scenario
 
@@ -293,7 +293,7 @@ def _run_loop(plant: LinearPlant, wave_states: np.ndarray, controller: LinearCon
     actuators = allocator.actuators if allocator is not None else controller.actuators
     n = wave_states.shape[0]
     every = settings.steps_per_control(dt)
-    hold = FirstOrderHold.zero_order(plant.a, plant.b_control, dt)
+    hold = first_order_hold(plant.a, plant.b_control, dt).held_constant()
     phi, gamma = hold.phi, hold.gamma0
     lift_phi, lift_gamma = _lifted(phi, gamma, every)
     decide = _decision_rule(controller, allocator, settings, actuators.force_moment_of(*settings.rest_angles))

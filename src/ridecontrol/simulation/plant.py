@@ -50,12 +50,12 @@ class LinearPlant:
 
     @classmethod
     def from_coefficients(cls, coeffs: HeavePitchCoefficients) -> "LinearPlant":
-        """The constant-coefficient model of paper eq. 5.
+        """The constant-coefficient model of paper eq. 5 (:func:`ridecontrol.model.statespace.state_space_matrices`).
 
         Parameters
         ----------
         coeffs : HeavePitchCoefficients
-            Coefficients at the design encounter frequency.
+            Added mass, damping and stiffness frozen at one encounter frequency.
 
         Returns
         -------
@@ -189,18 +189,8 @@ class FirstOrderHold:
     gamma1: np.ndarray
     dt: float
 
-    @classmethod
-    def zero_order(cls, a: np.ndarray, b: np.ndarray, dt: float) -> "FirstOrderHold":
-        """The hold of an input constant over each step, ``x[k+1] = Φ x[k] + Γ v[k]`` (``Γ1 = 0``).
-
-        Parameters
-        ----------
-        a : ndarray, shape (n, n)
-            State matrix.
-        b : ndarray, shape (n, m)
-            Input matrix.
-        dt : float
-            Step [s].
+    def held_constant(self) -> "FirstOrderHold":
+        """The same system with its input held constant over each step: ``x[k+1] = Φ x[k] + Γ v[k]``.
 
         Returns
         -------
@@ -208,9 +198,8 @@ class FirstOrderHold:
             ``gamma0 = Γ``, ``gamma1 = 0``.
         """
         # An input held constant is the linear-between-samples case with equal end values: Γ = Γ0 + Γ1.
-        hold = first_order_hold(a, b, dt)
-        gamma = hold.gamma0 + hold.gamma1
-        return cls(phi=hold.phi, gamma0=gamma, gamma1=np.zeros_like(gamma), dt=dt)
+        gamma = self.gamma0 + self.gamma1
+        return FirstOrderHold(phi=self.phi, gamma0=gamma, gamma1=np.zeros_like(gamma), dt=self.dt)
 
 
 def first_order_hold(a: np.ndarray, b: np.ndarray, dt: float) -> FirstOrderHold:
@@ -246,7 +235,7 @@ def first_order_hold(a: np.ndarray, b: np.ndarray, dt: float) -> FirstOrderHold:
 
 
 def zero_order_hold(a: np.ndarray, b: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """Φ and Γ of :meth:`FirstOrderHold.zero_order`: ``x[k+1] = Φ x[k] + Γ v[k]`` for v held over each step.
+    """Φ and Γ of :meth:`FirstOrderHold.held_constant`: ``x[k+1] = Φ x[k] + Γ v[k]`` for v held over each step.
 
     Parameters
     ----------
@@ -262,7 +251,7 @@ def zero_order_hold(a: np.ndarray, b: np.ndarray, dt: float) -> tuple[np.ndarray
     phi, gamma : ndarray
         The discrete matrices.
     """
-    hold = FirstOrderHold.zero_order(a, b, dt)
+    hold = first_order_hold(a, b, dt).held_constant()
     return hold.phi, hold.gamma0
 
 

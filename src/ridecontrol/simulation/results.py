@@ -43,9 +43,9 @@ def motion_dataset(vessel: Vessel, scenario: Scenario, coeffs: HeavePitchCoeffic
     Parameters
     ----------
     vessel : Vessel
-        The vessel.
+        Its name and bow/transom positions go into the attributes.
     scenario : Scenario
-        The scenario.
+        Its sea, speed and record go into the attributes.
     coeffs : HeavePitchCoefficients
         Constant coefficients used.
     forcing : WaveForcing

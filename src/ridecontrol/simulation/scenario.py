@@ -122,7 +122,7 @@ def wave_forcing(vessel: Vessel, scenario: Scenario) -> WaveForcing:
     vessel : Vessel
         The vessel (provides excitation per unit amplitude).
     scenario : Scenario
-        The scenario.
+        Sea, speed, record length, step and seed of the realisation.
 
     Returns
     -------
@@ -147,9 +147,9 @@ def design_coefficients(vessel: Vessel, scenario: Scenario) -> HeavePitchCoeffic
     Parameters
     ----------
     vessel : Vessel
-        The vessel.
+        Whose hydrodynamic data are frozen.
     scenario : Scenario
-        The scenario.
+        Its speed and :meth:`Scenario.encounter_omega_for_design` fix the coefficients.
 
     Returns
     -------
@@ -189,9 +189,9 @@ def flown_plant(vessel: Vessel, scenario: Scenario, kind: str = "memory",
     Parameters
     ----------
     vessel : Vessel
-        The vessel.
+        Whose data the plant is built from.
     scenario : Scenario
-        The scenario (its speed; its design frequency for the constant plant).
+        Its speed; its design frequency for the constant plant.
     kind : str
         One of :data:`ridecontrol.simulation.plant.PLANT_KINDS`.
     coefficients : HeavePitchCoefficients, optional

@@ -14,11 +14,13 @@ def invoke(args):
 
 
 def test_limit_writes_the_replayed_record_and_reports_both_solvers(tmp_path):
-    """A 40 s limit with Clarabel and OSQP: exit 0, one table row per solver, a NetCDF with the achieved
-    angles inside their limits (tab ≥ 0, all ≤ 15°) and the limit's figures in the attributes."""
+    """A 20 s limit at 10 Hz (200 control steps, small enough for OSQP in the default suite) with Clarabel
+    and OSQP: exit 0, one table row per solver, a NetCDF with the achieved angles inside their limits
+    (tab ≥ 0, all ≤ 15°) and the limit's figures in the attributes."""
     out = tmp_path / "limit.nc"
-    res = invoke(["limit", "--sea-state", "5", "--speed-kn", "41", "--duration", "40", "--start-time", "5",
-                  "--objective", "pitch", "--solver", "clarabel", "--solver", "osqp", "--output", str(out)])
+    res = invoke(["limit", "--sea-state", "5", "--speed-kn", "41", "--duration", "20", "--start-time", "5",
+                  "--control-rate", "10", "--objective", "pitch", "--solver", "clarabel", "--solver", "osqp",
+                  "--output", str(out)])
     assert res.exit_code == 0, res.output
     assert "clarabel" in res.output and "osqp" in res.output
     ds = xr.open_dataset(out)

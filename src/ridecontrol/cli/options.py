@@ -9,6 +9,7 @@ from pathlib import Path
 
 import click
 
+from ..actuators.servo import DEFAULT_TIME_CONSTANT
 from ..constants import KNOT
 from ..errors import InputError, require_range
 from ..scaling import FroudeScale
@@ -17,7 +18,18 @@ from ..waves.spectra import SPECTRA, SeaState, nato_sea_state
 
 
 def sea_options(func):
-    """Decorate a click command with the sea-state and speed options."""
+    """Decorate a click command with the vessel, sea-state and speed options (read by :func:`resolve_sea_input`).
+
+    Parameters
+    ----------
+    func : callable
+        The command function.
+
+    Returns
+    -------
+    callable
+        The function with the options attached.
+    """
     options = [
         click.option("--vessel", "vessel_name", default="wpc86", show_default=True,
                      help="Built-in vessel name or hydrodynamic NetCDF file."),
@@ -238,8 +250,6 @@ def servo_nyquist_rate(scale: FroudeScale) -> float:
     float
         The rate [Hz].
     """
-    from ..actuators.servo import DEFAULT_TIME_CONSTANT
-
     return 1.0 / (math.pi * scale.time_to_model(DEFAULT_TIME_CONSTANT))
 
 

@@ -12,7 +12,8 @@ import click
 from ..errors import require_range
 from ..hydro.analysis import hydro_summary
 from ..hydro.build import BuildSettings, build_hydro_dataset
-from ..hydro.dataset import load_hydro_dataset, save_hydro_dataset
+from ..hydro.dataset import save_hydro_dataset
+from ..vessel.checks import load_vessel_data
 from ..io import output_set
 from ..model.particulars import WPC86
 from .options import output_file_path, record_memory_limit
@@ -87,6 +88,6 @@ def build(output: str, coarse: bool, panel_size: float | None, hull_interaction:
 @click.argument("path", type=click.Path(dir_okay=False))
 def check(path: str) -> None:
     """Validate the hydrodynamic data file PATH and print its summary."""
-    ds = load_hydro_dataset(path)
+    ds = load_vessel_data(path)
     click.echo(f"{path}: valid ({ds.attrs.get('source', '?')})")
     click.echo(hydro_summary(ds))

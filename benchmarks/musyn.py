@@ -50,8 +50,8 @@ import control  # noqa: E402
 import numpy as np  # noqa: E402
 
 from ridecontrol.io import write_text  # noqa: E402
-from ridecontrol.robust.hinf import closed_loop_spectral_abscissa, lower_lft  # noqa: E402
-from ridecontrol.robust.lft import freqresp  # noqa: E402
+from ridecontrol.robust.freqresp import freqresp  # noqa: E402
+from ridecontrol.robust.hinf import closed_loop_spectral_abscissa  # noqa: E402
 from ridecontrol.robust.musyn import musyn  # noqa: E402
 from ridecontrol.robust.mussv import mussv  # noqa: E402
 
@@ -150,7 +150,7 @@ def run_ours(P: control.StateSpace) -> dict:
 
 def check_controller(P: control.StateSpace, K: control.StateSpace) -> dict:
     """Closed-loop spectral abscissa and μ bounds of ``F_l(P, K)`` on the dense grid."""
-    N = lower_lft(P, K, 2, 2)
+    N = P.lft(K, 2, 2)
     alpha = closed_loop_spectral_abscissa(N)
     mu = mussv(freqresp(N, CHECK_GRID), BLOCKS)
     return {"order": int(K.nstates), "max_re": alpha, "stable": bool(alpha < 0.0),

@@ -123,6 +123,18 @@ class BlockStructure:
         """The complex blocks, in order."""
         return tuple(b for b in self.blocks if not b.is_real)
 
+    def pairs(self) -> np.ndarray:
+        """The structure back in MATLAB convention, one ``[a, b]`` row per block.
+
+        Returns
+        -------
+        ndarray, shape (n_blocks, 2)
+            ``[-k, 0]`` real, ``[k, 0]`` repeated complex, ``[r, c]`` full complex
+            (a 1×1 complex scalar as ``[1, 1]``).
+        """
+        return np.array([[-b.rows, 0] if b.is_real else [b.rows, 0 if b.kind is BlockKind.COMPLEX_REPEATED else b.cols]
+                         for b in self.blocks], dtype=int)
+
     def assemble(self, parts: Sequence[np.ndarray]) -> np.ndarray:
         """Assemble ``Δ = blockdiag(parts)`` of shape ``(..., m, n)``.
 
@@ -172,12 +184,12 @@ class BlockStructure:
         Parameters
         ----------
         delta : ndarray
-            Array of shape ``(..., m, n)``.
+            A perturbation (or a stack of them) in the ``(..., m, n)`` layout.
 
         Returns
         -------
         ndarray
-            Shape ``(...,)``: max-abs deviation.
+            Max-abs deviation per perturbation, shape ``(...,)``.
         """
         delta = np.asarray(delta)
         mask = np.ones((self.m, self.n), dtype=bool)
@@ -216,11 +228,14 @@ def parse_blocks(blocks: Sequence[Sequence[int]] | np.ndarray) -> BlockStructure
         If ``blocks`` is empty, not a list of integer pairs, or has an entry outside
         the three allowed forms.
     """
-    arr = np.asarray(blocks)
+    try:
+        arr = np.asarray(blocks, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise InputError("blocks", f"must be a sequence of [a, b] integer pairs: {err}") from err
     if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] == 0:
         raise InputError("blocks", f"must be a non-empty sequence of [a, b] integer pairs, "
                                    f"got shape {arr.shape}")
-    if not np.all(np.isfinite(arr.astype(float))) or not np.all(arr == np.round(arr)):
+    if not np.all(np.isfinite(arr)) or not np.all(arr == np.round(arr)):
         raise InputError("blocks", "entries must be integers")
     out: list[Block] = []
     row = col = 0

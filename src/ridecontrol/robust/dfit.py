@@ -33,8 +33,10 @@ from dataclasses import dataclass
 
 import control
 import numpy as np
+from scipy.interpolate import PchipInterpolator
+from scipy.signal import fftconvolve
 
-from ridecontrol.errors import InputError
+from ..errors import InputError
 
 __all__ = ["DScaleFit", "fit_dscale", "minimum_phase_phase"]
 
@@ -120,8 +122,6 @@ def minimum_phase_phase(omega: np.ndarray, magnitude: np.ndarray, *, step: float
     pad = pad_decades * np.log(10.0)
     u = np.arange(u_data[0] - pad, u_data[-1] + pad + step, step)
     # Shape-preserving cubic inside the data (a smooth slope), constant beyond the ends.
-    from scipy.interpolate import PchipInterpolator
-
     L = PchipInterpolator(u_data, L_data, extrapolate=False)(u)
     L[u < u_data[0]] = L_data[0]
     L[u > u_data[-1]] = L_data[-1]
@@ -138,8 +138,6 @@ def minimum_phase_phase(omega: np.ndarray, magnitude: np.ndarray, *, step: float
 
 def _conv_same(slope: np.ndarray, kernel: np.ndarray, n: int) -> np.ndarray:
     """``out[i] = Σ_j slope[j] kernel[i − j + n − 1]`` via FFT."""
-    from scipy.signal import fftconvolve
-
     full = fftconvolve(slope, kernel, mode="full")
     return full[n - 1: 2 * n - 1]
 
@@ -258,8 +256,6 @@ def _groups(roots: np.ndarray) -> list[np.ndarray]:
 
 def _cascade(gain: float, zeros: np.ndarray, poles: np.ndarray) -> control.StateSpace:
     """State-space cascade of biproper sections times ``gain``."""
-    from ridecontrol.robust.lft import _series
-
     zg, pg = _groups(zeros), _groups(poles)
     # Pair sections of equal degree; both lists have the same number of degree-1 groups.
     z2 = [g for g in zg if g.size == 2]
@@ -268,7 +264,7 @@ def _cascade(gain: float, zeros: np.ndarray, poles: np.ndarray) -> control.State
     p1 = [g for g in pg if g.size == 1]
     sys = control.StateSpace(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[gain]])
     for zn, pd in list(zip(z2, p2)) + list(zip(z1, p1)):
-        sys = _series(sys, _section(zn, pd))
+        sys = control.series(sys, _section(zn, pd))
     return sys
 
 

@@ -37,8 +37,7 @@ import numpy as np
 
 from .blocks import BlockStructure
 from .dfit import DScaleFit, fit_dscale
-from .hinf import lower_lft
-from .lft import block_diagonal, scale_plant
+from .interconnect import closed_loop, identity, scale_plant
 from .mussv import MuResult
 
 __all__ = ["CentreFit", "GTransform", "disc_centres", "fit_centres", "transform_response", "transformed_plant",
@@ -349,19 +348,15 @@ def transformed_plant(P: control.StateSpace, nmeas: int, ncon: int, transform: G
     Bq = np.hstack([B, B[:, :nw]])
     Cq = np.vstack([C, C[:nz]])
     Dq = np.vstack([np.hstack([D, D[:, :nw]]), np.hstack([D[:nz], D[:nz, :nw]])])
-    closed = lower_lft(control.ss(A, Bq, Cq, Dq), _centre_system(transform, nz, nw), nz, nw)
-    return scale_plant(closed, _radius_system(transform, nz), _identity(nw), nmeas, ncon)
-
-
-def _identity(n: int) -> control.StateSpace:
-    return control.StateSpace(np.zeros((0, 0)), np.zeros((0, n)), np.zeros((n, 0)), np.eye(n))
+    closed = closed_loop(control.ss(A, Bq, Cq, Dq), _centre_system(transform, nz, nw), nz, nw)
+    return scale_plant(closed, _radius_system(transform, nz), identity(nw), nmeas, ncon)
 
 
 def _centre_system(transform: GTransform, nz: int, nw: int) -> control.StateSpace:
     """``C(s)`` from ``z`` (nz) to ``w`` (nw): ``c_i`` at (row_start_i, col_start_i)."""
     blocks = scalar_real_blocks(transform.structure)
     parts = [transform.centres.block_system(i) for i in range(len(blocks))]
-    diag = block_diagonal(parts)
+    diag = control.append(*parts)
     B = np.zeros((diag.nstates, nz))
     Cm = np.zeros((nw, diag.nstates))
     Dm = np.zeros((nw, nz))
@@ -376,8 +371,8 @@ def _centre_system(transform: GTransform, nz: int, nw: int) -> control.StateSpac
 def _radius_system(transform: GTransform, nz: int) -> control.StateSpace:
     """``diag(R_i(s))`` on the real channels' outputs, identity elsewhere."""
     blocks = {b.col_start: i for i, b in enumerate(scalar_real_blocks(transform.structure))}
-    one = _identity(1)
-    return block_diagonal([transform.radii[blocks[j]].system if j in blocks else one for j in range(nz)])
+    one = identity(1)
+    return control.append(*(transform.radii[blocks[j]].system if j in blocks else one for j in range(nz)))
 
 
 def g_transform(result: MuResult, mu_curve: np.ndarray, omega: np.ndarray, dense: np.ndarray, *,

@@ -26,9 +26,10 @@ import numpy as np
 import slycot
 from slycot.exceptions import SlycotArithmeticError
 
-from ridecontrol.errors import InputError, UnstableSystemError
+from ..errors import InputError, UnstableSystemError
+from .interconnect import closed_loop, spectral_abscissa
 
-__all__ = ["HinfResult", "hinf_synthesis", "lower_lft", "closed_loop_spectral_abscissa", "hinf_norm", "balance_states", "norm_below"]
+__all__ = ["HinfResult", "hinf_synthesis", "closed_loop_spectral_abscissa", "balance_states", "norm_below"]
 
 
 @dataclass(frozen=True)
@@ -61,92 +62,20 @@ class HinfResult:
     sb10ad_calls: int
 
 
-def lower_lft(P: control.StateSpace, K: control.StateSpace, nmeas: int, ncon: int) -> control.StateSpace:
-    """Lower LFT ``F_l(P, K)`` with ``u = K y`` (positive feedback), in state space.
-
-    The closed-loop state is ``[x_P, x_K]``. Well-posedness requires
-    ``I − D22 Dk`` to be invertible.
-
-    Parameters
-    ----------
-    P : control.StateSpace
-        Generalised plant with inputs ``[w, u]`` and outputs ``[z, y]``.
-    K : control.StateSpace
-        Controller from ``y`` (``nmeas``) to ``u`` (``ncon``).
-    nmeas, ncon : int
-        Number of measurements and of control inputs.
-
-    Returns
-    -------
-    control.StateSpace
-        Closed loop from ``w`` to ``z``.
-    """
-    A, B, C, D = (np.asarray(M, dtype=float) for M in (P.A, P.B, P.C, P.D))
-    nw, nz = B.shape[1] - ncon, C.shape[0] - nmeas
-    B1, B2 = B[:, :nw], B[:, nw:]
-    C1, C2 = C[:nz], C[nz:]
-    D11, D12, D21, D22 = D[:nz, :nw], D[:nz, nw:], D[nz:, :nw], D[nz:, nw:]
-    Ak, Bk, Ck, Dk = (np.asarray(M, dtype=float) for M in (K.A, K.B, K.C, K.D))
-    nk = Ak.shape[0]
-    Ak, Bk, Ck = Ak.reshape(nk, nk), Bk.reshape(nk, nmeas), Ck.reshape(ncon, nk)
-    # Solve the algebraic loop y = C2 x + D21 w + D22 u, u = Ck xk + Dk y.
-    E = np.eye(nmeas) - D22 @ Dk
-    if np.linalg.cond(E) > 1e12:
-        raise UnstableSystemError("closed loop is ill-posed: I - D22 Dk is singular")
-    Einv = np.linalg.inv(E)
-    # y = Einv (C2 x + D22 Ck xk + D21 w); u = Ck xk + Dk y
-    Yx, Yk, Yw = Einv @ C2, Einv @ D22 @ Ck, Einv @ D21
-    Ux, Uk, Uw = Dk @ Yx, Ck + Dk @ Yk, Dk @ Yw
-    Acl = np.block([[A + B2 @ Ux, B2 @ Uk], [Bk @ Yx, Ak + Bk @ Yk]])
-    Bcl = np.vstack([B1 + B2 @ Uw, Bk @ Yw])
-    Ccl = np.hstack([C1 + D12 @ Ux, D12 @ Uk])
-    Dcl = D11 + D12 @ Uw
-    return control.StateSpace(Acl, Bcl, Ccl, Dcl)
-
-
 def closed_loop_spectral_abscissa(sys: control.StateSpace) -> float:
     """Largest real part of the eigenvalues of ``sys.A`` (−inf for a static system).
 
     Parameters
     ----------
     sys : control.StateSpace
-        A closed loop formed by :func:`lower_lft`.
+        A closed loop formed by :func:`ridecontrol.robust.interconnect.closed_loop`.
 
     Returns
     -------
     float
         ``max Re λ(A)``; negative means internally stable.
     """
-    A = np.asarray(sys.A, dtype=float)
-    if A.size == 0:
-        return float("-inf")
-    return float(np.max(np.linalg.eigvals(A).real))
-
-
-def hinf_norm(sys: control.StateSpace, omega: np.ndarray) -> float:
-    """Peak of the largest singular value of ``sys(jω)`` over a frequency grid.
-
-    A lower estimate of the H∞ norm (exact at the grid points), used to check the
-    synthesis.
-
-    Parameters
-    ----------
-    sys : control.StateSpace
-        Stable system.
-    omega : array_like
-        Frequencies, rad/s.
-
-    Returns
-    -------
-    float
-        ``max_k σ̄(sys(jω_k))``, also including ω = ∞ (the D matrix).
-    """
-    from ridecontrol.robust.lft import freqresp
-
-    H = freqresp(sys, np.asarray(omega, dtype=float))
-    peak = float(np.max(np.linalg.svd(H, compute_uv=False)))
-    D = np.atleast_2d(np.asarray(sys.D, dtype=float))
-    return max(peak, float(np.linalg.norm(D, 2)) if D.size else 0.0)
+    return spectral_abscissa(sys.A)
 
 
 def _sb10ad(P: control.StateSpace, nmeas: int, ncon: int, gamma: float, job: int, gtol: float):
@@ -188,7 +117,7 @@ def _try_gamma(P: control.StateSpace, nmeas: int, ncon: int, gamma: float,
     stabilising, or (numerically broken) does not achieve ``‖F_l(P, K)‖∞ < gamma (1 + norm_slack)``."""
     try:
         K = _controller(_sb10ad(P, nmeas, ncon, gamma, job=4, gtol=0.0))
-        cl = lower_lft(P, K, nmeas, ncon)
+        cl = closed_loop(P, K, nmeas, ncon)
     except SlycotArithmeticError as err:
         if getattr(err, "info", None) in _STRUCTURAL_INFO:
             raise InputError("P", f"violates an SB10AD assumption (info {err.info}): "
@@ -300,21 +229,21 @@ def hinf_synthesis(P: control.StateSpace, nmeas: int, ncon: int, *, gamma_start:
         found = _try_gamma(P, nmeas, ncon, hi, stability_tol, gamma_tol)
     if gamma_lower_guess is not None and lo < gamma_lower_guess < hi:
         calls += 1
-        trial = _try_gamma(P, nmeas, ncon, gamma_lower_guess, stability_tol, gamma_tol)
-        if trial is None:
-            lo = gamma_lower_guess
-        else:
-            hi, found = gamma_lower_guess, trial
+        lo, hi, found = _bisection_step(P, nmeas, ncon, gamma_lower_guess, (lo, hi, found), stability_tol, gamma_tol)
     while hi - lo > gamma_tol * hi:
         mid = 0.5 * (lo + hi) if lo < 0.25 * hi else float(np.sqrt(lo * hi))
         calls += 1
-        trial = _try_gamma(P, nmeas, ncon, mid, stability_tol, gamma_tol)
-        if trial is None:
-            lo = mid
-        else:
-            hi, found = mid, trial
+        lo, hi, found = _bisection_step(P, nmeas, ncon, mid, (lo, hi, found), stability_tol, gamma_tol)
     K, cl, alpha = found
     return HinfResult(K=K, closed_loop=cl, gamma=hi, gamma_lower=lo, spectral_abscissa=alpha, sb10ad_calls=calls)
+
+
+def _bisection_step(P: control.StateSpace, nmeas: int, ncon: int, gamma: float, bracket: tuple,
+                    stability_tol: float, gamma_tol: float) -> tuple:
+    """Try ``gamma``: it becomes the new upper end (with its controller) if achieved, else the lower end."""
+    lo, hi, found = bracket
+    trial = _try_gamma(P, nmeas, ncon, gamma, stability_tol, gamma_tol)
+    return (gamma, hi, found) if trial is None else (lo, gamma, trial)
 
 
 def balance_states(P: control.StateSpace) -> control.StateSpace:

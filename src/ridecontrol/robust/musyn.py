@@ -51,22 +51,27 @@ result is the **best** internally stable iterate, never an unstable one.
 
 from __future__ import annotations
 
-import sys
+import logging
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import control
 import numpy as np
 
-from ridecontrol.errors import InputError, UnstableSystemError
-from ridecontrol.robust.dfit import DScaleFit, fit_dscale, minimum_phase_phase
-from ridecontrol.robust.hinf import closed_loop_spectral_abscissa, hinf_synthesis, lower_lft
-from ridecontrol.robust.lft import block_diagonal, freqresp, scale_plant
-from ridecontrol.robust.dgk import GTransform, g_transform, transformed_plant
-from ridecontrol.robust.mussv import MuResult, mussv
+from ..errors import InputError, UnstableSystemError
+from ..progress import log_progress
+from .blocks import parse_blocks
+from .dfit import DScaleFit, fit_dscale, minimum_phase_phase
+from .dgk import GTransform, g_transform, transformed_plant
+from .freqresp import freqresp
+from .hinf import HinfResult, closed_loop_spectral_abscissa, hinf_synthesis
+from .interconnect import closed_loop, scale_plant
+from .mussv import MuResult, mussv
 
-__all__ = ["MusynIteration", "MusynResult", "musyn", "normalise_blocks", "default_frequency_grid", "scaled_peak"]
+__all__ = ["MusynIteration", "MusynResult", "musyn", "default_frequency_grid", "scaled_peak"]
+
+logger = logging.getLogger(__name__)
 
 _REAL_MODES = ("complex-cover", "mixed")
 #: γ the first (unscaled) K-step's bisection starts from.
@@ -173,32 +178,9 @@ class MusynResult:
         return {n: np.array([getattr(h, n) for h in self.history]) for n in names}
 
 
-def normalise_blocks(blocks: Sequence[Sequence[int]]) -> np.ndarray:
-    """Validate a MATLAB-convention block structure and return it as an (nblk, 2) int array.
-
-    Parameters
-    ----------
-    blocks : sequence of (int, int)
-        ``[-k, 0]`` repeated real scalar, ``[k, 0]`` repeated complex scalar,
-        ``[r, c]`` full complex block (``[1, 0]`` and ``[1, 1]`` both a complex scalar).
-
-    Returns
-    -------
-    numpy.ndarray, shape (nblk, 2)
-    """
-    try:
-        arr = np.array(blocks, dtype=float)
-    except (TypeError, ValueError) as err:
-        raise InputError("blocks", f"must be a sequence of [int, int] pairs: {err}") from err
-    if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] == 0:
-        raise InputError("blocks", "must be a non-empty sequence of [int, int] pairs")
-    if not np.all(arr == np.round(arr)):
-        raise InputError("blocks", "entries must be integers")
-    arr = arr.astype(int)
-    for i, (r, c) in enumerate(arr):
-        if r == 0 or c < 0 or (r < 0 and c != 0):
-            raise InputError(f"blocks[{i}]", f"[{r}, {c}] is not [-k, 0], [k, 0] or [r, c] with r, c >= 1")
-    return arr
+def _block_pairs(blocks: Sequence[Sequence[int]]) -> np.ndarray:
+    """The structure as an (nblk, 2) int array, validated by the one parser (:func:`~.blocks.parse_blocks`)."""
+    return parse_blocks(blocks).pairs()
 
 
 def _block_dims(blocks: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -247,7 +229,7 @@ def _scalings(fits: Sequence[DScaleFit], rows: np.ndarray, cols: np.ndarray
     """``D_L = diag(D_i I_{c_i})`` (outputs of N) and ``D_R⁻¹ = diag(D_i⁻¹ I_{r_i})`` (inputs)."""
     left = [f.system for f, c in zip(fits, cols) for _ in range(c)]
     right_inv = [f.inverse for f, r in zip(fits, rows) for _ in range(r)]
-    return block_diagonal(left), block_diagonal(right_inv)
+    return control.append(*left), control.append(*right_inv)
 
 
 def _identity_fit() -> DScaleFit:
@@ -295,6 +277,40 @@ def scaled_peak(N_omega: np.ndarray, omega: np.ndarray, fits: Sequence[DScaleFit
     return float(np.max(np.linalg.svd(scaled, compute_uv=False)))
 
 
+@dataclass(frozen=True)
+class _Problem:
+    """The synthesis problem as the iteration uses it (validated once)."""
+
+    P: control.StateSpace
+    nmeas: int
+    ncon: int
+    grid: np.ndarray           # design grid
+    dense: np.ndarray          # denser, wider grid the fitted scalings are checked on
+    blk: np.ndarray            # the structure, MATLAB pairs
+    cover: np.ndarray          # its complex cover
+    rows: np.ndarray           # rows of each Δ block
+    cols: np.ndarray           # columns of each Δ block
+    evaluate_mixed: bool       # iterates are judged by mixed μ
+    use_g: bool                # D–G steps (real scalar blocks kept real in the K-step)
+
+
+@dataclass(frozen=True)
+class _Settings:
+    """The tuning knobs of :func:`musyn` (documented there)."""
+
+    max_iter: int
+    max_dscale_order: int
+    dscale_tol: float
+    relaxation: float
+    relaxation_slack: float
+    patience: int
+    rel_improvement: float
+    gamma_tol: float
+    weight_power: float
+    lower_points: int
+    g_candidates: int
+
+
 def _check_grid(omega: np.ndarray) -> np.ndarray:
     """Denser grid, one decade wider each side, on which fitted scalings are checked."""
     lo, hi = np.log10(omega[0]) - 1.0, np.log10(omega[-1]) + 1.0
@@ -338,9 +354,8 @@ class _DStep:
     warm: MuResult | None = None  # complex-cover analysis of the transformed loop
 
 
-def _dgk_steps(ana: _Analysis, N_omega: np.ndarray, N_dense: np.ndarray, grid: np.ndarray, dense: np.ndarray,
-              cover: np.ndarray, rows: np.ndarray, cols: np.ndarray, max_order: int, tol: float,
-              weight_power: float, warm: MuResult | None) -> list[_DStep]:
+def _dgk_steps(ana: _Analysis, N_omega: np.ndarray, N_dense: np.ndarray, problem: _Problem, settings: _Settings,
+               warm: MuResult | None) -> list[_DStep]:
     """D–G steps: fit the real blocks' disc centres and radii, then D scales of the transformed loop.
 
     One candidate per centre shrink factor (``_G_SHRINK``), sorted by ``predicted``.
@@ -350,15 +365,15 @@ def _dgk_steps(ana: _Analysis, N_omega: np.ndarray, N_dense: np.ndarray, grid: n
     controller and ``predicted`` is in those units (β × it compares with a
     complex-cover prediction).
     """
+    grid, dense = problem.grid, problem.dense
     steps: list[_DStep] = []
     for shrink in _G_SHRINK:
         transform = g_transform(ana.mixed, ana.upper, grid, dense, shrink=shrink)
         Np = transform.response(N_omega, grid)
-        res = _mussv(Np, cover, warm, lower=False)
-        dscales = np.clip(np.nan_to_num(np.asarray(res.block_scalings(), dtype=float), nan=1.0), 1e-6, 1e6)
-        fits, predicted = _select_block_scales(grid, dscales, np.asarray(res.upper, dtype=float), Np, dense,
-                                               transform.response(N_dense, dense), rows, cols, max_order, tol,
-                                               weight_power)
+        res = _mussv(Np, problem.cover, warm, lower=False)
+        fits, predicted = _select_block_scales(grid, _finite_scalings(res), np.asarray(res.upper, dtype=float), Np,
+                                               dense, transform.response(N_dense, dense), problem.rows, problem.cols,
+                                               settings.max_dscale_order, settings.dscale_tol, settings.weight_power)
         steps.append(_DStep(fits=fits, predicted=predicted, transform=transform, warm=res))
     return sorted(steps, key=lambda st: st.predicted)
 
@@ -368,24 +383,23 @@ class _Trial:
     """One K-step and the analysis of its closed loop."""
 
     step: _DStep
-    hres: object
+    hres: HinfResult
     N: control.StateSpace
     N_omega: np.ndarray
     ana: _Analysis
     alpha: float
 
 
-def _best_k_step(P: control.StateSpace, nmeas: int, ncon: int, candidates: Sequence[_DStep], it: int,
-                 gamma_tol: float, grid: np.ndarray, cover: np.ndarray, blk: np.ndarray, evaluate_mixed: bool,
-                 warm: tuple, rows: np.ndarray, cols: np.ndarray) -> _Trial:
+def _best_k_step(problem: _Problem, candidates: Sequence[_DStep], it: int, gamma_tol: float, warm: tuple) -> _Trial:
     """K-step on each candidate scaling; the internally stable loop of lowest peak μ wins.
 
     Raises the last K-step error if every candidate fails.
     """
+    P, nmeas, ncon = problem.P, problem.nmeas, problem.ncon
     best: _Trial | None = None
     error: Exception | None = None
     for step in candidates:
-        left, right_inv = _scalings(step.fits, rows, cols)
+        left, right_inv = _scalings(step.fits, problem.rows, problem.cols)
         plant = P if step.transform is None else transformed_plant(P, nmeas, ncon, step.transform)
         # The current K achieves about the predicted norm on the new scaled plant.
         guess = _FIRST_GAMMA if it == 1 else 1.02 * step.predicted
@@ -396,10 +410,10 @@ def _best_k_step(P: control.StateSpace, nmeas: int, ncon: int, candidates: Seque
         except (UnstableSystemError, InputError) as err:
             error = err
             continue
-        N = lower_lft(P, hres.K, nmeas, ncon)
-        N_omega = freqresp(N, grid)
+        N = closed_loop(P, hres.K, nmeas, ncon)
+        N_omega = freqresp(N, problem.grid)
         trial = _Trial(step=step, hres=hres, N=N, N_omega=N_omega,
-                       ana=_analyse(N_omega, cover, blk, evaluate_mixed, warm),
+                       ana=_analyse(N_omega, problem.cover, problem.blk, problem.evaluate_mixed, warm),
                        alpha=closed_loop_spectral_abscissa(N))
         if best is None or _rank(trial) < _rank(best):
             best = trial
@@ -457,12 +471,18 @@ def _analyse(N_omega: np.ndarray, cover: np.ndarray, blk: np.ndarray, evaluate_m
     """Upper bounds (complex cover and, if asked, mixed) and block scalings at every frequency."""
     res_c = _mussv(N_omega, cover, warm[0], lower=False)
     res_e = _mussv(N_omega, blk, warm[1], lower=False) if evaluate_mixed else res_c
-    # Decoupled blocks can give zero or huge scalings; keep the fits finite and well posed.
-    dscales = np.clip(np.nan_to_num(np.asarray(res_c.block_scalings(), dtype=float), nan=1.0), 1e-6, 1e6)
     return _Analysis(upper=np.asarray(res_e.upper, dtype=float), upper_complex=np.asarray(res_c.upper, dtype=float),
-                     dscales=dscales,
+                     dscales=_finite_scalings(res_c),
                      warm=(res_c, res_e if evaluate_mixed else None, None if len(warm) < 3 else warm[2]),
                      mixed=res_e if evaluate_mixed else None)
+
+
+def _finite_scalings(result: MuResult) -> np.ndarray:
+    """Block scalings of a μ analysis, clipped to [1e-6, 1e6] (NaN → 1).
+
+    Decoupled blocks can give zero or huge scalings; this keeps the fits finite and well posed.
+    """
+    return np.clip(np.nan_to_num(np.asarray(result.block_scalings(), dtype=float), nan=1.0), 1e-6, 1e6)
 
 
 def _mussv(M: np.ndarray, blocks: np.ndarray, warm_start, *, lower: bool):
@@ -496,9 +516,11 @@ def musyn(P: control.StateSpace, nmeas: int, ncon: int, blocks: Sequence[Sequenc
           max_dscale_order: int = 4, dscale_tol: float = 0.01, relaxation: float = 0.7,
           relaxation_slack: float = 0.1,
           patience: int = 4, rel_improvement: float = 1e-3, gamma_tol: float = 1e-3,
-          weight_power: float = 1.0, lower_points: int = 3, g_candidates: int = 1,
-          verbose: bool = False) -> MusynResult:
+          weight_power: float = 1.0, lower_points: int = 3, g_candidates: int = 1) -> MusynResult:
     """μ-synthesis by D–K iteration, returning the best internally stable iterate.
+
+    Each iteration is logged (INFO: γ, μ upper bound, order, time) and reported as
+    progress (:func:`ridecontrol.progress.log_progress`) on this module's logger.
 
     Parameters
     ----------
@@ -549,8 +571,6 @@ def musyn(P: control.StateSpace, nmeas: int, ncon: int, blocks: Sequence[Sequenc
         Number of frequencies (those of highest upper bound) at which each
         iterate's lower bound is computed (all iterates in one batch at the end);
         the best iterate gets the full curve.
-    verbose : bool
-        Print one progress line per iteration (γ, μ upper, order, time) to stderr.
 
     Returns
     -------
@@ -565,87 +585,123 @@ def musyn(P: control.StateSpace, nmeas: int, ncon: int, blocks: Sequence[Sequenc
         If not a single iterate gave an internally stable closed loop.
     """
     t_start = time.perf_counter()
-    blk = normalise_blocks(blocks)
+    problem = _problem(P, nmeas, ncon, blocks, omega, real, max_iter)
+    settings = _Settings(max_iter=max_iter, max_dscale_order=max_dscale_order, dscale_tol=dscale_tol,
+                         relaxation=relaxation, relaxation_slack=relaxation_slack, patience=patience,
+                         rel_improvement=rel_improvement, gamma_tol=gamma_tol, weight_power=weight_power,
+                         lower_points=lower_points, g_candidates=g_candidates)
+    _check_settings(settings)
+    search = _Search(candidates=[_DStep(fits=tuple(_identity_fit() for _ in range(problem.blk.shape[0])),
+                                        predicted=_FIRST_GAMMA)])
+    for it in range(1, max_iter + 1):
+        if not _iteration(problem, settings, search, it):
+            break
+    if search.best is None:
+        raise UnstableSystemError("no D-K iterate gave an internally stable closed loop")
+    structure = problem.blk if problem.evaluate_mixed else problem.cover
+    return _final_result(search.best, search.history, search.near_peak, problem.grid, structure, t_start)
+
+
+def _problem(P: control.StateSpace, nmeas: int, ncon: int, blocks: Sequence[Sequence[int]],
+             omega: np.ndarray | None, real: str, max_iter: int) -> _Problem:
+    """Validate the problem and derive what every iteration needs."""
+    blk = _block_pairs(blocks)
     grid = default_frequency_grid(P) if omega is None else np.asarray(omega, dtype=float).ravel()
     _check_inputs(P, nmeas, ncon, blk, real, max_iter, grid)
-    if relaxation < 0:
-        raise InputError("relaxation", f"must be >= 0, got {relaxation}")
-    if lower_points < 1:
-        raise InputError("lower_points", f"must be >= 1, got {lower_points}")
-    if g_candidates < 1:
-        raise InputError("g_candidates", f"must be >= 1, got {g_candidates}")
     rows, cols = _block_dims(blk)
-    cover = _complex_cover(blk)
     evaluate_mixed = real == "mixed" and bool(np.any(blk[:, 0] < 0))
-    use_g = evaluate_mixed and bool(np.any(blk[:, 0] == -1))
-    dense = _check_grid(grid)
+    return _Problem(P=P, nmeas=nmeas, ncon=ncon, grid=grid, dense=_check_grid(grid), blk=blk,
+                    cover=_complex_cover(blk), rows=rows, cols=cols, evaluate_mixed=evaluate_mixed,
+                    use_g=evaluate_mixed and bool(np.any(blk[:, 0] == -1)))
 
-    candidates = [_DStep(fits=tuple(_identity_fit() for _ in range(blk.shape[0])), predicted=_FIRST_GAMMA)]
-    history: list[MusynIteration] = []
-    near_peak: list[np.ndarray] = []
-    best: dict | None = None
-    previous_d: np.ndarray | None = None
-    last_mu_c = np.inf
-    warm: tuple = (None, None, None)
-    stale = 0
-    for it in range(1, max_iter + 1):
-        t0 = time.perf_counter()
-        try:
-            trial = _best_k_step(P, nmeas, ncon, candidates, it, gamma_tol, grid, cover, blk, evaluate_mixed, warm,
-                                 rows, cols)
-        except (UnstableSystemError, InputError) as err:
-            if it == 1:
-                raise
-            if verbose:
-                print(f"musyn: iteration {it}: K-step failed ({err}); stopping", file=sys.stderr)
-            break
-        hres, N, N_omega, ana, alpha = trial.hres, trial.N, trial.N_omega, trial.ana, trial.alpha
-        stable = alpha < 0.0
-        warm = ana.warm
-        mu_peak = float(ana.upper.max())
-        # Lower bounds are computed for all iterates at once at the end, where the upper is highest.
-        near_peak.append(N_omega[np.argsort(ana.upper)[-lower_points:]])
-        improved = stable and (best is None or mu_peak < best["mu"] * (1.0 - rel_improvement))
-        if stable and (best is None or mu_peak < best["mu"]):
-            best = {"iteration": it, "mu": mu_peak, "K": hres.K, "N": N, "fits": trial.step.fits,
-                    "upper": ana.upper}
-        stale = 0 if improved else stale + 1
-        if it < max_iter and stale < patience:
-            mu_c = float(ana.upper_complex.max())
-            target = _relaxed_target(ana.dscales, previous_d, relaxation if mu_c < last_mu_c else 0.0,
-                                     N_omega, grid, rows, cols, mu_c, relaxation_slack)
-            last_mu_c = mu_c
-            previous_d = ana.dscales
-            N_dense = freqresp(N, dense)
-            fits, predicted = _select_block_scales(grid, target, ana.upper_complex, N_omega, dense, N_dense,
-                                                   rows, cols, max_dscale_order, dscale_tol, weight_power)
-            candidates = [_DStep(fits=fits, predicted=predicted)]
-            if use_g:
-                steps = _dgk_steps(ana, N_omega, N_dense, grid, dense, cover, rows, cols, max_dscale_order,
-                                   dscale_tol, weight_power, warm[2])
-                warm = warm[:2] + (steps[0].warm,)
-                candidates = steps[:g_candidates]
-                if verbose:
-                    print(f"musyn: D-G step at level {steps[0].transform.beta:.4f}: current K reaches "
-                          + ", ".join(f"{c.predicted:.4f}" for c in candidates)
-                          + f" on the next scaled plants (complex-cover D step alone: {predicted:.4f})",
-                          file=sys.stderr)
-        record = MusynIteration(
-            iteration=it, gamma=hres.gamma, mu_upper=mu_peak, mu_lower=float("nan"),
-            mu_upper_complex=float(ana.upper_complex.max()), controller_order=hres.K.nstates,
-            dscale_orders=tuple(f.order for f in trial.step.fits),
-            spectral_abscissa=alpha, stable=stable, wall_time=time.perf_counter() - t0,
-            g_scaled=trial.step.transform is not None)
-        history.append(record)
-        if verbose:
-            print(f"musyn: iteration {it}: gamma={record.gamma:.4f} mu upper={record.mu_upper:.4f} "
-                  f"order={record.controller_order}{' D-G' if record.g_scaled else ''} "
-                  f"{'stable' if stable else 'UNSTABLE'} {record.wall_time:.2f}s", file=sys.stderr)
-        if stale >= patience:
-            break
-    if best is None:
-        raise UnstableSystemError("no D-K iterate gave an internally stable closed loop")
-    return _final_result(best, history, near_peak, grid, blk if evaluate_mixed else cover, t_start)
+
+def _check_settings(settings: _Settings) -> None:
+    """The settings :func:`_check_inputs` does not cover."""
+    if settings.relaxation < 0:
+        raise InputError("relaxation", f"must be >= 0, got {settings.relaxation}")
+    if settings.lower_points < 1:
+        raise InputError("lower_points", f"must be >= 1, got {settings.lower_points}")
+    if settings.g_candidates < 1:
+        raise InputError("g_candidates", f"must be >= 1, got {settings.g_candidates}")
+
+
+@dataclass
+class _Search:
+    """What the iteration carries from one K-step to the next."""
+
+    candidates: list[_DStep]                 # scalings the next K-step is run on
+    history: list[MusynIteration] = field(default_factory=list)
+    near_peak: list[np.ndarray] = field(default_factory=list)  # N(jω) where each iterate's upper bound is highest
+    best: dict | None = None                 # best internally stable iterate so far
+    previous_d: np.ndarray | None = None     # D scales of the previous iterate (over-relaxation)
+    last_mu_c: float = np.inf                # complex-cover peak of the previous iterate
+    warm: tuple = (None, None, None)         # mussv warm starts: complex cover, mixed, D–G
+    stale: int = 0                           # iterations without improvement
+
+
+def _iteration(problem: _Problem, settings: _Settings, search: _Search, it: int) -> bool:
+    """One K-step, its analysis and the next D-step; False when the iteration should stop."""
+    t0 = time.perf_counter()
+    try:
+        trial = _best_k_step(problem, search.candidates, it, settings.gamma_tol, search.warm)
+    except (UnstableSystemError, InputError) as err:
+        if it == 1:
+            raise
+        logger.info("iteration %d: K-step failed (%s); stopping", it, err)
+        return False
+    search.warm = trial.ana.warm
+    _keep_best(search, trial, it, settings)
+    if it < settings.max_iter and search.stale < settings.patience:
+        search.candidates = _next_candidates(problem, settings, search, trial)
+    record = MusynIteration(
+        iteration=it, gamma=trial.hres.gamma, mu_upper=float(trial.ana.upper.max()), mu_lower=float("nan"),
+        mu_upper_complex=float(trial.ana.upper_complex.max()), controller_order=trial.hres.K.nstates,
+        dscale_orders=tuple(f.order for f in trial.step.fits),
+        spectral_abscissa=trial.alpha, stable=trial.alpha < 0.0, wall_time=time.perf_counter() - t0,
+        g_scaled=trial.step.transform is not None)
+    search.history.append(record)
+    logger.info("iteration %d: gamma=%.4f mu upper=%.4f order=%d%s %s %.2fs", it, record.gamma, record.mu_upper,
+                record.controller_order, " D-G" if record.g_scaled else "",
+                "stable" if record.stable else "UNSTABLE", record.wall_time)
+    log_progress(logger, "D-K iteration", it, settings.max_iter)
+    return search.stale < settings.patience
+
+
+def _keep_best(search: _Search, trial: _Trial, it: int, settings: _Settings) -> None:
+    """Remember the iterate if it is the best stable one; count iterations without improvement."""
+    stable = trial.alpha < 0.0
+    mu_peak = float(trial.ana.upper.max())
+    # Lower bounds are computed for all iterates at once at the end, where the upper is highest.
+    search.near_peak.append(trial.N_omega[np.argsort(trial.ana.upper)[-settings.lower_points:]])
+    best = search.best
+    improved = stable and (best is None or mu_peak < best["mu"] * (1.0 - settings.rel_improvement))
+    if stable and (best is None or mu_peak < best["mu"]):
+        search.best = {"iteration": it, "mu": mu_peak, "K": trial.hres.K, "N": trial.N, "fits": trial.step.fits,
+                       "upper": trial.ana.upper}
+    search.stale = 0 if improved else search.stale + 1
+
+
+def _next_candidates(problem: _Problem, settings: _Settings, search: _Search, trial: _Trial) -> list[_DStep]:
+    """D-step (and, with real blocks kept real, D–G steps) from the current iterate's analysis."""
+    ana, N_omega = trial.ana, trial.N_omega
+    mu_c = float(ana.upper_complex.max())
+    target = _relaxed_target(ana.dscales, search.previous_d, settings.relaxation if mu_c < search.last_mu_c else 0.0,
+                             N_omega, problem.grid, problem.rows, problem.cols, mu_c, settings.relaxation_slack)
+    search.last_mu_c = mu_c
+    search.previous_d = ana.dscales
+    N_dense = freqresp(trial.N, problem.dense)
+    fits, predicted = _select_block_scales(problem.grid, target, ana.upper_complex, N_omega, problem.dense, N_dense,
+                                           problem.rows, problem.cols, settings.max_dscale_order,
+                                           settings.dscale_tol, settings.weight_power)
+    if not problem.use_g:
+        return [_DStep(fits=fits, predicted=predicted)]
+    steps = _dgk_steps(ana, N_omega, N_dense, problem, settings, search.warm[2])
+    search.warm = search.warm[:2] + (steps[0].warm,)
+    candidates = steps[:settings.g_candidates]
+    logger.info("D-G step at level %.4f: current K reaches %s on the next scaled plants (complex-cover D step "
+                "alone: %.4f)", steps[0].transform.beta, ", ".join(f"{c.predicted:.4f}" for c in candidates),
+                predicted)
+    return candidates
 
 
 def _final_result(best: dict, history: list[MusynIteration], near_peak: list[np.ndarray], grid: np.ndarray,
@@ -656,8 +712,6 @@ def _final_result(best: dict, history: list[MusynIteration], near_peak: list[np.
     iterate's lower bound computed at its few frequencies of highest upper bound is a
     valid peak lower bound at a fraction of the cost of the whole grid.
     """
-    from dataclasses import replace
-
     k = grid.size
     stack = np.concatenate([freqresp(best["N"], grid)] + near_peak, axis=0)
     res = _mussv(stack, structure, None, lower=True)

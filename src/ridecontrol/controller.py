@@ -29,14 +29,16 @@ import xarray as xr
 
 from .errors import DataFileError, InputError
 from .io import write_netcdf
+from .model.dofs import CONTROL_INPUTS, MOTIONS
 
-__all__ = ["CONTROLLER_KINDS", "LinearController", "load_controller"]
+__all__ = ["CONTROLLER_KINDS", "DEMANDS", "MEASUREMENTS", "LinearController", "load_controller"]
 
-CONTROLLER_KINDS: tuple[str, ...] = ("mu", "hinf", "pd", "pid", "limit")
+CONTROLLER_KINDS: tuple[str, ...] = ("mu", "pd", "pid", "limit")
 """Allowed values of :attr:`LinearController.kind` (``limit``: the zero-gain stand-in of a replayed schedule)."""
 
-MEASUREMENTS: tuple[str, str] = ("heave", "pitch")
-DEMANDS: tuple[str, str] = ("F_u", "M_u")
+#: The controller's inputs and outputs (the file's ``measurement`` and ``demand`` coordinates).
+MEASUREMENTS: tuple[str, str] = MOTIONS
+DEMANDS: tuple[str, str] = CONTROL_INPUTS
 _MEASUREMENT_UNITS = "m, rad"
 _DEMAND_UNITS = "N, N m"
 _FORMAT = "ridecontrol.LinearController/1"
@@ -102,7 +104,7 @@ class LinearController:
         return np.linalg.eigvals(a) if a.size else np.zeros(0, dtype=complex)
 
     def frequency_response(self, omega: np.ndarray) -> np.ndarray:
-        """``K(jω)`` on a frequency grid.
+        """``K(jω)`` on a frequency grid, evaluated by python-control.
 
         Parameters
         ----------
@@ -114,11 +116,9 @@ class LinearController:
         ndarray, shape (n, 2, 2)
             ``K[i, demand, measurement]``.
         """
-        a, b, c, d = self.matrices
         w = np.atleast_1d(np.asarray(omega, dtype=float))
-        eye = np.eye(a.shape[0])
-        return np.array([c @ np.linalg.solve(1j * wi * eye - a, b) + d if a.size else d.astype(complex)
-                         for wi in w])
+        response = np.asarray(self.system(1j * w, squeeze=False), dtype=complex)
+        return np.moveaxis(response, -1, 0)  # python-control puts frequency last
 
     def discretize(self, dt: float, method: str = "tustin") -> control.StateSpace:
         """Discrete-time equivalent at a fixed control step.
@@ -188,17 +188,17 @@ class LinearController:
 
 
 def load_controller(path: str | os.PathLike[str]) -> LinearController:
-    """Read a controller written by :meth:`LinearController.save`.
+    """Read a controller back from the NetCDF layout of :meth:`LinearController.save`.
 
     Parameters
     ----------
     path : path-like
-        NetCDF file.
+        The controller file (any name; the ``format`` attribute identifies it).
 
     Returns
     -------
     LinearController
-        The controller.
+        The controller, with its name, kind and design metadata.
 
     Raises
     ------

@@ -17,13 +17,21 @@ tuning knob.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
+import control
 import numpy as np
-from scipy.optimize import minimize
+from scipy.optimize import OptimizeResult, minimize
 
 from ..controller import LinearController
 from ..errors import InputError
+from ..model.dofs import CONTROL_INPUTS, MOTIONS
+from ..model.statespace import HeavePitchCoefficients, vessel_statespace
+from ..robust.design import DesignCase, GeneralisedPlant, design_frequency_grid
+from ..robust.freqresp import freqresp
+from ..robust.interconnect import closed_loop_matrix, closed_loop_rms, spectral_abscissa
+from ..robust.weights import DisturbanceBand
 from .pid import pid_controller, pid_statespace
 
 __all__ = ["BaselineTuning", "nominal_objective", "tune_baseline", "tune_baseline_rms"]
@@ -48,16 +56,19 @@ class BaselineTuning:
     evaluations: int
 
 
-def _nominal_blocks(gp, omega: np.ndarray):
-    """Frequency responses of the nominal plant blocks (Δ channels removed), scaled units."""
-    from ..robust.lft import freqresp
-    from ..uncertainty.lft import N_DELTA
+def _nominal_blocks(gp: GeneralisedPlant, omega: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Frequency responses ``P11, P12, P21, P22`` of the nominal plant (Δ channels left out), scaled units."""
+    P, nominal = gp.P, gp.nominal
+    exogenous = P.find_inputs([i for i in nominal.input_labels if i not in CONTROL_INPUTS])
+    weighted = P.find_outputs([o for o in nominal.output_labels if o not in MOTIONS])
+    controls, motions = P.find_inputs(list(CONTROL_INPUTS)), P.find_outputs(list(MOTIONS))
+    p = freqresp(P, omega)
+    return tuple(p[:, rows][:, :, cols] for rows, cols in ((weighted, exogenous), (weighted, controls),
+                                                            (motions, exogenous), (motions, controls)))
 
-    p = freqresp(gp.P, omega)[:, N_DELTA:, N_DELTA:]
-    return p[:, :4, :4], p[:, :4, 4:], p[:, 4:, :4], p[:, 4:, 4:]
 
-
-def _controller_response(kp, ki, kd, tau, omega: np.ndarray, u_scale, y_scale) -> np.ndarray:
+def _controller_response(kp: np.ndarray, ki: np.ndarray | None, kd: np.ndarray, tau: np.ndarray, omega: np.ndarray,
+                         u_scale: np.ndarray, y_scale: np.ndarray) -> np.ndarray:
     """Scaled diagonal PID response ``U⁻¹ K(jω) Y`` (shape (n, 2, 2))."""
     s = 1j * omega[:, None]
     k = -(kp[None, :] + kd[None, :] * s / (tau[None, :] * s + 1.0))
@@ -69,7 +80,7 @@ def _controller_response(kp, ki, kd, tau, omega: np.ndarray, u_scale, y_scale) -
     return out
 
 
-def nominal_objective(gp, controller: LinearController, omega: np.ndarray) -> float:
+def nominal_objective(gp: GeneralisedPlant, controller: LinearController, omega: np.ndarray) -> float:
     """Peak σ̄ over ``omega`` of the weighted nominal closed loop ``[d̂, n̂] → [e_p, e_u]``.
 
     Parameters
@@ -86,12 +97,7 @@ def nominal_objective(gp, controller: LinearController, omega: np.ndarray) -> fl
     float
         ``max_ω σ̄(N(jω))`` (``inf`` if the nominal loop is unstable).
     """
-    from ..robust.design import closed_loop_matrix
-    from ..model.statespace import state_space_matrices
-
-    a, _, b = state_space_matrices(gp.box.nominal)
-    c = np.hstack([np.zeros((2, 2)), np.eye(2)])
-    if np.linalg.eigvals(closed_loop_matrix(a, b, c, controller.system)).real.max() >= 0:
+    if spectral_abscissa(closed_loop_matrix(*_control_loop(gp.box.nominal), controller.system)) >= 0:
         return math.inf
     p11, p12, p21, p22 = _nominal_blocks(gp, omega)
     # Scaled controller U⁻¹ K Y of the scaled plant.
@@ -99,15 +105,20 @@ def nominal_objective(gp, controller: LinearController, omega: np.ndarray) -> fl
     return _peak(p11, p12, p21, p22, k)
 
 
-def _instability_penalty(a: np.ndarray, b: np.ndarray, c: np.ndarray, sys) -> float:
-    """0 if the loop ``u = K y`` on ``(a, b, c)`` is stable (margin 1e-6), else a penalty above any stable objective."""
-    from ..robust.design import closed_loop_matrix
+def _control_loop(coefficients: HeavePitchCoefficients) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(A, B_u, C_y)`` of the vessel from the control inputs to the measured motions."""
+    G = vessel_statespace(coefficients)[list(MOTIONS), list(CONTROL_INPUTS)]
+    return G.A, G.B, G.C
 
-    abscissa = np.linalg.eigvals(closed_loop_matrix(a, b, c, sys)).real.max()
+
+def _instability_penalty(loop: tuple[np.ndarray, np.ndarray, np.ndarray], K: control.StateSpace) -> float:
+    """0 if ``u = K y`` on ``loop = (A, B_u, C_y)`` is stable (margin 1e-6), else a penalty above any stable objective."""
+    abscissa = spectral_abscissa(closed_loop_matrix(*loop, K))
     return 0.0 if abscissa < -1e-6 else 1e6 * (1.0 + abscissa)
 
 
-def _best_of_starts(objective, starts, max_evaluations: int, fatol: float):
+def _best_of_starts(objective: Callable[[np.ndarray], float], starts: list[np.ndarray], max_evaluations: int,
+                    fatol: float) -> OptimizeResult:
     """Nelder–Mead from each start; the best result."""
     best = None
     for x0 in starts:
@@ -118,15 +129,90 @@ def _best_of_starts(objective, starts, max_evaluations: int, fatol: float):
     return best
 
 
-def _peak(p11, p12, p21, p22, k) -> float:
+def _peak(p11: np.ndarray, p12: np.ndarray, p21: np.ndarray, p22: np.ndarray, k: np.ndarray) -> float:
     """max_ω σ̄(P11 + P12 K (I − P22 K)⁻¹ P21)."""
     eye = np.eye(2)[None]
     n = p11 + p12 @ k @ np.linalg.solve(eye - p22 @ k, p21)
     return float(np.linalg.svd(n, compute_uv=False)[:, 0].max())
 
 
-def tune_baseline(gp, kind: str = "pd", *, filter_ratio: float = 5.0, omega: np.ndarray | None = None,
-                  n_starts: int = 4, seed: int = 0, max_evaluations: int = 600,
+class _CountedObjective:
+    """An objective function that counts how often it is evaluated."""
+
+    def __init__(self, function: Callable[[np.ndarray], float]) -> None:
+        self.function = function
+        self.evaluations = 0
+
+    def __call__(self, theta: np.ndarray) -> float:
+        self.evaluations += 1
+        return self.function(theta)
+
+
+@dataclass(frozen=True)
+class _GainSearch:
+    """Log-gain parametrisation of the decoupled PD/PID law, normalised by the vessel's own coefficients.
+
+    ``k_p`` is normalised by ``C_kk``, ``k_d`` by ``B_kk`` and ``k_i`` by ``C_kk ω_e``;
+    the derivative filter is ``τ = 1/(N_f ω_e)``.
+    """
+
+    scale_p: np.ndarray
+    scale_d: np.ndarray
+    scale_i: np.ndarray
+    tau: np.ndarray
+    encounter_omega: float
+
+    @classmethod
+    def of(cls, nominal: HeavePitchCoefficients, filter_ratio: float) -> _GainSearch:
+        """The parametrisation for the nominal vessel and the filter ratio ``N_f``."""
+        if filter_ratio <= 0 or not math.isfinite(filter_ratio):
+            raise InputError("filter_ratio", f"must be > 0, got {filter_ratio!r}")
+        w_e = float(nominal.encounter_omega)
+        scale_p = np.diag(nominal.stiffness).copy()
+        return cls(scale_p=scale_p, scale_d=np.diag(nominal.damping).copy(), scale_i=scale_p * w_e,
+                   tau=np.full(2, 1.0 / (filter_ratio * w_e)), encounter_omega=w_e)
+
+    def gains(self, theta: np.ndarray, integral: bool) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
+        """``(k_p, k_i, k_d)`` of ``log10`` normalised gains (``k_i`` is None without integral action)."""
+        g = 10.0 ** np.clip(theta, -8, 4)
+        return g[0:2] * self.scale_p, g[4:6] * self.scale_i if integral else None, g[2:4] * self.scale_d
+
+    def log_gains(self, controller: LinearController) -> np.ndarray:
+        """``θ = log10`` of a PD controller's normalised ``(k_p, k_d)``."""
+        return np.log10(np.concatenate([controller.metadata["kp"] / self.scale_p,
+                                        controller.metadata["kd"] / self.scale_d]).clip(1e-8))
+
+
+def _random_starts(seed: int, n_starts: int) -> list[np.ndarray]:
+    """Unit normalised PD gains first, then seeded random ones (log10 in [−2, 1])."""
+    rng = np.random.default_rng(seed)
+    return [np.zeros(4)] + [rng.uniform(-2.0, 1.0, 4) for _ in range(max(0, n_starts - 1))]
+
+
+def _search_metadata(tuning: str, search: _GainSearch, filter_ratio: float, evaluations: int, seed: int,
+                     n_starts: int) -> dict:
+    """Metadata every tuned baseline records."""
+    return {"tuning": tuning, "filter_ratio": float(filter_ratio), "evaluations": int(evaluations),
+            "seed": int(seed), "n_starts": int(n_starts), "design_encounter_omega_rad_s": search.encounter_omega}
+
+
+def _default_grid(gp: GeneralisedPlant) -> np.ndarray:
+    """120 log points over 0.01–100 rad/s and the dense resonance band of the design grid."""
+    parameters = gp.weights.parameters
+    band = DisturbanceBand(centre=np.asarray(parameters["disturbance_centre_rad_s"], dtype=float),
+                           damping=parameters["disturbance_damping"], amplitude=parameters["disturbance_amplitude"])
+    return np.unique(np.concatenate([np.logspace(-2, 2, 120), design_frequency_grid(gp.box.nominal, band)]))
+
+
+def _polished(objective: Callable[[np.ndarray], float], best: OptimizeResult, max_evaluations: int) -> OptimizeResult:
+    """One more Nelder–Mead run from the best start, kept if it is no worse (restarts escape a collapsed simplex)."""
+    res = minimize(objective, best.x, method="Nelder-Mead",
+                   options={"maxfev": max_evaluations, "xatol": 1e-4, "fatol": 1e-6})
+    return res if res.fun <= best.fun else best
+
+
+def tune_baseline(gp: GeneralisedPlant, kind: str = "pd", *, filter_ratio: float = 5.0,
+                  omega: np.ndarray | None = None, n_starts: int = 4, seed: int = 0, max_evaluations: int = 600,
                   name: str | None = None) -> BaselineTuning:
     """Tune a PD or PID baseline by minimising the weighted nominal H∞ objective.
 
@@ -156,79 +242,43 @@ def tune_baseline(gp, kind: str = "pd", *, filter_ratio: float = 5.0, omega: np.
     BaselineTuning
         The best controller found and its objective.
     """
-    from ..model.statespace import state_space_matrices
-
     if kind not in ("pd", "pid"):
         raise InputError("kind", f"baseline must be 'pd' or 'pid', got {kind!r}")
-    if filter_ratio <= 0 or not math.isfinite(filter_ratio):
-        raise InputError("filter_ratio", f"must be > 0, got {filter_ratio!r}")
-    nominal = gp.box.nominal
-    w_e = float(nominal.encounter_omega)
-    tau = np.full(2, 1.0 / (filter_ratio * w_e))
-    if omega is None:
-        from ..robust.design import design_frequency_grid
-        from ..robust.weights import DisturbanceBand
-
-        centre = np.asarray(gp.weights.parameters["disturbance_centre_rad_s"], dtype=float)
-        band = DisturbanceBand(centre=centre, damping=gp.weights.parameters["disturbance_damping"],
-                               amplitude=gp.weights.parameters["disturbance_amplitude"])
-        grid = np.unique(np.concatenate([np.logspace(-2, 2, 120), design_frequency_grid(nominal, band)]))
-    else:
-        grid = np.asarray(omega, dtype=float)
+    search = _GainSearch.of(gp.box.nominal, filter_ratio)
+    grid = _default_grid(gp) if omega is None else np.asarray(omega, dtype=float)
     p11, p12, p21, p22 = _nominal_blocks(gp, grid)
-    a, _, b = state_space_matrices(nominal)
-    c = np.hstack([np.zeros((2, 2)), np.eye(2)])
-    scale_p = np.diag(nominal.stiffness).copy()
-    scale_d = np.diag(nominal.damping).copy()
-    scale_i = scale_p * w_e
-    evaluations = 0
+    loop = _control_loop(gp.box.nominal)
+    integral = kind == "pid"
 
-    def gains(theta: np.ndarray):
-        g = 10.0 ** np.clip(theta, -8, 4)
-        kp, kd = g[0:2] * scale_p, g[2:4] * scale_d
-        ki = g[4:6] * scale_i if kind == "pid" else None
-        return kp, ki, kd
-
-    def objective(theta: np.ndarray) -> float:
-        nonlocal evaluations
-        evaluations += 1
-        kp, ki, kd = gains(theta)
-        penalty = _instability_penalty(a, b, c, pid_statespace(kp, ki, kd, tau))
+    def peak(theta: np.ndarray) -> float:
+        kp, ki, kd = search.gains(theta, integral)
+        penalty = _instability_penalty(loop, pid_statespace(kp, ki, kd, search.tau))
         if penalty:
             return penalty
-        k = _controller_response(kp, ki, kd, tau, grid, gp.u_scale, gp.y_scale)
-        return _peak(p11, p12, p21, p22, k)
+        return _peak(p11, p12, p21, p22, _controller_response(kp, ki, kd, search.tau, grid, gp.u_scale, gp.y_scale))
 
-    rng = np.random.default_rng(seed)
-    starts = [np.zeros(4)] + [rng.uniform(-2.0, 1.0, 4) for _ in range(max(0, n_starts - 1))]
-    if kind == "pid":
+    objective = _CountedObjective(peak)
+    starts, evaluations = _random_starts(seed, n_starts), 0
+    if integral:
         # PID contains PD as k_i → 0: start from (PD optimum, small k_i) so PID is never worse.
         pd = tune_baseline(gp, "pd", filter_ratio=filter_ratio, omega=grid, n_starts=n_starts, seed=seed,
                            max_evaluations=max_evaluations)
-        pd_theta = np.log10(np.concatenate([pd.controller.metadata["kp"] / scale_p,
-                                            pd.controller.metadata["kd"] / scale_d]).clip(1e-8))
-        starts = [np.concatenate([pd_theta, [-8.0, -8.0]]), np.concatenate([pd_theta, [-3.0, -3.0]]),
-                  np.concatenate([pd_theta, [-1.5, -1.5]])]
-        evaluations += pd.evaluations
-    best = _best_of_starts(objective, starts, max_evaluations, 1e-5)
-    # Polish the best start (Nelder–Mead restarts escape a collapsed simplex).
-    res = minimize(objective, best.x, method="Nelder-Mead",
-                   options={"maxfev": max_evaluations, "xatol": 1e-4, "fatol": 1e-6})
-    if res.fun <= best.fun:
-        best = res
-    kp, ki, kd = gains(best.x)
-    label = name or f"{kind}-baseline"
-    meta = {"tuning": "min peak sigma_max of weighted nominal closed loop [d,n] -> [Wp y, Wr u] "
-                      "(Nelder-Mead on log gains)",
-            "objective_peak": float(best.fun), "filter_ratio": float(filter_ratio),
-            "evaluations": int(evaluations), "seed": int(seed), "n_starts": int(n_starts),
-            "design_encounter_omega_rad_s": w_e}
-    controller = pid_controller(kp, kd, tau, ki, name=label, metadata=meta)
+        pd_theta = search.log_gains(pd.controller)
+        starts = [np.concatenate([pd_theta, small]) for small in ([-8.0, -8.0], [-3.0, -3.0], [-1.5, -1.5])]
+        evaluations = pd.evaluations
+    best = _polished(objective, _best_of_starts(objective, starts, max_evaluations, 1e-5), max_evaluations)
+    kp, ki, kd = search.gains(best.x, integral)
+    evaluations += objective.evaluations
+    meta = {**_search_metadata("min peak sigma_max of weighted nominal closed loop [d,n] -> [Wp y, Wr u] "
+                               "(Nelder-Mead on log gains)", search, filter_ratio, evaluations, seed, n_starts),
+            "objective_peak": float(best.fun)}
+    controller = pid_controller(kp, kd, search.tau, ki, name=name or f"{kind}-baseline", metadata=meta)
     return BaselineTuning(controller=controller, objective=float(best.fun), evaluations=evaluations)
 
 
-def tune_baseline_rms(case, demand_budget: np.ndarray, *, filter_ratio: float = 5.0, n_starts: int = 6,
-                      seed: int = 0, max_evaluations: int = 800, name: str | None = None) -> BaselineTuning:
+def tune_baseline_rms(case: DesignCase, demand_budget: np.ndarray, *, filter_ratio: float = 5.0,
+                      n_starts: int = 6, seed: int = 0, max_evaluations: int = 800,
+                      name: str | None = None) -> BaselineTuning:
     """Tune a PD for the least RMS motion in the design sea with a given RMS actuator budget.
 
     This is the "fair" baseline of the comparison studies: it minimises
@@ -262,48 +312,36 @@ def tune_baseline_rms(case, demand_budget: np.ndarray, *, filter_ratio: float = 
     BaselineTuning
         The controller and its objective (the normalised mean-square motion).
     """
-    from ..robust.design import closed_loop_rms
-    from ..model.statespace import state_space_matrices
-
     if case.encounter_grid is None or case.motion_density is None:
         raise InputError("case", "needs encounter_grid and motion_density (ridecontrol.robust.design.design_case)")
     budget = np.asarray(demand_budget, dtype=float)
     if budget.shape != (2,) or np.any(~np.isfinite(budget)) or np.any(budget <= 0):
         raise InputError("demand_budget", f"expected two RMS demands > 0 (F_u N, M_u N m), got {budget.tolist()}")
     nominal = case.coefficients
-    w_e = float(nominal.encounter_omega)
-    tau = np.full(2, 1.0 / (filter_ratio * w_e))
-    a, _, b = state_space_matrices(nominal)
-    c = np.hstack([np.zeros((2, 2)), np.eye(2)])
-    scale_p, scale_d = np.diag(nominal.stiffness).copy(), np.diag(nominal.damping).copy()
-    evaluations = 0
+    search = _GainSearch.of(nominal, filter_ratio)
+    loop = _control_loop(nominal)
 
-    def gains(theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        g = 10.0 ** np.clip(theta, -8, 4)
-        return g[0:2] * scale_p, g[2:4] * scale_d
+    def pd_law(theta: np.ndarray) -> control.StateSpace:
+        kp, _, kd = search.gains(theta, integral=False)
+        return pid_statespace(kp, None, kd, search.tau)
 
-    def objective(theta: np.ndarray) -> float:
-        nonlocal evaluations
-        evaluations += 1
-        kp, kd = gains(theta)
-        sys = pid_statespace(kp, None, kd, tau)
-        penalty = _instability_penalty(a, b, c, sys)
+    def motion(theta: np.ndarray) -> float:
+        sys = pd_law(theta)
+        penalty = _instability_penalty(loop, sys)
         if penalty:
             return penalty
         rms = closed_loop_rms(nominal, sys, case.encounter_grid, case.motion_density)
         excess = np.maximum(rms["demand"] / budget - 1.0, 0.0)
         return float(np.sum(rms["ratio"] ** 2) + 1e3 * np.sum(excess**2))
 
-    rng = np.random.default_rng(seed)
-    starts = [np.zeros(4)] + [rng.uniform(-2.0, 1.0, 4) for _ in range(max(0, n_starts - 1))]
-    best = _best_of_starts(objective, starts, max_evaluations, 1e-6)
-    kp, kd = gains(best.x)
-    rms = closed_loop_rms(nominal, pid_statespace(kp, None, kd, tau), case.encounter_grid, case.motion_density)
-    meta = {"tuning": "min (sigma_heave/sigma_0)^2 + (sigma_pitch/sigma_0)^2 in the design sea, linear, subject to "
-                      "RMS demand <= budget (Nelder-Mead on log gains)",
+    objective = _CountedObjective(motion)
+    best = _best_of_starts(objective, _random_starts(seed, n_starts), max_evaluations, 1e-6)
+    kp, _, kd = search.gains(best.x, integral=False)
+    rms = closed_loop_rms(nominal, pd_law(best.x), case.encounter_grid, case.motion_density)
+    meta = {**_search_metadata("min (sigma_heave/sigma_0)^2 + (sigma_pitch/sigma_0)^2 in the design sea, linear, "
+                               "subject to RMS demand <= budget (Nelder-Mead on log gains)", search, filter_ratio,
+                               objective.evaluations, seed, n_starts),
             "objective": float(best.fun), "demand_budget": budget.tolist(), "demand_rms": rms["demand"].tolist(),
-            "predicted_ratio": rms["ratio"].tolist(), "filter_ratio": float(filter_ratio),
-            "evaluations": int(evaluations), "seed": int(seed), "n_starts": int(n_starts),
-            "design_encounter_omega_rad_s": w_e}
-    controller = pid_controller(kp, kd, tau, None, name=name or "pd-rms-baseline", metadata=meta)
-    return BaselineTuning(controller=controller, objective=float(best.fun), evaluations=evaluations)
+            "predicted_ratio": rms["ratio"].tolist()}
+    controller = pid_controller(kp, kd, search.tau, None, name=name or "pd-rms-baseline", metadata=meta)
+    return BaselineTuning(controller=controller, objective=float(best.fun), evaluations=objective.evaluations)

@@ -26,23 +26,34 @@ frequency, and closed-loop stability of every vertex of the parameter box.
 
 from __future__ import annotations
 
+import logging
 import math
 import time
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import control
 import numpy as np
 import xarray as xr
 
-from ..constants import GRAVITY
+from ..constants import GRAVITY, RHO_SEAWATER
 from ..controller import LinearController
 from ..errors import InputError, UnstableSystemError
-from ..uncertainty.lft import N_DELTA, ParameterBox, UncertainPlant, parameter_box, uncertain_plant
-from ..model.statespace import HeavePitchCoefficients
+from ..model.dofs import CONTROL_INPUTS, MOTIONS
+from ..model.statespace import HeavePitchCoefficients, vessel_statespace
+from ..uncertainty.lft import COEFFICIENT_NAMES, N_DELTA, ParameterBox, UncertainPlant, parameter_box, uncertain_plant
+from ..vessel.vessel import Vessel
+from ..waves import SeaState, encounter_frequency, encounter_jacobian, encounter_peak_frequency, make_spectrum
+from .freqresp import freqresp
+from .hinf import hinf_synthesis
+from .interconnect import (VertexCheck, closed_loop, closed_loop_matrix, closed_loop_rms, reduce_controller,
+                           spectral_abscissa, vertex_check)
+from .mussv import mussv
+from .musyn import MusynIteration, MusynResult, musyn
 from .weights import (ActuatorAuthority, DesignWeights, DisturbanceBand, actuator_authority, design_weights,
                       disturbance_band, objective_weight)
 
+# closed_loop_matrix, closed_loop_rms, reduce_controller, VertexCheck and vertex_check live in
+# ridecontrol.robust.interconnect; they are re-exported here for the callers that still import them from here.
 __all__ = [
     "DesignCase",
     "GeneralisedPlant",
@@ -56,17 +67,24 @@ __all__ = [
     "design_mu_controller",
     "generalised_plant",
     "mu_analysis",
+    "mu_peaks",
     "reduce_controller",
+    "require_positive",
     "static_gain_check",
     "static_rolloff",
     "vertex_check",
     "weighted_generalised_plant",
 ]
 
+logger = logging.getLogger(__name__)
+
 N_PERF_IN: int = 4   # d̂ (2), n̂ (2)
 N_PERF_OUT: int = 4  # e_p (2), e_u (2)
-N_MEAS: int = 2
-N_CON: int = 2
+N_MEAS: int = len(MOTIONS)
+N_CON: int = len(CONTROL_INPUTS)
+#: Signals of the Δ channels (the names :meth:`UncertainPlant.statespace` gives them).
+DELTA_INPUTS: tuple[str, ...] = tuple(f"w_{n}" for n in COEFFICIENT_NAMES)
+DELTA_OUTPUTS: tuple[str, ...] = tuple(f"z_{n}" for n in COEFFICIENT_NAMES)
 
 
 @dataclass(frozen=True)
@@ -98,7 +116,7 @@ class DesignCase:
     motion_density: np.ndarray | None = None
 
 
-def design_case(vessel, speed: float, hs: float, tp: float, *, spectrum: str = "ittc",
+def design_case(vessel: Vessel, speed: float, hs: float, tp: float, *, spectrum: str = "ittc",
                 design_omega: float | None = None, sea_state_number: int | None = None,
                 static_stiffness: bool = True) -> DesignCase:
     """Design case of a :class:`ridecontrol.vessel.vessel.Vessel` in a head sea.
@@ -132,8 +150,6 @@ def design_case(vessel, speed: float, hs: float, tp: float, *, spectrum: str = "
     DesignCase
         The case.
     """
-    from ..waves import SeaState, encounter_frequency, encounter_peak_frequency, make_spectrum
-
     vessel.check_speed(speed)
     sea = SeaState(hs=hs, tp=tp, number=sea_state_number)
     spec = make_spectrum(spectrum, sea)
@@ -147,15 +163,14 @@ def design_case(vessel, speed: float, hs: float, tp: float, *, spectrum: str = "
     omega = np.linspace(max(lo, 0.25 * sea.peak_frequency), min(hi, 4.0 * sea.peak_frequency), 600)
     rao = vessel.raos(omega, speed, coefficients=coeffs)
     we = encounter_frequency(omega, speed, g)
-    jac = 1.0 + 2.0 * omega * speed / g
     s_wave = spec(omega)
-    rao_vec = np.stack([rao["heave_rao"].values, rao["pitch_rao"].values], axis=1)
-    s_enc = s_wave / jac
+    rao_vec = np.stack([rao[f"{m}_rao"].values for m in MOTIONS], axis=1)
+    s_enc = s_wave / encounter_jacobian(omega, speed, g)
     motion_spectrum = np.abs(rao_vec) ** 2 * s_enc[:, None]
     band = disturbance_band(we, motion_spectrum)
     layout = vessel.actuator_layout
     authority = actuator_authority(speed, layout.tfoil_x, layout.tab_x, n_tfoils=layout.n_tfoils,
-                                   n_tabs=layout.n_tabs, rho=float(getattr(vessel, "rho", 1025.0)))
+                                   n_tabs=layout.n_tabs, rho=float(getattr(vessel, "rho", RHO_SEAWATER)))
     description = {"vessel": str(getattr(vessel, "name", "vessel")), "speed_ms": float(speed),
                    "hs_m": float(hs), "tp_s": float(tp), "sea_state": sea_state_number,
                    "spectrum": spectrum, "design_encounter_omega_rad_s": float(w_design),
@@ -165,7 +180,20 @@ def design_case(vessel, speed: float, hs: float, tp: float, *, spectrum: str = "
 
 
 def require_positive(field: str, value: float) -> float:
-    """Return ``value`` if it is a finite number > 0, else raise InputError."""
+    """Return ``value`` if it is a finite number > 0, else raise InputError.
+
+    Parameters
+    ----------
+    field : str
+        Name of the input, for the error message.
+    value : float
+        The number to check.
+
+    Returns
+    -------
+    float
+        ``value`` as a float.
+    """
     v = float(value)
     if not math.isfinite(v) or v <= 0:
         raise InputError(field, f"must be > 0, got {value!r}")
@@ -207,8 +235,8 @@ class GeneralisedPlant:
     def nominal(self) -> control.StateSpace:
         """The plant without the Δ channels (Δ = 0): inputs ``[d̂, n̂, ũ]``, outputs ``[e_p, e_u, ỹ]``."""
         P = self.P
-        return control.ss(P.A, np.asarray(P.B)[:, N_DELTA:], np.asarray(P.C)[N_DELTA:],
-                          np.asarray(P.D)[N_DELTA:, N_DELTA:])
+        return P[[o for o in P.output_labels if o not in DELTA_OUTPUTS],
+                 [i for i in P.input_labels if i not in DELTA_INPUTS]]
 
     @property
     def blocks_rs(self) -> list[list[int]]:
@@ -221,17 +249,40 @@ class GeneralisedPlant:
         return [[-1, 0]] * N_DELTA + [[N_PERF_IN, self.n_performance + 2]]
 
     def physical_controller(self, K_scaled: control.StateSpace) -> control.StateSpace:
-        """Controller in physical units from one designed on the scaled plant: ``U K̃ Y⁻¹``."""
+        """Controller in physical units from one designed on the scaled plant: ``U K̃ Y⁻¹``.
+
+        Parameters
+        ----------
+        K_scaled : control.StateSpace
+            Controller of the scaled plant, ``ũ = K̃ ỹ``.
+
+        Returns
+        -------
+        control.StateSpace
+            ``[heave m, pitch rad] → [F_u N, M_u N m]``.
+        """
         a, b, c, d = (np.asarray(m, dtype=float) for m in (K_scaled.A, K_scaled.B, K_scaled.C, K_scaled.D))
         return control.ss(a, b / self.y_scale[None, :], self.u_scale[:, None] * c,
                           self.u_scale[:, None] * d / self.y_scale[None, :],
-                          inputs=["heave", "pitch"], outputs=["F_u", "M_u"])
+                          inputs=list(MOTIONS), outputs=list(CONTROL_INPUTS))
 
     def scaled_controller(self, K: control.StateSpace) -> control.StateSpace:
-        """Inverse of :meth:`physical_controller`: ``U⁻¹ K Y``."""
+        """Inverse of :meth:`physical_controller`: ``U⁻¹ K Y``.
+
+        Parameters
+        ----------
+        K : control.StateSpace
+            Controller in physical units.
+
+        Returns
+        -------
+        control.StateSpace
+            The controller of the scaled plant (same signal names, scaled units).
+        """
         a, b, c, d = (np.asarray(m, dtype=float) for m in (K.A, K.B, K.C, K.D))
         return control.ss(a, b * self.y_scale[None, :], c / self.u_scale[:, None],
-                          d * self.y_scale[None, :] / self.u_scale[:, None])
+                          d * self.y_scale[None, :] / self.u_scale[:, None],
+                          inputs=list(MOTIONS), outputs=list(CONTROL_INPUTS))
 
 
 def generalised_plant(plant: UncertainPlant, weights: DesignWeights, band: DisturbanceBand,
@@ -264,32 +315,80 @@ def generalised_plant(plant: UncertainPlant, weights: DesignWeights, band: Distu
         The plant and its scalings.
     """
     performance_scale = require_positive("performance_scale", performance_scale)
-    nd = N_DELTA
     u_scale = np.array([authority.max_force, authority.max_moment])
     y_scale = band.amplitude.copy()
-    # G: drop the wave-force inputs; state scaling x = T x̃ with motion-sized states.
-    w_c = float(band.centre.mean())
-    t = np.concatenate([y_scale * w_c, y_scale])
-    ag = plant.A / t[:, None] * t[None, :]
-    bg = plant.B / t[:, None]
-    cg = plant.C * t[None, :]
-    dg = plant.D
-    bg_w, bg_u = bg[:, :nd], bg[:, nd + 2:] * u_scale[None, :]
-    cg_z, cg_y = cg[:nd], cg[nd:] / y_scale[:, None]   # ỹ = y / y_scale
-    dg_zw, dg_zu = dg[:nd, :nd], dg[:nd, nd + 2:] * u_scale[None, :]
-
-    # Balance each Δ channel: z_i → z_i/c_i, w_i → c_i w_i' leaves w = δ z unchanged.
-    row = np.linalg.norm(np.hstack([cg_z, dg_zu]), axis=1)
-    col = np.linalg.norm(bg_w, axis=0)
-    c = np.sqrt(np.where((row > 0) & (col > 0), row / np.where(col > 0, col, 1.0), 1.0))
-    bg_w = bg_w * c[None, :]
-    cg_z = cg_z / c[:, None]
-    dg_zu = dg_zu / c[:, None]
-    dg_zw = dg_zw * c[None, :] / c[:, None]
-
-    wd, wr = weights.Wd, weights.Wr
+    vessel = _balance_delta_channels(_scaled_vessel(plant, u_scale, y_scale, float(band.centre.mean())))
     wp, select, objective = (weights.Wp, np.eye(2), "motions") if performance is None else performance
+    realised = _scaled_weights(weights, wp, select, u_scale, y_scale)
+    A, B, C, D = _assemble(vessel, realised)
     ne = int(wp.noutputs)
+    # e_p and e_u are the rows between the Δ outputs and the measurements.
+    C[N_DELTA:N_DELTA + ne + N_CON] /= performance_scale
+    D[N_DELTA:N_DELTA + ne + N_CON] /= performance_scale
+    inputs, outputs = _signal_names(ne, objective)
+    P = control.ss(A, B, C, D, inputs=inputs, outputs=outputs)
+    return GeneralisedPlant(P=P, u_scale=u_scale, y_scale=y_scale, box=plant.box, weights=weights,
+                            performance_scale=performance_scale, n_performance=ne, objective=objective)
+
+
+def _signal_names(n_performance: int, objective: str) -> tuple[list[str], list[str]]:
+    """Input and output names of the generalised plant (module docstring)."""
+    motions, controls = list(MOTIONS), list(CONTROL_INPUTS)
+    performance = ([f"e_{m}" for m in motions] if n_performance == len(motions)
+                   else [f"e_{objective}[{i}]" for i in range(n_performance)])
+    inputs = list(DELTA_INPUTS) + [f"d_{m}" for m in motions] + [f"n_{m}" for m in motions] + controls
+    outputs = list(DELTA_OUTPUTS) + performance + [f"e_{u}" for u in controls] + motions
+    return inputs, outputs
+
+
+@dataclass(frozen=True)
+class _ScaledVessel:
+    """The uncertain vessel in scaled units, its blocks picked by signal name."""
+
+    a: np.ndarray      # state matrix, states x = T x̃ motion-sized
+    b_w: np.ndarray    # from the Δ inputs
+    b_u: np.ndarray    # from the scaled control ũ
+    c_z: np.ndarray    # to the Δ outputs
+    c_y: np.ndarray    # to the scaled measurement ỹ
+    d_zw: np.ndarray
+    d_zu: np.ndarray
+
+
+def _scaled_vessel(plant: UncertainPlant, u_scale: np.ndarray, y_scale: np.ndarray,
+                   centre: float) -> _ScaledVessel:
+    """The vessel LFT without its wave-force inputs, with ``u = U ũ``, ``ỹ = y / y_scale`` and states ``x = T x̃``."""
+    G = plant.statespace()
+    w, z, u, y = list(DELTA_INPUTS), list(DELTA_OUTPUTS), list(CONTROL_INPUTS), list(MOTIONS)
+    t = np.concatenate([y_scale * centre, y_scale])
+    return _ScaledVessel(a=G.A / t[:, None] * t[None, :],
+                         b_w=G[:, w].B / t[:, None], b_u=G[:, u].B / t[:, None] * u_scale[None, :],
+                         c_z=G[z, :].C * t[None, :], c_y=G[y, :].C * t[None, :] / y_scale[:, None],
+                         d_zw=G[z, w].D, d_zu=G[z, u].D * u_scale[None, :])
+
+
+def _balance_delta_channels(g: _ScaledVessel) -> _ScaledVessel:
+    """Balance each Δ channel: ``z_i → z_i/c_i``, ``w_i → c_i w_i'`` leaves ``w = δ z`` unchanged."""
+    row = np.linalg.norm(np.hstack([g.c_z, g.d_zu]), axis=1)
+    col = np.linalg.norm(g.b_w, axis=0)
+    c = np.sqrt(np.where((row > 0) & (col > 0), row / np.where(col > 0, col, 1.0), 1.0))
+    return _ScaledVessel(a=g.a, b_w=g.b_w * c[None, :], b_u=g.b_u, c_z=g.c_z / c[:, None], c_y=g.c_y,
+                         d_zw=g.d_zw * c[None, :] / c[:, None], d_zu=g.d_zu / c[:, None])
+
+
+@dataclass(frozen=True)
+class _ScaledWeights:
+    """Realisations of ``W_d, W_p, W_r`` and the gain ``W_n`` in the scaled units of :class:`_ScaledVessel`."""
+
+    d: tuple[np.ndarray, np.ndarray, np.ndarray]               # W_d: A, B, C (output in units of ỹ)
+    p: tuple[np.ndarray, np.ndarray, np.ndarray]               # W_p: A, B, C (input: the physical motion)
+    r: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]   # W_r: A, B, C, D (input: the physical u)
+    n: np.ndarray                                              # W_n in units of ỹ
+
+
+def _scaled_weights(weights: DesignWeights, wp: control.StateSpace, select: np.ndarray, u_scale: np.ndarray,
+                    y_scale: np.ndarray) -> _ScaledWeights:
+    """The design weights acting on the scaled signals."""
+    wd, wr = weights.Wd, weights.Wr
     ad, bd, cd = (np.asarray(m, dtype=float) for m in (wd.A, wd.B, wd.C))
     ap, bp, cp = (np.asarray(m, dtype=float) for m in (wp.A, wp.B, wp.C))
     ar, br, cr, dr = (np.asarray(m, dtype=float) for m in (wr.A, wr.B, wr.C, wr.D))
@@ -299,44 +398,43 @@ def generalised_plant(plant: UncertainPlant, weights: DesignWeights, band: Distu
     br = br * np.sqrt(u_scale)[None, :]
     cr = cr * np.sqrt(u_scale)[None, :]
     dr = dr * u_scale[None, :]
-    wn = weights.Wn / y_scale[:, None]
+    return _ScaledWeights(d=(ad, bd, cd), p=(ap, bp, cp), r=(ar, br, cr, dr), n=weights.Wn / y_scale[:, None])
 
-    ng, nwd, nwp, nwr = ag.shape[0], ad.shape[0], ap.shape[0], ar.shape[0]
+
+def _assemble(g: _ScaledVessel, w: _ScaledWeights) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """State-space matrices of the generalised plant, states ``[x̃_G, x_Wd, x_Wp, x_Wr]``."""
+    (ad, bd, cd), (ap, bp, cp), (ar, br, cr, dr) = w.d, w.p, w.r
+    nd, ne = N_DELTA, cp.shape[0]
+    ng, nwd, nwp, nwr = g.a.shape[0], ad.shape[0], ap.shape[0], ar.shape[0]
     n = ng + nwd + nwp + nwr
     ig, idd, ip, ir = (slice(0, ng), slice(ng, ng + nwd), slice(ng + nwd, ng + nwd + nwp),
                        slice(ng + nwd + nwp, n))
     iw, idh, inh, iu = slice(0, nd), slice(nd, nd + 2), slice(nd + 2, nd + 4), slice(nd + 4, nd + 6)
     oz, oe, ou, oy = slice(0, nd), slice(nd, nd + ne), slice(nd + ne, nd + ne + 2), slice(nd + ne + 2, nd + ne + 4)
-
     A = np.zeros((n, n))
     B = np.zeros((n, nd + 6))
     C = np.zeros((nd + ne + 4, n))
     D = np.zeros((nd + ne + 4, nd + 6))
-    A[ig, ig] = ag
+    A[ig, ig] = g.a
     A[idd, idd] = ad
-    A[ip, ig] = bp @ cg_y
+    A[ip, ig] = bp @ g.c_y
     A[ip, idd] = bp @ cd
     A[ip, ip] = ap
     A[ir, ir] = ar
-    B[ig, iw] = bg_w
-    B[ig, iu] = bg_u
+    B[ig, iw] = g.b_w
+    B[ig, iu] = g.b_u
     B[idd, idh] = bd
     B[ir, iu] = br
-    C[oz, ig] = cg_z
+    C[oz, ig] = g.c_z
     C[oe, ip] = cp
     C[ou, ir] = cr
-    C[oy, ig] = cg_y
+    C[oy, ig] = g.c_y
     C[oy, idd] = cd
-    D[oz, iw] = dg_zw
-    D[oz, iu] = dg_zu
+    D[oz, iw] = g.d_zw
+    D[oz, iu] = g.d_zu
     D[ou, iu] = dr
-    D[oy, inh] = wn
-    C[oe] /= performance_scale
-    C[ou] /= performance_scale
-    D[ou] /= performance_scale
-    P = control.ss(A, B, C, D)
-    return GeneralisedPlant(P=P, u_scale=u_scale, y_scale=y_scale, box=plant.box, weights=weights,
-                            performance_scale=performance_scale, n_performance=ne, objective=objective)
+    D[oy, inh] = w.n
+    return A, B, C, D
 
 
 def design_frequency_grid(coefficients: HeavePitchCoefficients, band: DisturbanceBand, n_wide: int = 40,
@@ -364,183 +462,12 @@ def design_frequency_grid(coefficients: HeavePitchCoefficients, band: Disturbanc
     ndarray
         Sorted unique frequencies [rad/s].
     """
-    from ..model.statespace import state_space_matrices
-
-    a, _, _ = state_space_matrices(coefficients)
-    damped = np.abs(np.linalg.eigvals(a).imag)
+    damped = np.abs(np.linalg.eigvals(vessel_statespace(coefficients).A).imag)
     marks = np.concatenate([band.centre, damped[damped > 0]])
     lo, hi = 0.6 * float(marks.min()), 1.6 * float(marks.max())
     grid = np.concatenate([np.logspace(math.log10(0.05), math.log10(50.0), n_wide),
                            np.logspace(math.log10(lo), math.log10(hi), n_band)])
     return np.unique(np.round(grid, 12))
-
-
-def closed_loop_matrix(a_p: np.ndarray, b_u: np.ndarray, c_y: np.ndarray, K: control.StateSpace) -> np.ndarray:
-    """State matrix of the plant ``(a_p, b_u, c_y)`` closed with ``u = K y``.
-
-    Parameters
-    ----------
-    a_p, b_u, c_y : ndarray
-        Plant state matrix, control input matrix, measurement matrix (no feed-through).
-    K : control.StateSpace
-        Controller.
-
-    Returns
-    -------
-    ndarray
-        ``[[A + B Dk C, B Ck], [Bk C, Ak]]``.
-    """
-    ak, bk, ck, dk = (np.asarray(m, dtype=float) for m in (K.A, K.B, K.C, K.D))
-    nk = ak.shape[0]
-    ck = ck.reshape(dk.shape[0], nk)
-    bk = bk.reshape(nk, dk.shape[1])
-    top = np.hstack([a_p + b_u @ dk @ c_y, b_u @ ck])
-    bottom = np.hstack([bk @ c_y, ak.reshape(nk, nk)])
-    return np.vstack([top, bottom])
-
-
-def closed_loop_rms(coefficients: HeavePitchCoefficients, K: control.StateSpace, encounter_omega: np.ndarray,
-                    motion_density: np.ndarray) -> dict[str, np.ndarray]:
-    """Linear prediction of RMS motion and demand with the loop ``u = K y`` closed.
-
-    The wave-induced motion enters as an output disturbance (paper eq. 7), so the
-    controlled motion is ``S d`` with ``S = (I − G K)⁻¹`` and the demand ``K S d``,
-    evaluated at ``s = −iω_e`` (Capytaine's ``e^{−iωt}`` convention of ``d``).
-
-    Parameters
-    ----------
-    coefficients : HeavePitchCoefficients
-        Plant model ``G`` (constant coefficients).
-    K : control.StateSpace
-        Controller in physical units.
-    encounter_omega : ndarray, shape (n,)
-        Ascending encounter frequencies [rad/s].
-    motion_density : ndarray, shape (n, 2) or (n, 2, m)
-        Complex wave-induced [heave, pitch] per √(rad/s): e.g. ``RAO(ω) √S_e(ω_e)``
-        (coherent heave and pitch, shape (n, 2)), or ``m`` independent components.
-
-    Returns
-    -------
-    dict
-        ``open`` and ``closed`` RMS [m, rad] (shape (2,)), their ``ratio``, and the RMS
-        ``demand`` [N, N m].
-    """
-    from ..model.statespace import state_space_matrices
-    from .lft import freqresp
-
-    w = np.asarray(encounter_omega, dtype=float)
-    d = np.asarray(motion_density, dtype=complex)
-    if d.ndim == 2:
-        d = d[:, :, None]
-    a, _, b = state_space_matrices(coefficients)
-    G = control.ss(a, b, np.hstack([np.zeros((2, 2)), np.eye(2)]), np.zeros((2, 2)))
-    # Real-coefficient systems: H(−iω) = conj(H(iω)).
-    g = np.conj(freqresp(G, w))
-    k = np.conj(freqresp(K, w))
-    sens = np.linalg.inv(np.eye(2)[None] - g @ k)
-    closed = sens @ d
-    demand = k @ closed
-
-    def rms(x: np.ndarray) -> np.ndarray:
-        return np.sqrt(np.trapezoid(np.sum(np.abs(x) ** 2, axis=-1), w, axis=0))
-
-    open_rms, closed_rms = rms(d), rms(closed)
-    return {"open": open_rms, "closed": closed_rms, "ratio": closed_rms / open_rms, "demand": rms(demand)}
-
-
-def reduce_controller(K: control.StateSpace, omega: np.ndarray, tol: float = 5e-3) -> control.StateSpace:
-    """Balanced truncation of a stable controller to the lowest order within ``tol``.
-
-    D–K controllers carry the states of the D-scale fits, many of them nearly
-    cancelling (e.g. very slow pole/zero pairs); truncating them gives the simulator a
-    small, well-conditioned controller. Orders are tried upwards and the first whose
-    error ``max_ω σ̄(K − K_r) ≤ tol · max_ω σ̄(K)`` on ``omega`` is returned; an unstable
-    ``K`` (balanced truncation needs a stable one) is returned unchanged.
-
-    Parameters
-    ----------
-    K : control.StateSpace
-        Controller (scaled units are best conditioned).
-    omega : ndarray
-        Frequencies [rad/s] of the error check.
-    tol : float
-        Relative error allowed.
-
-    Returns
-    -------
-    control.StateSpace
-        The reduced (or the original) controller.
-    """
-    from .lft import freqresp
-
-    a = np.asarray(K.A, dtype=float)
-    if a.size == 0 or np.linalg.eigvals(a).real.max() >= 0:
-        return K
-    k_full = freqresp(K, omega)
-    scale = float(np.linalg.svd(k_full, compute_uv=False).max())
-    for order in range(2, K.nstates):
-        try:
-            k_red = control.balred(K, order, method="truncate")
-        except (ValueError, ArithmeticError, np.linalg.LinAlgError):
-            return K
-        err = float(np.linalg.svd(k_full - freqresp(k_red, omega), compute_uv=False).max())
-        if err <= tol * scale:
-            return k_red
-    return K
-
-
-@dataclass(frozen=True)
-class VertexCheck:
-    """Closed-loop stability at every vertex of the parameter box.
-
-    Attributes
-    ----------
-    vertices : ndarray, shape (256, 8)
-        δ at each vertex.
-    spectral_abscissa : ndarray, shape (256,)
-        Largest real part of the closed-loop poles at each vertex [1/s].
-    """
-
-    vertices: np.ndarray
-    spectral_abscissa: np.ndarray
-
-    @property
-    def all_stable(self) -> bool:
-        """Whether every vertex closed loop is asymptotically stable."""
-        return bool(np.all(self.spectral_abscissa < 0.0))
-
-    @property
-    def n_unstable(self) -> int:
-        """Number of vertices with an unstable closed loop."""
-        return int(np.sum(self.spectral_abscissa >= 0.0))
-
-    @property
-    def worst(self) -> float:
-        """Largest spectral abscissa over the vertices [1/s]."""
-        return float(self.spectral_abscissa.max())
-
-
-def vertex_check(plant: UncertainPlant, K: control.StateSpace) -> VertexCheck:
-    """Close the loop ``u = K y`` on the perturbed model at every vertex of the box.
-
-    Parameters
-    ----------
-    plant : UncertainPlant
-        LFT of the uncertain model (physical units).
-    K : control.StateSpace
-        Controller [heave, pitch] → [F_u, M_u] in physical units.
-
-    Returns
-    -------
-    VertexCheck
-        Spectral abscissa of each vertex closed loop.
-    """
-    vertices = plant.box.vertices()
-    abscissa = np.empty(len(vertices))
-    for i, delta in enumerate(vertices):
-        a, b, c, _ = plant.close(delta)
-        abscissa[i] = np.linalg.eigvals(closed_loop_matrix(a, b[:, 2:], c, K)).real.max()
-    return VertexCheck(vertices=vertices, spectral_abscissa=abscissa)
 
 
 def mu_analysis(gp: GeneralisedPlant, K_scaled: control.StateSpace, omega: np.ndarray) -> xr.Dataset:
@@ -567,12 +494,8 @@ def mu_analysis(gp: GeneralisedPlant, K_scaled: control.StateSpace, omega: np.nd
     UnstableSystemError
         If the nominal closed loop is not internally stable (μ would be meaningless).
     """
-    from .hinf import lower_lft
-    from .lft import freqresp
-    from .mussv import mussv
-
-    cl = lower_lft(gp.P, K_scaled, N_MEAS, N_CON)
-    abscissa = float(np.linalg.eigvals(np.asarray(cl.A, dtype=float)).real.max())
+    cl = closed_loop(gp.P, K_scaled, N_MEAS, N_CON)
+    abscissa = spectral_abscissa(cl.A)
     if abscissa >= 0.0:
         raise UnstableSystemError(f"nominal closed loop is unstable (max Re λ = {abscissa:.3g})")
     w = np.asarray(omega, dtype=float)
@@ -604,9 +527,8 @@ def weighted_generalised_plant(case: DesignCase, *, uncertainty: float = 0.2,
                                authority_factor: tuple[float, float] = (1.5, 1.5),
                                performance_scale: float | None = None, performance_margin: float = 1.3,
                                disturbance_floor: float = 0.5, objective: str = "motions",
-                               x_point: float | None = None,
-                               progress: Callable[[str], None] | None = None) -> GeneralisedPlant:
-    """The generalised plant of a design case, with its performance scaling α.
+                               x_point: float | None = None) -> GeneralisedPlant:
+    """The generalised plant of a design case, with its performance scaling α (logged at INFO).
 
     Parameters
     ----------
@@ -620,8 +542,6 @@ def weighted_generalised_plant(case: DesignCase, *, uncertainty: float = 0.2,
         Performance channel (:func:`ridecontrol.robust.weights.objective_weight`).
     x_point : float, optional
         Point [m, forward] of the MSI channel (needed unless ``objective="motions"``).
-    progress : callable, optional
-        Receives one line about α.
 
     Returns
     -------
@@ -637,12 +557,9 @@ def weighted_generalised_plant(case: DesignCase, *, uncertainty: float = 0.2,
     performance = (weight, select, objective)
     gp = generalised_plant(plant, weights, case.band, case.authority, performance=performance)
     if performance_scale is None:
-        from .hinf import hinf_synthesis
-
         gamma_nominal = hinf_synthesis(gp.nominal, N_MEAS, N_CON).gamma
         alpha = performance_margin * gamma_nominal
-        if progress is not None:
-            progress(f"nominal H-infinity level {gamma_nominal:.4g}: performance weights scaled by 1/{alpha:.4g}")
+        logger.info("nominal H-infinity level %.4g: performance weights scaled by 1/%.4g", gamma_nominal, alpha)
     else:
         alpha = require_positive("performance_scale", performance_scale)
     return generalised_plant(plant, weights, case.band, case.authority, performance_scale=alpha,
@@ -683,8 +600,30 @@ class MuDesign:
     wall_time: float
 
     def peaks(self) -> dict[str, float]:
-        """Peak of each μ curve over frequency."""
-        return {k: float(self.mu[k].max()) for k in self.mu.data_vars}
+        """Peak of each μ curve over frequency (:func:`mu_peaks`).
+
+        Returns
+        -------
+        dict of str to float
+            ``rs_upper``, ``rs_lower``, ``np_upper``, … → peak value.
+        """
+        return mu_peaks(self.mu)
+
+
+def mu_peaks(mu: xr.Dataset) -> dict[str, float]:
+    """Peak over frequency of each μ curve of :func:`mu_analysis` (the figures a design reports).
+
+    Parameters
+    ----------
+    mu : xarray.Dataset
+        μ curves over ``omega``.
+
+    Returns
+    -------
+    dict of str to float
+        Curve name (``rs_upper``, ``rs_lower``, ``np_upper``, …) → its peak.
+    """
+    return {k: float(mu[k].max()) for k in mu.data_vars}
 
 
 def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
@@ -694,9 +633,11 @@ def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
                          performance_scale: float | None = None, performance_margin: float = 1.3,
                          disturbance_floor: float = 0.5, omega: np.ndarray | None = None, name: str | None = None,
                          rolloff: tuple[float, float] | None = None, g_candidates: int = 3,
-                         objective: str = "motions", x_point: float | None = None,
-                         progress: Callable[[str], None] | None = None) -> MuDesign:
+                         objective: str = "motions", x_point: float | None = None) -> MuDesign:
     """Design the WPC ride controller by D–K μ-synthesis and analyse it.
+
+    Each stage is logged at INFO on this module's logger (and each D–K iteration by
+    :mod:`ridecontrol.robust.musyn`).
 
     Parameters
     ----------
@@ -748,53 +689,43 @@ def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
         Frequency grid [rad/s] (default: :func:`design_frequency_grid`).
     name : str, optional
         Controller name.
-    progress : callable, optional
-        Called with one line of text per stage / iteration.
 
     Returns
     -------
     MuDesign
         Controller, μ curves, vertex check and history.
     """
-    from .musyn import musyn
-
     t0 = time.perf_counter()
-    say = progress or (lambda _msg: None)
     gp = weighted_generalised_plant(case, uncertainty=uncertainty, performance_target=performance_target,
                                     authority_factor=authority_factor, performance_scale=performance_scale,
                                     performance_margin=performance_margin,
-                                    disturbance_floor=disturbance_floor, objective=objective, x_point=x_point,
-                                    progress=say)
-    plant, weights, alpha = uncertain_plant(gp.box), gp.weights, gp.performance_scale
+                                    disturbance_floor=disturbance_floor, objective=objective, x_point=x_point)
     grid = design_frequency_grid(case.coefficients, case.band) if omega is None else np.asarray(omega, float)
-    H = None if rolloff is None else static_rolloff(*rolloff)
-    say(f"generalised plant: {gp.P.nstates} states; {'D-G-K' if real == 'mixed' else 'D-K'} iteration "
-        f"(max {max_iter})")
+    washout = None if rolloff is None else static_rolloff(*rolloff)
+    logger.info("generalised plant: %d states; %s iteration (max %d)", gp.P.nstates,
+                "D-G-K" if real == "mixed" else "D-K", max_iter)
     result = musyn(gp.P, N_MEAS, N_CON, gp.blocks_rp, grid, max_iter=max_iter, real=real,
-                   max_dscale_order=max_dscale_order, patience=2, g_candidates=g_candidates,
-                   verbose=progress is not None)
-    history = [_history_row(h) for h in result.history]
-    say(f"best iterate: {result.best_iteration} (peak mu upper {result.mu:.4g})")
-    K_full = result.K if H is None else control.series(result.K, H)  # washout after the controller
-    K_scaled = reduce_controller(K_full, grid)
-    say(f"controller order {K_full.nstates} -> {K_scaled.nstates} by balanced truncation")
+                   max_dscale_order=max_dscale_order, patience=2, g_candidates=g_candidates)
+    logger.info("best iterate: %d (peak mu upper %.4g)", result.best_iteration, result.mu)
+    K_scaled = _final_controller(result, washout, grid)
     K_phys = gp.physical_controller(K_scaled)
-    say("mu analysis of the (reduced) controller: real uncertainty as real (mixed mu)")
+    logger.info("mu analysis of the (reduced) controller: real uncertainty as real (mixed mu)")
     mu = mu_analysis(gp, K_scaled, grid)
+    plant = uncertain_plant(gp.box)
     vertices = vertex_check(plant, K_phys)
     if not vertices.all_stable:
-        say(f"WARNING: {vertices.n_unstable} of 256 vertex closed loops are unstable")
-    peaks = {k: float(mu[k].max()) for k in mu.data_vars}
+        logger.warning("%d of %d vertex closed loops are unstable", vertices.n_unstable, len(vertices.vertices))
     static = static_gain_check(K_phys, case.coefficients)
-    say(f"static stability: K(0) heave {100 * static['heave_fraction']:.1f} % of C33, pitch "
-        f"{100 * static['pitch_fraction']:.1f} % of C55 ({'within' if static['passed'] else 'OUTSIDE'} "
-        f"+-{100 * static['limit']:.0f} %)")
+    logger.info("static stability: K(0) heave %.1f %% of C33, pitch %.1f %% of C55 (%s +-%.0f %%)",
+                100 * static["heave_fraction"], 100 * static["pitch_fraction"],
+                "within" if static["passed"] else "OUTSIDE", 100 * static["limit"])
+    history = [_history_row(h) for h in result.history]
     metadata = {
         **case.description,
         "uncertainty": float(uncertainty),
-        "weights": weights.parameters,
-        "performance_scale": float(alpha),
-        "mu_peaks": peaks,
+        "weights": gp.weights.parameters,
+        "performance_scale": float(gp.performance_scale),
+        "mu_peaks": mu_peaks(mu),
         "vertex_check": {"n_vertices": int(len(vertices.vertices)), "n_unstable": vertices.n_unstable,
                          "worst_spectral_abscissa": vertices.worst},
         "dk_iterations": len(history),
@@ -811,6 +742,15 @@ def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
     controller = LinearController(K_phys, name=label, kind="mu", metadata=metadata)
     return MuDesign(controller=controller, mu=mu, vertices=vertices, history=history, generalised_plant=gp,
                     plant=plant, case=case, wall_time=time.perf_counter() - t0)
+
+
+def _final_controller(result: MusynResult, washout: control.StateSpace | None, grid: np.ndarray
+                      ) -> control.StateSpace:
+    """The best D–K controller (scaled units), with the washout in series if asked, order-reduced."""
+    K_full = result.K if washout is None else control.series(result.K, washout)  # washout after the controller
+    K_scaled = reduce_controller(K_full, grid)
+    logger.info("controller order %d -> %d by balanced truncation", K_full.nstates, K_scaled.nstates)
+    return K_scaled
 
 
 #: Limit of the static stability rule: |K(0)| on heave/pitch below this fraction of C33/C55.
@@ -896,7 +836,7 @@ def default_rolloff(case: DesignCase, corner_fraction: float = 0.1, floor: float
     return float(corner_fraction * np.min(case.band.centre)), float(floor)
 
 
-def _history_row(h) -> dict:
+def _history_row(h: MusynIteration) -> dict:
     """One D–K iteration as a plain dict."""
     return {"iteration": int(h.iteration), "gamma": float(h.gamma), "mu_upper": float(h.mu_upper),
             "mu_lower": float(h.mu_lower), "controller_order": int(h.controller_order),

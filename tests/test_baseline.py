@@ -4,16 +4,18 @@ from __future__ import annotations
 
 import math
 
+import control
 import numpy as np
 import pytest
 
 from ridecontrol.baseline import nominal_objective, pid_controller, pid_statespace, tune_baseline
 from ridecontrol.errors import InputError
-from ridecontrol.robust.design import closed_loop_matrix, generalised_plant
-from ridecontrol.robust.lft import freqresp
+from ridecontrol.robust.design import generalised_plant
+from ridecontrol.robust.freqresp import freqresp
 from ridecontrol.robust.weights import DisturbanceBand, actuator_authority, design_weights
 from ridecontrol.uncertainty import parameter_box, uncertain_plant
-from ridecontrol.model.statespace import HeavePitchCoefficients, state_space_matrices
+from ridecontrol.model.dofs import CONTROL_INPUTS, MOTIONS
+from ridecontrol.model.statespace import HeavePitchCoefficients, vessel_statespace
 
 
 def wpc_like_coefficients() -> HeavePitchCoefficients:
@@ -85,9 +87,8 @@ def test_tuned_pd_is_stabilising_and_optimal_locally(gp, tuned_pd) -> None:
     or than ±20 % changes of any single gain (a local minimum of the same objective)."""
     co = gp.box.nominal
     k = tuned_pd.controller
-    a, _, b = state_space_matrices(co)
-    c = np.hstack([np.zeros((2, 2)), np.eye(2)])
-    assert np.linalg.eigvals(closed_loop_matrix(a, b, c, k.system)).real.max() < 0
+    G = vessel_statespace(co)[list(MOTIONS), list(CONTROL_INPUTS)]
+    assert control.feedback(G, k.system, sign=1).poles().real.max() < 0
     grid = GRID
     j = nominal_objective(gp, k, grid)
     assert j == pytest.approx(tuned_pd.objective, rel=1e-9)

@@ -1,12 +1,15 @@
 """Budget-matched RMS tuning of the PD baseline (the like-for-like comparison of issue 5)."""
 
+import control
 import numpy as np
 import pytest
 
 from ridecontrol.baseline.tuning import tune_baseline_rms
 from ridecontrol.errors import InputError
-from ridecontrol.robust.design import closed_loop_matrix, closed_loop_rms, design_case
-from ridecontrol.model.statespace import state_space_matrices
+from ridecontrol.model.dofs import CONTROL_INPUTS, MOTIONS
+from ridecontrol.model.statespace import vessel_statespace
+from ridecontrol.robust.design import design_case
+from ridecontrol.robust.interconnect import closed_loop_rms
 from ridecontrol.vessel.vessel import Vessel
 
 
@@ -23,9 +26,8 @@ def test_rms_pd_keeps_its_budget_is_stable_and_improves_with_budget(case):
     for tuned, budget in ((small, [2e5, 5e6]), (large, [8e5, 2e7])):
         rms = closed_loop_rms(case.coefficients, tuned.controller.system, case.encounter_grid, case.motion_density)
         assert np.all(rms["demand"] <= np.array(budget) * 1.005)
-        a, _, b = state_space_matrices(case.coefficients)
-        c = np.hstack([np.zeros((2, 2)), np.eye(2)])
-        assert np.linalg.eigvals(closed_loop_matrix(a, b, c, tuned.controller.system)).real.max() < 0
+        G = vessel_statespace(case.coefficients)[list(MOTIONS), list(CONTROL_INPUTS)]
+        assert control.feedback(G, tuned.controller.system, sign=1).poles().real.max() < 0
     assert large.objective <= small.objective * 1.02
     assert large.objective < 2.0  # better than no control: (1)² + (1)²
 

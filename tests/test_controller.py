@@ -6,23 +6,23 @@ import control
 import numpy as np
 import pytest
 
-from ridecontrol.controller import LinearController, load_controller
+from ridecontrol.controller import CONTROLLER_KINDS, LinearController, load_controller
 from ridecontrol.errors import DataFileError, InputError
+from random_systems import stable_system
 
 
-def example_controller(order: int = 3, seed: int = 0) -> LinearController:
-    """A random stable 2×2 controller with nested metadata."""
-    rng = np.random.default_rng(seed)
-    sys = control.rss(order, 2, 2, strictly_proper=False) if order else control.ss([], [], [], rng.normal(size=(2, 2)))
+def example_controller(rng: np.random.Generator, order: int = 3) -> LinearController:
+    """A random stable 2×2 controller (with feed-through) and nested metadata, drawn from ``rng``."""
+    sys = stable_system(rng, order, 2, 2, feedthrough=1.0)
     return LinearController(sys, name="test-k", kind="mu",
                             metadata={"speed_ms": 21.09, "mu": {"rs_upper": 0.7}, "blocks": [[-1, 0]] * 2})
 
 
 @pytest.mark.parametrize("order", [0, 1, 5])
-def test_save_load_round_trip(tmp_path, order: int) -> None:
+def test_save_load_round_trip(tmp_path, rng, order: int) -> None:
     """A saved and re-loaded controller has bit-identical A, B, C, D (NetCDF stores float64
     exactly), the same name, kind and nested metadata; static gains (0 states) included."""
-    k = example_controller(order)
+    k = example_controller(rng, order)
     path = k.save(tmp_path / "K.nc")
     k2 = load_controller(path)
     for m1, m2 in zip(k.matrices, k2.matrices):
@@ -32,35 +32,39 @@ def test_save_load_round_trip(tmp_path, order: int) -> None:
     np.testing.assert_array_equal(k.frequency_response(w), k2.frequency_response(w))
 
 
-def test_frequency_response_matches_python_control() -> None:
-    """K(jω) = C (jωI − A)⁻¹ B + D must equal python-control's evaluation (relative 1e-12)."""
-    k = example_controller(4, seed=2)
+def test_frequency_response_is_the_transfer_matrix(rng) -> None:
+    """``frequency_response`` is ``C (jωI − A)⁻¹ B + D`` laid out [frequency, demand, measurement]
+    (checked against a direct solve at each frequency, relative 1e-10)."""
+    k = example_controller(rng, 4)
+    a, b, c, d = k.matrices
     w = np.logspace(-2, 2, 7)
-    ref = np.moveaxis(k.system(1j * w), -1, 0)
-    np.testing.assert_allclose(k.frequency_response(w), ref, rtol=1e-12, atol=1e-14)
+    direct = np.array([c @ np.linalg.solve(1j * wi * np.eye(4) - a, b) + d for wi in w])
+    np.testing.assert_allclose(k.frequency_response(w), direct, rtol=1e-10, atol=1e-12)
 
 
-def test_tustin_discretisation_preserves_dc_gain_and_stability() -> None:
+def test_tustin_discretisation_preserves_dc_gain_and_stability(rng) -> None:
     """Tustin maps the left half plane into the unit disc and s = 0 to z = 1, so the discrete
     controller is stable and has the same DC gain (relative 1e-10)."""
-    k = example_controller(4, seed=3)
+    k = example_controller(rng, 4)
     kd = k.discretize(0.05)
     assert kd.dt == pytest.approx(0.05)
     assert np.all(np.abs(np.linalg.eigvals(kd.A)) < 1.0)
     np.testing.assert_allclose(kd.dcgain(), k.system.dcgain(), rtol=1e-10)
 
 
-def test_bad_inputs_rejected(tmp_path) -> None:
-    """Wrong sizes, a discrete system, an unknown kind or a non-positive step raise InputError;
-    a foreign NetCDF file raises DataFileError."""
+def test_bad_inputs_rejected(tmp_path, rng) -> None:
+    """Wrong sizes, a discrete system, an unknown kind (also "hinf", which nothing produces) or a
+    non-positive step raise InputError; a foreign NetCDF file raises DataFileError."""
+    assert "hinf" not in CONTROLLER_KINDS
     with pytest.raises(InputError, match="system"):
-        LinearController(control.rss(2, 1, 2), name="x", kind="pd")
+        LinearController(stable_system(rng, 2, 1, 2), name="x", kind="pd")
     with pytest.raises(InputError, match="system"):
         LinearController(control.ss(0.5, [[1, 0]], [[1], [0]], np.zeros((2, 2)), 0.1), name="x", kind="pd")
-    with pytest.raises(InputError, match="kind"):
-        LinearController(control.rss(2, 2, 2), name="x", kind="lqr")
+    for kind in ("lqr", "hinf"):
+        with pytest.raises(InputError, match="kind"):
+            LinearController(stable_system(rng, 2, 2, 2), name="x", kind=kind)
     with pytest.raises(InputError, match="dt"):
-        example_controller().discretize(0.0)
+        example_controller(rng).discretize(0.0)
     import xarray as xr
     xr.Dataset({"x": ("a", [1.0])}).to_netcdf(tmp_path / "other.nc", engine="netcdf4")
     with pytest.raises(DataFileError):

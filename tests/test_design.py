@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+import logging
 import math
-import time
 
 import control
 import numpy as np
@@ -12,13 +12,15 @@ from click.testing import CliRunner
 
 from ridecontrol.baseline import pid_controller
 from ridecontrol.errors import InputError
-from ridecontrol.robust.design import (DesignCase, closed_loop_rms, generalised_plant, mu_analysis,
-                                       vertex_check)
-from ridecontrol.robust.lft import freqresp
+from ridecontrol.model.dofs import CONTROL_INPUTS, MOTIONS
+from ridecontrol.robust.design import (DELTA_INPUTS, DELTA_OUTPUTS, DesignCase, closed_loop_rms, design_mu_controller,
+                                       generalised_plant, mu_analysis, mu_peaks, vertex_check)
+from ridecontrol.robust.freqresp import freqresp
+from ridecontrol.robust.interconnect import closed_loop
 from ridecontrol.robust.weights import (DisturbanceBand, actuator_authority, band_pass, design_weights,
                                         disturbance_band, helmbold_lift_slope, inscribed_force_moment_box)
 from ridecontrol.uncertainty import parameter_box, uncertain_plant
-from ridecontrol.model.statespace import HeavePitchCoefficients, state_space_matrices
+from ridecontrol.model.statespace import HeavePitchCoefficients, vessel_statespace
 
 MASS = 740e3
 LWL = 85.66
@@ -158,15 +160,12 @@ def test_generalised_plant_nominal_loop_equals_weighted_sensitivity() -> None:
     """With Δ = 0 the closed loop d̂ → e_p of the scaled plant must equal W_p S W_d and
     d̂ → e_u equal W_r K S W_d, computed directly in physical units (S = (I − G K)⁻¹): the
     scalings are exact similarity/IO transformations (relative 1e-8)."""
-    from ridecontrol.robust.hinf import lower_lft
-
     case, plant, weights, gp = _scaled_plant()
     K = fixed_pd().system
-    cl = lower_lft(gp.P, gp.scaled_controller(K), 2, 2)
+    cl = closed_loop(gp.P, gp.scaled_controller(K), 2, 2)
     w = np.array([0.3, 1.0, 1.5, 2.5, 6.0])
     n = freqresp(cl, w)
-    a, _, b = state_space_matrices(case.coefficients)
-    G = control.ss(a, b, np.hstack([np.zeros((2, 2)), np.eye(2)]), 0)
+    G = vessel_statespace(case.coefficients)[list(MOTIONS), list(CONTROL_INPUTS)]
     g, k = freqresp(G, w), freqresp(K, w)
     s = np.linalg.inv(np.eye(2)[None] - g @ k)
     wp, wd, wr = freqresp(weights.Wp, w), freqresp(weights.Wd, w), freqresp(weights.Wr, w)
@@ -176,21 +175,22 @@ def test_generalised_plant_nominal_loop_equals_weighted_sensitivity() -> None:
 
 def test_generalised_plant_delta_channels_are_exact() -> None:
     """Closing w_Δ = diag(δ) z_Δ on the scaled generalised plant gives the perturbed model:
-    the response ũ → ỹ equals Y⁻¹ G(δ) U of the directly perturbed coefficients
-    (channel balancing leaves w = δ z invariant; relative 1e-8)."""
+    the response ũ → ỹ (the Δ, control and measurement channels picked by name) equals
+    Y⁻¹ G(δ) U of the directly perturbed coefficients (channel balancing leaves w = δ z
+    invariant; relative 1e-8)."""
     from ridecontrol.uncertainty.lft import upper_lft_matrices
 
     case, plant, weights, gp = _scaled_plant()
     P = gp.P
-    rows = list(range(8)) + [12, 13]
-    cols = list(range(8)) + [12, 13]
+    rows = P.find_outputs(list(DELTA_OUTPUTS + MOTIONS))
+    cols = P.find_inputs(list(DELTA_INPUTS + CONTROL_INPUTS))
     delta = np.random.default_rng(4).uniform(-1, 1, 8)
     a, b, c, d = upper_lft_matrices(np.asarray(P.A), np.asarray(P.B)[:, cols], np.asarray(P.C)[rows],
                                     np.asarray(P.D)[np.ix_(rows, cols)], np.diag(delta))
     w = np.array([0.5, 1.5, 4.0])
     lft = np.array([c @ np.linalg.solve(1j * x * np.eye(a.shape[0]) - a, b) + d for x in w])
-    ad, _, bd = state_space_matrices(plant.box.coefficients(delta))
-    direct = freqresp(control.ss(ad, bd, np.hstack([np.zeros((2, 2)), np.eye(2)]), 0), w)
+    perturbed = vessel_statespace(plant.box.coefficients(delta))[list(MOTIONS), list(CONTROL_INPUTS)]
+    direct = freqresp(perturbed, w)
     direct = direct * gp.u_scale[None, None, :] / gp.y_scale[None, :, None]
     np.testing.assert_allclose(lft, direct, rtol=1e-8, atol=1e-12 * np.abs(direct).max())
 
@@ -258,17 +258,15 @@ def test_cli_bad_input_is_one_line_exit_2(tmp_path, extra, field) -> None:
 
 @pytest.mark.slow
 def test_cli_mu_design_end_to_end(tmp_path) -> None:
-    """`ridecontrol design` on the synthetic vessel at 41 kn, SSN 5: finishes in < 120 s, writes the
-    controller and the μ plot, RS μ upper < 1 for ±20 %, and every vertex closed loop is stable."""
+    """`ridecontrol design` on the synthetic vessel at 41 kn, SSN 5: writes the controller and the
+    μ plot, RS μ upper < 1 for ±20 %, and every vertex closed loop is stable (its time is
+    benchmarks/dgk.py's business)."""
     from ridecontrol.controller import load_controller
 
     vessel = synthetic_vessel_file(tmp_path / "v.nc")
-    t0 = time.perf_counter()
     res = _run(["design", "--vessel", str(vessel), "--speed-kn", "41", "--sea-state", "5",
                 "--output", str(tmp_path / "K.nc")])
-    elapsed = time.perf_counter() - t0
     assert res.exit_code == 0, res.output
-    assert elapsed < 120.0
     k = load_controller(tmp_path / "K.nc")
     assert k.kind == "mu" and (tmp_path / "K_mu.png").exists()
     assert k.metadata["mu_peaks"]["rs_upper"] < 1.0
@@ -286,8 +284,7 @@ def test_design_grid_resolves_the_resonance() -> None:
     case = synthetic_case()
     grid = design_frequency_grid(case.coefficients, case.band)
     assert grid[0] == pytest.approx(0.05) and grid[-1] == pytest.approx(50.0)
-    a, _, _ = state_space_matrices(case.coefficients)
-    for wd in np.abs(np.linalg.eigvals(a).imag):
+    for wd in np.abs(np.linalg.eigvals(vessel_statespace(case.coefficients).A).imag):
         i = np.searchsorted(grid, wd)
         assert grid[i] - grid[i - 1] < 0.025 * wd
 
@@ -296,15 +293,48 @@ def test_design_grid_resolves_the_resonance() -> None:
 def test_wpc86_design_robust_stability_and_vertices() -> None:
     """Issue 4 must-show, on the shipped wpc86 data at 41 kn, SSN 5, ±20 %: the designed
     controller's mixed-μ robust-stability peak is < 1 (upper bound; lower ≤ upper), every one of
-    the 256 vertex closed loops is stable, and the design takes < 120 s."""
+    the 256 vertex closed loops is stable (the design's time is benchmarks/dgk.py's business)."""
     import ridecontrol
-    from ridecontrol.robust.design import design_case, design_mu_controller
+    from ridecontrol.robust.design import design_case
 
     vessel = ridecontrol.load_vessel("wpc86")
     case = design_case(vessel, 21.09, 3.25, 9.7, sea_state_number=5)
-    t0 = time.perf_counter()
     res = design_mu_controller(case, uncertainty=0.2)
-    assert time.perf_counter() - t0 < 120.0
     peaks = res.peaks()
     assert peaks["rs_lower"] <= peaks["rs_upper"] * (1 + 1e-9) < 1.0
     assert res.vertices.all_stable and len(res.vertices.vertices) == 256
+
+
+def test_generalised_plant_signals_are_named() -> None:
+    """The generalised plant names every signal: Δ channels as the uncertain plant does, then
+    disturbance, noise and control inputs; weighted motions, weighted demands, measurements."""
+    _, _, _, gp = _scaled_plant()
+    assert gp.P.input_labels == [*DELTA_INPUTS, "d_heave", "d_pitch", "n_heave", "n_pitch", "F_u", "M_u"]
+    assert gp.P.output_labels == [*DELTA_OUTPUTS, "e_heave", "e_pitch", "e_F_u", "e_M_u", "heave", "pitch"]
+    assert gp.nominal.input_labels == gp.P.input_labels[len(DELTA_INPUTS):]
+
+
+def test_one_iteration_mu_design_reports_the_mu_of_its_controller(caplog) -> None:
+    """A one-iteration D–K design on a coarse grid (the default suite's design_mu_controller run):
+    the nominal closed loop of the returned controller is stable, the peak RS and RP μ it reports
+    are what mussv gives for the returned controller at the peak frequencies (relative 1e-6),
+    the metadata carries the same peaks, and the D–K iteration reports itself on the logging
+    channel (one INFO record per iteration)."""
+    from ridecontrol.robust.mussv import mussv
+
+    case = synthetic_case()
+    grid = np.logspace(-1, 1, 15)
+    with caplog.at_level(logging.INFO, logger="ridecontrol"):
+        res = design_mu_controller(case, max_iter=1, omega=grid, name="one-step")
+    assert res.mu.attrs["spectral_abscissa"] < 0.0 and res.controller.kind == "mu"
+    assert res.controller.metadata["mu_peaks"] == res.peaks()
+    gp = res.generalised_plant
+    loop = closed_loop(gp.P, gp.scaled_controller(res.controller.system), 2, 2)
+    for key, blocks in (("rs", gp.blocks_rs), ("rp", gp.blocks_rp)):
+        curve = res.mu[f"{key}_upper"]
+        n = freqresp(loop, [float(curve.idxmax())])
+        again = mussv(n[:, :len(DELTA_INPUTS), :len(DELTA_OUTPUTS)] if key == "rs" else n, blocks, lower=False)
+        assert float(again.upper[0]) == pytest.approx(res.peaks()[f"{key}_upper"], rel=1e-6), key
+    iterations = [r for r in caplog.records if r.name == "ridecontrol.robust.musyn" and r.levelno == logging.INFO
+                  and r.getMessage().startswith("iteration ")]
+    assert len(iterations) == len(res.history) == 1

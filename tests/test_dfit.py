@@ -8,7 +8,7 @@ import pytest
 
 from ridecontrol.errors import InputError
 from ridecontrol.robust.dfit import fit_dscale, minimum_phase_phase
-from ridecontrol.robust.lft import freqresp
+from ridecontrol.robust.freqresp import freqresp
 
 OMEGA = np.logspace(-3, 3, 100)
 

@@ -16,8 +16,8 @@ from ridecontrol.robust.blocks import parse_blocks
 from ridecontrol.robust.dfit import DScaleFit
 from ridecontrol.robust.dgk import (CentreFit, GTransform, disc_centres, disc_radius, transform_response,
                                     transformed_plant)
-from ridecontrol.robust.hinf import lower_lft
-from ridecontrol.robust.lft import freqresp
+from ridecontrol.robust.freqresp import freqresp
+from ridecontrol.robust.interconnect import closed_loop
 from ridecontrol.robust.musyn import musyn
 from ridecontrol.robust.mussv import mussv
 
@@ -100,9 +100,9 @@ def test_transformed_plant_realises_the_transformed_loop() -> None:
     radii = tuple(DScaleFit(order=1, error=0.0, gain=1.5, zeros=np.array([-2.0 + 0j]), poles=np.array([-1.0 + 0j]))
                   for _ in range(2))
     T = GTransform(structure=structure, beta=1.3, centres=centres, radii=radii)
-    N = freqresp(lower_lft(P, K, 2, 2), GRID)
+    N = freqresp(closed_loop(P, K, 2, 2), GRID)
     Np_formula = T.response(N, GRID)
-    Np_state = freqresp(lower_lft(transformed_plant(P, 2, 2, T), K, 2, 2), GRID)
+    Np_state = freqresp(closed_loop(transformed_plant(P, 2, 2, T), K, 2, 2), GRID)
     # R_i(s) contributes phase in the state-space loop, |R_i| in the formula: compare magnitudes row-wise
     assert np.allclose(np.abs(Np_state), np.abs(Np_formula), rtol=1e-8, atol=1e-12)
 

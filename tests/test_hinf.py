@@ -1,4 +1,4 @@
-"""Tests of the H∞ K-step (ridecontrol.robust.hinf) and the LFT helpers it uses."""
+"""Tests of the H∞ K-step (ridecontrol.robust.hinf) and the closed loop it forms (robust.interconnect)."""
 
 from __future__ import annotations
 
@@ -6,16 +6,11 @@ import control
 import numpy as np
 import pytest
 
-from ridecontrol.errors import InputError
-from ridecontrol.robust.hinf import (
-    balance_states,
-    closed_loop_spectral_abscissa,
-    hinf_norm,
-    hinf_synthesis,
-    lower_lft,
-    norm_below,
-)
-from ridecontrol.robust.lft import freqresp
+from ridecontrol.errors import InputError, UnstableSystemError
+from ridecontrol.robust.freqresp import freqresp
+from ridecontrol.robust.hinf import balance_states, closed_loop_spectral_abscissa, hinf_synthesis, norm_below
+from ridecontrol.robust.interconnect import closed_loop
+from random_systems import stable_system
 
 
 def control_sensitivity_plant(a: float, b: float) -> control.StateSpace:
@@ -40,55 +35,52 @@ def test_optimal_gamma_matches_hankel_formula(a: float, b: float) -> None:
 def test_closed_loop_is_stable_and_within_gamma() -> None:
     """The returned K stabilises P and ‖F_l(P, K)‖∞ ≤ γ.
 
-    The norm is checked independently with python-control's ``norm`` (SLICOT AB13DD)
+    The norm is checked independently with python-control's ``linfnorm`` (SLICOT AB13DD)
     and with a frequency sweep, both to 1e-6 relative.
     """
     P = control_sensitivity_plant(1.0, 1.0)
     res = hinf_synthesis(P, 1, 1)
-    cl = lower_lft(P, res.K, 1, 1)
+    cl = closed_loop(P, res.K, 1, 1)
     assert closed_loop_spectral_abscissa(cl) < 0
-    assert control.norm(cl, p="inf") <= res.gamma * (1 + 1e-6)
-    assert hinf_norm(cl, np.logspace(-3, 3, 2000)) <= res.gamma * (1 + 1e-6)
+    assert control.linfnorm(cl)[0] <= res.gamma * (1 + 1e-6)
+    sweep = np.linalg.svd(freqresp(cl, np.logspace(-3, 3, 2000)), compute_uv=False).max()
+    assert sweep <= res.gamma * (1 + 1e-6)
 
 
-def _seeded_stable(rng: np.random.Generator, n: int, p: int, m: int) -> control.StateSpace:
-    """A random stable system from ``rng`` (control.rss draws from numpy's global, unseeded state)."""
-    a = rng.normal(size=(n, n))
-    a -= (np.linalg.eigvals(a).real.max() + rng.uniform(0.1, 1.0)) * np.eye(n)
-    return control.StateSpace(a, rng.normal(size=(n, m)), rng.normal(size=(p, n)), np.zeros((p, m)))
-
-
-def test_lower_lft_matches_python_control() -> None:
-    """Our F_l(P, K) (u = K y, positive feedback) equals python-control's ``lft`` (same
-    convention) at every test frequency, to 1e-10 relative: two independent formulas."""
-    rng = np.random.default_rng(3)
-    P = _seeded_stable(rng, 4, 3, 3)
-    P = control.StateSpace(P.A, P.B, P.C, rng.normal(size=(3, 3)) * 0.3)
-    K = _seeded_stable(rng, 2, 1, 1)
-    K = control.StateSpace(K.A, K.B, K.C, [[0.2]])
+def test_closed_loop_is_the_lower_lft_with_positive_feedback(rng) -> None:
+    """F_l(P, K) = P11 + P12 K (I − P22 K)⁻¹ P21 (u = K y) at every test frequency, from the
+    responses of P and K alone (relative 1e-9), with a feed-through in both P22 and K."""
+    P = stable_system(rng, 4, 3, 3, feedthrough=0.3)
+    K = stable_system(rng, 2, 1, 1, feedthrough=0.2)
     w = np.logspace(-2, 2, 15)
-    ours = freqresp(lower_lft(P, K, 1, 1), w)
-    theirs = freqresp(P.lft(K, 1, 1), w)
-    np.testing.assert_allclose(ours, theirs, rtol=1e-10, atol=1e-12)
+    p, k = freqresp(P, w), freqresp(K, w)
+    p11, p12, p21, p22 = p[:, :2, :2], p[:, :2, 2:], p[:, 2:, :2], p[:, 2:, 2:]
+    expected = p11 + p12 @ k @ np.linalg.solve(np.eye(1)[None] - p22 @ k, p21)
+    np.testing.assert_allclose(freqresp(closed_loop(P, K, 1, 1), w), expected, rtol=1e-9, atol=1e-12)
 
 
-def test_norm_below_brackets_the_hinf_norm() -> None:
+def test_closed_loop_refuses_an_ill_posed_loop() -> None:
+    """With D22 Dk = 1 the algebraic loop y = D22 u, u = Dk y has no unique solution."""
+    P = control.StateSpace([[-1.0]], [[1.0, 1.0]], [[1.0], [1.0]], [[0.0, 0.0], [0.0, 2.0]])
+    K = control.StateSpace(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[0.5]])
+    with pytest.raises(UnstableSystemError, match="ill-posed"):
+        closed_loop(P, K, 1, 1)
+
+
+def test_norm_below_brackets_the_hinf_norm(rng) -> None:
     """Hamiltonian test: ‖G‖∞ < γ is True at 1.001·‖G‖∞ and False at 0.999·‖G‖∞, with
     ‖G‖∞ from python-control (AB13DD), for random stable systems (seeded)."""
-    rng = np.random.default_rng(7)
     for _ in range(5):
         n = int(rng.integers(2, 6))
-        G = _seeded_stable(rng, n, 2, 2)
-        G = control.StateSpace(G.A, G.B, G.C, 0.1 * rng.normal(size=(2, 2)))
+        G = stable_system(rng, n, 2, 2, feedthrough=0.1)
         norm = control.norm(G, p="inf")
         assert norm_below(G, 1.001 * norm)
         assert not norm_below(G, 0.999 * norm)
 
 
-def test_balancing_keeps_the_transfer_function() -> None:
-    """TB01ID balancing is a state similarity: the frequency response is unchanged (1e-10)."""
-    rng = np.random.default_rng(11)
-    G = _seeded_stable(rng, 6, 2, 3)
+def test_balancing_keeps_the_transfer_function(rng) -> None:
+    """TB01ID balancing is a state similarity: the frequency response is unchanged (1e-9)."""
+    G = stable_system(rng, 6, 2, 3)
     A = np.asarray(G.A) @ np.diag(10.0 ** rng.uniform(-3, 3, 6))
     G = control.StateSpace(A - 10 * np.abs(A).max() * np.eye(6), G.B, G.C, G.D)
     w = np.logspace(-2, 3, 20)

@@ -14,10 +14,13 @@ import pytest
 import slycot
 
 from ridecontrol.errors import InputError
-from ridecontrol.robust.hinf import closed_loop_spectral_abscissa, lower_lft
-from ridecontrol.robust.lft import freqresp
-from ridecontrol.robust.musyn import musyn, normalise_blocks
+from ridecontrol.robust.blocks import parse_blocks
+from ridecontrol.robust.freqresp import freqresp
+from ridecontrol.robust.hinf import closed_loop_spectral_abscissa
+from ridecontrol.robust.interconnect import closed_loop
+from ridecontrol.robust.musyn import musyn
 from ridecontrol.robust.mussv import mussv
+from random_systems import stable_system
 
 BLOCKS = [[1, 1], [1, 1], [2, 2]]
 GRID = np.logspace(-3, 3, 31)
@@ -66,7 +69,7 @@ def test_returned_controller_is_the_best_one(result) -> None:
     """Recomputing μ of F_l(P, K) for the returned K with mussv reproduces the best
     iterate's peak (1e-6 relative), and the history's lower bounds never exceed the
     upper bounds (μ bounds, 1e-9)."""
-    N = lower_lft(distillation_plant(), result.K, 2, 2)
+    N = closed_loop(distillation_plant(), result.K, 2, 2)
     again = mussv(freqresp(N, GRID), BLOCKS, lower=False)
     assert float(np.max(again.upper)) == pytest.approx(result.mu, rel=1e-6)
     for h in result.history:
@@ -119,9 +122,19 @@ def test_bad_real_mode_raises_input_error() -> None:
         musyn(distillation_plant(), 2, 2, BLOCKS, GRID, real="ignore")
 
 
-def test_normalise_blocks_accepts_matlab_forms() -> None:
-    """[-k, 0], [k, 0] and [r, c] pass through unchanged as integers."""
-    np.testing.assert_array_equal(normalise_blocks([[-3, 0], [2, 0], [1, 2]]), [[-3, 0], [2, 0], [1, 2]])
+def test_block_structure_round_trips_matlab_pairs() -> None:
+    """[-k, 0], [k, 0] and [r, c] come back unchanged as integers from the one parser."""
+    np.testing.assert_array_equal(parse_blocks([[-3, 0], [2, 0], [1, 2]]).pairs(), [[-3, 0], [2, 0], [1, 2]])
+
+
+@pytest.mark.parametrize("blocks", [[[1, 1], [0, 1], [2, 2]], [[1.5, 0], [1, 1], [2, 2]], [[1, 1], [1], [2, 2]]])
+def test_musyn_reports_the_block_parsers_message(blocks) -> None:
+    """musyn validates the structure with blocks.parse_blocks: the same field and message."""
+    with pytest.raises(InputError) as ours:
+        musyn(distillation_plant(), 2, 2, blocks, GRID, max_iter=1)
+    with pytest.raises(InputError) as parser:
+        parse_blocks(blocks)
+    assert (ours.value.field, ours.value.message) == (parser.value.field, parser.value.message)
 
 
 def test_best_iterate_rule_with_overshooting_iterates() -> None:
@@ -133,7 +146,7 @@ def test_best_iterate_rule_with_overshooting_iterates() -> None:
     mus = [h.mu_upper for h in res.history]
     assert res.best_iteration < len(mus) and mus[-1] > min(mus)  # precondition: the last is not best
     assert res.mu == min(mus)
-    N = lower_lft(distillation_plant(), res.K, 2, 2)
+    N = closed_loop(distillation_plant(), res.K, 2, 2)
     assert float(np.max(mussv(freqresp(N, GRID), BLOCKS, lower=False).upper)) == pytest.approx(res.mu, rel=1e-6)
 
 
@@ -148,21 +161,19 @@ def test_default_grid_spans_the_plant_dynamics() -> None:
     assert grid.size == 101
 
 
-def test_state_space_scaling_matches_frequency_domain_scaling() -> None:
+def test_state_space_scaling_matches_frequency_domain_scaling(rng) -> None:
     """Plumbing identity for non-square full blocks: with blocks [[1, 2], [2, 1]] (Δ₁ is
     1×2, Δ₂ is 2×1), the w→z part of scale_plant(P, D_L, D_R⁻¹) equals
     D_L(jω) P₁₁(jω) D_R(jω)⁻¹ with D_L = diag(d₁, d₁, d₂) (block outputs) and
     D_R = diag(d₁, d₂, d₂) (block inputs), to 1e-10 relative."""
     from ridecontrol.robust.dfit import DScaleFit
-    from ridecontrol.robust.lft import scale_plant
+    from ridecontrol.robust.interconnect import scale_plant
     from ridecontrol.robust.musyn import _block_dims, _scalings
 
-    rng = np.random.default_rng(5)
-    G = control.rss(4, 4, 4)
-    P = control.StateSpace(G.A, G.B, G.C, rng.normal(size=(4, 4)))
+    P = stable_system(rng, 4, 4, 4, feedthrough=1.0)
     d1 = DScaleFit(order=1, error=0.0, gain=2.0, zeros=np.array([-3.0 + 0j]), poles=np.array([-0.5 + 0j]))
     d2 = DScaleFit(order=0, error=0.0, gain=1.0, zeros=np.zeros(0, complex), poles=np.zeros(0, complex))
-    rows, cols = _block_dims(normalise_blocks([[1, 2], [2, 1]]))
+    rows, cols = _block_dims(parse_blocks([[1, 2], [2, 1]]).pairs())
     left, right_inv = _scalings([d1, d2], rows, cols)
     scaled = scale_plant(P, left, right_inv, nmeas=1, ncon=1)
     w = np.logspace(-2, 2, 9)

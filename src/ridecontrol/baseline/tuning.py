@@ -41,7 +41,7 @@ __all__ = ["BaselineTuning", "nominal_objective", "tune_baseline", "tune_baselin
 class BaselineTuning:
     """Result of :func:`tune_baseline`.
 
-    Attributes
+    Parameters
     ----------
     controller : LinearController
         The tuned PD or PID controller (physical units, ``u = K y``).

@@ -17,6 +17,7 @@ output (``n``-space, the columns of Δ_i) and drives the columns ``row_slice`` o
 from __future__ import annotations
 
 import enum
+import inspect
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -26,7 +27,17 @@ from ..errors import InputError
 
 
 class BlockKind(enum.Enum):
-    """Kind of one uncertainty block."""
+    """Kind of one uncertainty block.
+
+    Parameters
+    ----------
+    value : str
+        ``"real"``, ``"complex-repeated"`` or ``"complex-full"``: ``BlockKind("real")`` is
+        :attr:`REAL_REPEATED`.
+    """
+
+    # How a member is looked up by value (inspect would show EnumType.__call__'s functional-API signature).
+    __signature__ = inspect.Signature([inspect.Parameter("value", inspect.Parameter.POSITIONAL_ONLY)])
 
     REAL_REPEATED = "real"
     COMPLEX_REPEATED = "complex-repeated"
@@ -37,7 +48,7 @@ class BlockKind(enum.Enum):
 class Block:
     """One block Δ_i of the structure.
 
-    Attributes
+    Parameters
     ----------
     kind : BlockKind
         Real repeated scalar, complex repeated scalar or full complex block.
@@ -89,7 +100,7 @@ class Block:
 class BlockStructure:
     """A parsed block structure.
 
-    Attributes
+    Parameters
     ----------
     blocks : tuple of Block
         The blocks, in order.

@@ -91,7 +91,7 @@ DELTA_OUTPUTS: tuple[str, ...] = tuple(f"z_{n}" for n in COEFFICIENT_NAMES)
 class DesignCase:
     """Everything the WPC design needs at one speed and sea state.
 
-    Attributes
+    Parameters
     ----------
     coefficients : HeavePitchCoefficients
         Constant coefficients at the design encounter frequency.
@@ -204,7 +204,7 @@ def require_positive(field: str, value: float) -> float:
 class GeneralisedPlant:
     """Scaled generalised plant of the WPC design and how to undo its scaling.
 
-    Attributes
+    Parameters
     ----------
     P : control.StateSpace
         Inputs ``[w_Δ (8), d̂ (2), n̂ (2), ũ (2)]``, outputs ``[z_Δ (8), e_p, e_u, ỹ]``.
@@ -570,7 +570,7 @@ def weighted_generalised_plant(case: DesignCase, *, uncertainty: float = 0.2,
 class MuDesign:
     """Result of :func:`design_mu_controller`.
 
-    Attributes
+    Parameters
     ----------
     controller : LinearController
         The designed controller (physical units, ``u = K y``).
@@ -634,10 +634,7 @@ def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
                          disturbance_floor: float = 0.5, omega: np.ndarray | None = None, name: str | None = None,
                          rolloff: tuple[float, float] | None = None, g_candidates: int = 3,
                          objective: str = "motions", x_point: float | None = None) -> MuDesign:
-    """Design the WPC ride controller by D–K μ-synthesis and analyse it.
-
-    Each stage is logged at INFO on this module's logger (and each D–K iteration by
-    :mod:`ridecontrol.robust.musyn`).
+    """Design the WPC ride controller by D–K μ-synthesis and analyse it (stages logged at INFO).
 
     Parameters
     ----------
@@ -648,43 +645,35 @@ def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
     performance_target : float
         ``r`` of :func:`ridecontrol.robust.weights.design_weights`.
     authority_factor : (float, float)
-        Multipliers on the simultaneous force/moment authority box
-        (:func:`ridecontrol.robust.weights.design_weights`).
+        Multipliers on the simultaneous force/moment authority box (same function).
     max_iter : int
         Maximum number of D–K iterations.
     performance_scale : float, optional
-        α dividing both performance weights (:func:`generalised_plant`). Default: α =
-        ``performance_margin`` × the optimal nominal H∞ level of the weighted plant, so
-        that nominal performance sits at 1/margin and robust performance μ < 1 is
-        within reach; since μ_RS ≤ μ_RP, robust stability over the box then follows.
-        Without it, an over-ambitious performance target lets D–K trade robust
-        stability for performance (μ_RP > 1 guarantees nothing about the box).
+        α dividing both performance weights (:func:`generalised_plant`). Default:
+        ``performance_margin`` × the optimal nominal H∞ level, so that nominal
+        performance sits at 1/margin and μ_RP < 1 (hence μ_RS < 1) is within reach;
+        without it D–K may trade robust stability for an over-ambitious performance.
     performance_margin : float
         See ``performance_scale``.
     disturbance_floor : float
-        Low-frequency floor ε of W_d relative to its peak; it also limits how much the
-        controller may soften the vessel at low frequency.
+        Low-frequency floor ε of W_d relative to its peak (it also limits how much the
+        controller may soften the vessel at low frequency).
     max_dscale_order : int
-        Highest order of each D-scale fit (low orders keep the K-step plant small and
-        the design inside the two-minute budget).
+        Highest order of each D-scale fit (low orders keep the K-step plant small).
     real : {"mixed", "complex-cover"}
-        How the real blocks are treated: ``"complex-cover"`` D–K, or ``"mixed"`` D–G–K
-        (:func:`ridecontrol.robust.musyn.musyn`).
+        Real blocks: ``"complex-cover"`` D–K, or ``"mixed"`` D–G–K (:func:`ridecontrol.robust.musyn.musyn`).
     rolloff : (float, float), optional
-        ``(corner, floor)`` of :func:`static_rolloff`, put in series with the
-        synthesised controller (before order reduction), so that its zero-frequency
-        gain is ``floor`` × the synthesised one; all reported μ figures and the vertex
-        check include it. (Designing *for* it — the filter in the plant's control
-        path during synthesis — does not work: the K-step raises its own
-        low-frequency gain to undo it.) Default: none (the historical design).
-        :func:`static_gain_check` is reported either way.
+        ``(corner, floor)`` of :func:`static_rolloff`, in series with the synthesised
+        controller (before order reduction): its zero-frequency gain becomes ``floor`` ×
+        the synthesised one; every reported μ figure and the vertex check include it.
+        (Designing *for* it does not work: the K-step raises its own low-frequency gain
+        to undo it.) Default: none (the historical design).
     g_candidates : int
         D–G–K only (``real="mixed"``): K-steps per iteration on alternative D–G
         scalings, the best loop kept (:func:`ridecontrol.robust.musyn.musyn`).
     objective, x_point
-        Performance channel: heave/pitch (``"motions"``, the historical design), the
-        ISO 2631-1 motion-sickness weighted vertical acceleration at ``x_point``
-        (``"bow-msi"``); see :func:`weighted_generalised_plant`.
+        Performance channel: heave/pitch (``"motions"``, the historical design) or the ISO
+        2631-1 MSI-weighted vertical acceleration at ``x_point`` (``"bow-msi"``).
     omega : ndarray, optional
         Frequency grid [rad/s] (default: :func:`design_frequency_grid`).
     name : str, optional
@@ -698,55 +687,65 @@ def design_mu_controller(case: DesignCase, *, uncertainty: float = 0.2,
     t0 = time.perf_counter()
     gp = weighted_generalised_plant(case, uncertainty=uncertainty, performance_target=performance_target,
                                     authority_factor=authority_factor, performance_scale=performance_scale,
-                                    performance_margin=performance_margin,
-                                    disturbance_floor=disturbance_floor, objective=objective, x_point=x_point)
+                                    performance_margin=performance_margin, disturbance_floor=disturbance_floor,
+                                    objective=objective, x_point=x_point)
     grid = design_frequency_grid(case.coefficients, case.band) if omega is None else np.asarray(omega, float)
     washout = None if rolloff is None else static_rolloff(*rolloff)
-    logger.info("generalised plant: %d states; %s iteration (max %d)", gp.P.nstates,
-                "D-G-K" if real == "mixed" else "D-K", max_iter)
-    result = musyn(gp.P, N_MEAS, N_CON, gp.blocks_rp, grid, max_iter=max_iter, real=real,
-                   max_dscale_order=max_dscale_order, patience=2, g_candidates=g_candidates)
-    logger.info("best iterate: %d (peak mu upper %.4g)", result.best_iteration, result.mu)
+    result = _synthesis(gp, grid, real=real, max_iter=max_iter, max_dscale_order=max_dscale_order,
+                        g_candidates=g_candidates)
     K_scaled = _final_controller(result, washout, grid)
     K_phys = gp.physical_controller(K_scaled)
+    mu, plant, vertices, static = _checks(gp, K_scaled, K_phys, case.coefficients, grid)
+    metadata = {**case.description, "uncertainty": float(uncertainty), "weights": gp.weights.parameters,
+                "performance_scale": float(gp.performance_scale), "mu_peaks": mu_peaks(mu),
+                **_check_metadata(result, vertices, real), "objective": objective,
+                "x_point_m": None if x_point is None else float(x_point), "static_gain": static,
+                "rolloff": None if rolloff is None else {"corner_rad_s": float(rolloff[0]), "floor": float(rolloff[1])}}
+    label = name or f"{case.description.get('vessel', 'vessel')}-mu"
+    return MuDesign(controller=LinearController(K_phys, name=label, kind="mu", metadata=metadata), mu=mu,
+                    vertices=vertices, history=[_history_row(h) for h in result.history], generalised_plant=gp,
+                    plant=plant, case=case, wall_time=time.perf_counter() - t0)
+
+
+def _synthesis(gp: GeneralisedPlant, grid: np.ndarray, *, real: str, max_iter: int, max_dscale_order: int,
+               g_candidates: int) -> MusynResult:
+    """The D–K (or D–G–K) iteration on the robust-performance structure of the plant."""
+    logger.info("generalised plant: %d states; %s iteration (max %d)", gp.P.nstates,
+                "D-G-K" if real == "mixed" else "D-K", max_iter)
+    return musyn(gp.P, N_MEAS, N_CON, gp.blocks_rp, grid, max_iter=max_iter, real=real,
+                 max_dscale_order=max_dscale_order, patience=2, g_candidates=g_candidates)
+
+
+def _check_metadata(result: MusynResult, vertices: VertexCheck, real: str) -> dict:
+    """The vertex check and what the D–K iteration did, for the controller's metadata (in the file's key order)."""
+    return {"vertex_check": {"n_vertices": int(len(vertices.vertices)), "n_unstable": vertices.n_unstable,
+                             "worst_spectral_abscissa": vertices.worst},
+            "dk_iterations": len(result.history), "dk_controller_order": int(result.K.nstates),
+            "dk_peak_mu_upper": float(result.mu), "best_iteration": int(result.best_iteration),
+            "real_blocks": real}
+
+
+def _checks(gp: GeneralisedPlant, K_scaled: control.StateSpace, K_phys: control.StateSpace,
+            coefficients: HeavePitchCoefficients, grid: np.ndarray
+            ) -> tuple[xr.Dataset, UncertainPlant, VertexCheck, dict]:
+    """μ analysis, vertex check and static-gain rule of a designed controller, each logged."""
     logger.info("mu analysis of the (reduced) controller: real uncertainty as real (mixed mu)")
     mu = mu_analysis(gp, K_scaled, grid)
     plant = uncertain_plant(gp.box)
     vertices = vertex_check(plant, K_phys)
     if not vertices.all_stable:
         logger.warning("%d of %d vertex closed loops are unstable", vertices.n_unstable, len(vertices.vertices))
-    static = static_gain_check(K_phys, case.coefficients)
+    static = static_gain_check(K_phys, coefficients)
     logger.info("static stability: K(0) heave %.1f %% of C33, pitch %.1f %% of C55 (%s +-%.0f %%)",
                 100 * static["heave_fraction"], 100 * static["pitch_fraction"],
                 "within" if static["passed"] else "OUTSIDE", 100 * static["limit"])
-    history = [_history_row(h) for h in result.history]
-    metadata = {
-        **case.description,
-        "uncertainty": float(uncertainty),
-        "weights": gp.weights.parameters,
-        "performance_scale": float(gp.performance_scale),
-        "mu_peaks": mu_peaks(mu),
-        "vertex_check": {"n_vertices": int(len(vertices.vertices)), "n_unstable": vertices.n_unstable,
-                         "worst_spectral_abscissa": vertices.worst},
-        "dk_iterations": len(history),
-        "dk_controller_order": int(result.K.nstates),
-        "dk_peak_mu_upper": float(result.mu),
-        "best_iteration": int(result.best_iteration),
-        "real_blocks": real,
-        "objective": objective,
-        "x_point_m": None if x_point is None else float(x_point),
-        "static_gain": static,
-        "rolloff": None if rolloff is None else {"corner_rad_s": float(rolloff[0]), "floor": float(rolloff[1])},
-    }
-    label = name or f"{case.description.get('vessel', 'vessel')}-mu"
-    controller = LinearController(K_phys, name=label, kind="mu", metadata=metadata)
-    return MuDesign(controller=controller, mu=mu, vertices=vertices, history=history, generalised_plant=gp,
-                    plant=plant, case=case, wall_time=time.perf_counter() - t0)
+    return mu, plant, vertices, static
 
 
 def _final_controller(result: MusynResult, washout: control.StateSpace | None, grid: np.ndarray
                       ) -> control.StateSpace:
     """The best D–K controller (scaled units), with the washout in series if asked, order-reduced."""
+    logger.info("best iterate: %d (peak mu upper %.4g)", result.best_iteration, result.mu)
     K_full = result.K if washout is None else control.series(result.K, washout)  # washout after the controller
     K_scaled = reduce_controller(K_full, grid)
     logger.info("controller order %d -> %d by balanced truncation", K_full.nstates, K_scaled.nstates)

@@ -48,7 +48,7 @@ _MIN_DAMPING = 1e-6
 class DScaleFit:
     """A stable, minimum-phase, biproper rational fit of a D scale.
 
-    Attributes
+    Parameters
     ----------
     order : int
         McMillan degree.
@@ -58,6 +58,9 @@ class DScaleFit:
         ``D(∞)`` (positive).
     zeros, poles : numpy.ndarray
         Zeros and poles of ``D`` (all with negative real parts).
+
+    Attributes
+    ----------
     system : control.StateSpace
         SISO ``D(s)`` (realised on first access, as a cascade of biproper sections).
     inverse : control.StateSpace

@@ -99,7 +99,7 @@ def disc_centres(result: MuResult, beta: float) -> np.ndarray:
 class CentreFit:
     """Stable real-rational disc centres ``c_i(s) = θ_i0 + Σ_k θ_ik a_k/(s + a_k)``.
 
-    Attributes
+    Parameters
     ----------
     poles : numpy.ndarray, shape (p,)
         Pole magnitudes ``a_k > 0``, rad/s.
@@ -252,7 +252,7 @@ def _upper_radius_fit(dense: np.ndarray, r: np.ndarray, weight: np.ndarray, max_
 class GTransform:
     """The loop change ``δ = c + r δ'`` of the real scalar blocks at level β.
 
-    Attributes
+    Parameters
     ----------
     structure : BlockStructure
         The true (mixed) structure.

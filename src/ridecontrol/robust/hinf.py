@@ -36,7 +36,7 @@ __all__ = ["HinfResult", "hinf_synthesis", "closed_loop_spectral_abscissa", "bal
 class HinfResult:
     """Outcome of one H∞ synthesis.
 
-    Attributes
+    Parameters
     ----------
     K : control.StateSpace
         Controller, ``u = K y`` (positive feedback).

@@ -225,7 +225,7 @@ def reduce_controller(K: control.StateSpace, omega: np.ndarray, tol: float = 5e-
 class VertexCheck:
     """Closed-loop stability at every vertex of the parameter box.
 
-    Attributes
+    Parameters
     ----------
     vertices : ndarray, shape (256, 8)
         δ at each vertex.

@@ -84,7 +84,7 @@ _G_SHRINK = (1.0, 0.5, 0.25)
 class MusynIteration:
     """One D–K iteration (one K-step and the analysis of its closed loop).
 
-    Attributes
+    Parameters
     ----------
     iteration : int
         1-based index.
@@ -127,7 +127,7 @@ class MusynIteration:
 class MusynResult:
     """Best iterate of a D–K iteration and the history of all iterations.
 
-    Attributes
+    Parameters
     ----------
     K : control.StateSpace
         Controller of the best iterate (``u = K y``).
@@ -514,9 +514,9 @@ def _relaxed_target(dscales: np.ndarray, previous: np.ndarray | None, relaxation
 def musyn(P: control.StateSpace, nmeas: int, ncon: int, blocks: Sequence[Sequence[int]],
           omega: np.ndarray | None = None, *, max_iter: int = 20, real: str = "complex-cover",
           max_dscale_order: int = 4, dscale_tol: float = 0.01, relaxation: float = 0.7,
-          relaxation_slack: float = 0.1,
-          patience: int = 4, rel_improvement: float = 1e-3, gamma_tol: float = 1e-3,
-          weight_power: float = 1.0, lower_points: int = 3, g_candidates: int = 1) -> MusynResult:
+          relaxation_slack: float = 0.1, patience: int = 4, rel_improvement: float = 1e-3,
+          gamma_tol: float = 1e-3, weight_power: float = 1.0, lower_points: int = 3,
+          g_candidates: int = 1) -> MusynResult:
     """μ-synthesis by D–K iteration, returning the best internally stable iterate.
 
     Each iteration is logged (INFO: γ, μ upper bound, order, time) and reported as
@@ -590,10 +590,15 @@ def musyn(P: control.StateSpace, nmeas: int, ncon: int, blocks: Sequence[Sequenc
                          relaxation=relaxation, relaxation_slack=relaxation_slack, patience=patience,
                          rel_improvement=rel_improvement, gamma_tol=gamma_tol, weight_power=weight_power,
                          lower_points=lower_points, g_candidates=g_candidates)
+    return _run(problem, settings, t_start)
+
+
+def _run(problem: _Problem, settings: _Settings, t_start: float) -> MusynResult:
+    """The iteration from D = I, then the lower bounds of every iterate."""
     _check_settings(settings)
     search = _Search(candidates=[_DStep(fits=tuple(_identity_fit() for _ in range(problem.blk.shape[0])),
                                         predicted=_FIRST_GAMMA)])
-    for it in range(1, max_iter + 1):
+    for it in range(1, settings.max_iter + 1):
         if not _iteration(problem, settings, search, it):
             break
     if search.best is None:

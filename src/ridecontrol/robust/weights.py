@@ -110,7 +110,7 @@ def helmbold_lift_slope(section_slope: float, aspect_ratio: float) -> float:
 class ActuatorAuthority:
     """Largest heave force and pitch moment the ride-control surfaces can produce.
 
-    Attributes
+    Parameters
     ----------
     max_force : float
         Heave force amplitude [N]: all fins at ±α_max plus all tabs about mid deflection.
@@ -226,7 +226,7 @@ def inscribed_force_moment_box(fin_force: float, tab_force: float, tfoil_x: floa
 class DisturbanceBand:
     """Band-pass description of the wave-induced heave and pitch in encounter frequency.
 
-    Attributes
+    Parameters
     ----------
     centre : ndarray, shape (2,)
         Peak encounter frequency of the heave and pitch motion spectra [rad/s].
@@ -309,7 +309,7 @@ def band_pass(gain: float, centre: float, damping: float, floor: float = 0.0) ->
 class DesignWeights:
     """The weights of the generalised plant (see module docstring).
 
-    Attributes
+    Parameters
     ----------
     Wd : control.StateSpace
         2×2 disturbance shaping, normalised disturbance → wave-induced [heave, pitch].

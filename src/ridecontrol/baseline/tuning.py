@@ -235,7 +235,7 @@ def tune_baseline(gp: GeneralisedPlant, kind: str = "pd", *, filter_ratio: float
     max_evaluations : int
         Objective evaluations per start.
     name : str, optional
-        Controller name.
+        Controller name (default ``"<kind>-baseline"``).
 
     Returns
     -------
@@ -303,9 +303,9 @@ def tune_baseline_rms(case: DesignCase, demand_budget: np.ndarray, *, filter_rat
     seed : int
         Seed of the other starting points.
     max_evaluations : int
-        Objective evaluations per start.
+        Nelder–Mead budget of each start.
     name : str, optional
-        Controller name.
+        Controller name (default ``"pd-rms-baseline"``).
 
     Returns
     -------

@@ -37,7 +37,7 @@ import xarray as xr
 
 from ..constants import GRAVITY, RHO_SEAWATER
 from ..controller import LinearController
-from ..errors import InputError, UnstableSystemError
+from ..errors import UnstableSystemError, require_range
 from ..model.dofs import CONTROL_INPUTS, MOTIONS
 from ..model.statespace import HeavePitchCoefficients, vessel_statespace
 from ..uncertainty.lft import COEFFICIENT_NAMES, N_DELTA, ParameterBox, UncertainPlant, parameter_box, uncertain_plant
@@ -69,7 +69,6 @@ __all__ = [
     "mu_analysis",
     "mu_peaks",
     "reduce_controller",
-    "require_positive",
     "static_gain_check",
     "static_rolloff",
     "vertex_check",
@@ -155,7 +154,7 @@ def design_case(vessel: Vessel, speed: float, hs: float, tp: float, *, spectrum:
     spec = make_spectrum(spectrum, sea)
     g = float(getattr(vessel, "g", GRAVITY))
     we_peak = encounter_peak_frequency(spec, speed, sea.peak_frequency, g)
-    w_design = we_peak if design_omega is None else require_positive("design_omega", design_omega)
+    w_design = we_peak if design_omega is None else _positive("design_omega", design_omega)
     # Static stiffness of the fluid-memory fit in C (impedance at w_design unchanged): a design on the
     # frozen A(w_design) alone misses the low-frequency pitch-stiffness loss and diverges on the real plant.
     coeffs = vessel.coefficients(speed, w_design, static_stiffness=static_stiffness)
@@ -179,25 +178,9 @@ def design_case(vessel: Vessel, speed: float, hs: float, tp: float, *, spectrum:
                       encounter_grid=we, motion_density=rao_vec * np.sqrt(s_enc)[:, None])
 
 
-def require_positive(field: str, value: float) -> float:
-    """Return ``value`` if it is a finite number > 0, else raise InputError.
-
-    Parameters
-    ----------
-    field : str
-        Name of the input, for the error message.
-    value : float
-        The number to check.
-
-    Returns
-    -------
-    float
-        ``value`` as a float.
-    """
-    v = float(value)
-    if not math.isfinite(v) or v <= 0:
-        raise InputError(field, f"must be > 0, got {value!r}")
-    return v
+def _positive(field: str, value: float) -> float:
+    """``value`` as a float, or InputError unless it is finite and > 0."""
+    return require_range(field, value, 0.0, None, low_inclusive=False)
 
 
 @dataclass(frozen=True)
@@ -314,7 +297,7 @@ def generalised_plant(plant: UncertainPlant, weights: DesignWeights, band: Distu
     GeneralisedPlant
         The plant and its scalings.
     """
-    performance_scale = require_positive("performance_scale", performance_scale)
+    performance_scale = _positive("performance_scale", performance_scale)
     u_scale = np.array([authority.max_force, authority.max_moment])
     y_scale = band.amplitude.copy()
     vessel = _balance_delta_channels(_scaled_vessel(plant, u_scale, y_scale, float(band.centre.mean())))
@@ -561,7 +544,7 @@ def weighted_generalised_plant(case: DesignCase, *, uncertainty: float = 0.2,
         alpha = performance_margin * gamma_nominal
         logger.info("nominal H-infinity level %.4g: performance weights scaled by 1/%.4g", gamma_nominal, alpha)
     else:
-        alpha = require_positive("performance_scale", performance_scale)
+        alpha = _positive("performance_scale", performance_scale)
     return generalised_plant(plant, weights, case.band, case.authority, performance_scale=alpha,
                              performance=performance)
 
@@ -808,9 +791,8 @@ def static_rolloff(corner: float, floor: float) -> control.StateSpace:
     control.StateSpace
         2×2 diagonal filter.
     """
-    corner = require_positive("corner", corner)
-    if not 0.0 <= floor <= 1.0:
-        raise InputError("floor", f"must be in [0, 1], got {floor!r}")
+    corner = _positive("corner", corner)
+    floor = require_range("floor", floor, 0.0, 1.0)
     a = corner * np.eye(2)
     return control.ss(-a, (floor - 1.0) * a, np.eye(2), np.eye(2))
 

@@ -29,7 +29,10 @@ import argparse  # noqa: E402
 import json  # noqa: E402
 import time  # noqa: E402
 
+import control  # noqa: E402
+
 from ridecontrol import load_vessel  # noqa: E402
+from ridecontrol.baseline import tune_baseline  # noqa: E402
 from ridecontrol.constants import knots_to_ms  # noqa: E402
 from ridecontrol.io import write_text  # noqa: E402
 from ridecontrol.robust.design import (default_rolloff, design_case, design_frequency_grid,  # noqa: E402
@@ -67,8 +70,6 @@ def _row(label: str, res, uncertainty: float, wall: float) -> dict:
 
 def _at_order(label: str, res, order: int, case, uncertainty: float) -> dict:
     """The design's controller balanced-truncated to ``order`` and re-analysed (μ, vertices, K(0))."""
-    import control
-
     t0 = time.perf_counter()
     gp = res.generalised_plant
     K = control.balred(res.controller.system, order, method="truncate")
@@ -82,8 +83,6 @@ def _at_order(label: str, res, order: int, case, uncertainty: float) -> dict:
 
 
 def _pd_row(case, uncertainty: float) -> dict:
-    from ridecontrol.baseline import tune_baseline
-
     t0 = time.perf_counter()
     gp = weighted_generalised_plant(case, uncertainty=uncertainty)
     tuned = tune_baseline(gp, "pd", name="pd")

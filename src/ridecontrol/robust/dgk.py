@@ -29,7 +29,6 @@ Repeated real blocks (``[-k, 0]``, k > 1) keep the unit disc (``c = 0``, ``r = 1
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import control

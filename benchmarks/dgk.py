@@ -36,8 +36,8 @@ from ridecontrol.baseline import tune_baseline  # noqa: E402
 from ridecontrol.constants import knots_to_ms  # noqa: E402
 from ridecontrol.io import write_text  # noqa: E402
 from ridecontrol.robust.design import (default_rolloff, design_case, design_frequency_grid,  # noqa: E402
-                                       design_mu_controller, mu_analysis, static_gain_check, vertex_check,
-                                       weighted_generalised_plant)
+                                       design_mu_controller, mu_analysis, mu_peaks, static_gain_check,
+                                       vertex_check, weighted_generalised_plant)
 from ridecontrol.uncertainty import uncertain_plant  # noqa: E402
 from ridecontrol.waves import nato_sea_state  # noqa: E402
 
@@ -59,42 +59,39 @@ def _mu_row(label: str, case, uncertainty: float, real: str, rolloff: bool) -> t
     return _row(label, res, uncertainty, time.perf_counter() - t0), res
 
 
-def _row(label: str, res, uncertainty: float, wall: float) -> dict:
-    peaks = res.peaks()
+def _table_row(label: str, uncertainty: float, peaks: dict, order: int, dk_order: int | None, vertices,
+               static: dict, wall: float) -> dict:
+    """One printed row: μ peaks, orders, vertex check, static gains and time."""
     return {"label": label, "uncertainty": uncertainty, "rs": peaks["rs_upper"], "np": peaks["np_upper"],
-            "rp": peaks["rp_upper"], "rp_lower": peaks["rp_lower"], "order": res.controller.order,
-            "dk_order": res.controller.metadata["dk_controller_order"],
-            "unstable_vertices": res.vertices.n_unstable, "static": res.controller.metadata["static_gain"],
-            "wall_s": wall}
+            "rp": peaks["rp_upper"], "rp_lower": peaks["rp_lower"], "order": order, "dk_order": dk_order,
+            "unstable_vertices": vertices.n_unstable, "static": static, "wall_s": wall}
+
+
+def _row(label: str, res, uncertainty: float, wall: float) -> dict:
+    return _table_row(label, uncertainty, res.peaks(), res.controller.order,
+                      res.controller.metadata["dk_controller_order"], res.vertices,
+                      res.controller.metadata["static_gain"], wall)
+
+
+def _analysed_row(label: str, gp, K: control.StateSpace, case, uncertainty: float, t0: float) -> dict:
+    """A controller of the design case analysed like a designed one (μ, vertices, K(0))."""
+    mu = mu_analysis(gp, gp.scaled_controller(K), design_frequency_grid(case.coefficients, case.band))
+    return _table_row(label, uncertainty, mu_peaks(mu), int(K.nstates), None, vertex_check(uncertain_plant(gp.box), K),
+                      static_gain_check(K, case.coefficients), time.perf_counter() - t0)
 
 
 def _at_order(label: str, res, order: int, case, uncertainty: float) -> dict:
     """The design's controller balanced-truncated to ``order`` and re-analysed (μ, vertices, K(0))."""
     t0 = time.perf_counter()
-    gp = res.generalised_plant
     K = control.balred(res.controller.system, order, method="truncate")
-    mu = mu_analysis(gp, gp.scaled_controller(K), design_frequency_grid(case.coefficients, case.band))
-    vertices = vertex_check(uncertain_plant(gp.box), K)
-    return {"label": label, "uncertainty": uncertainty, "rs": float(mu["rs_upper"].max()),
-            "np": float(mu["np_upper"].max()), "rp": float(mu["rp_upper"].max()),
-            "rp_lower": float(mu["rp_lower"].max()), "order": int(K.nstates), "dk_order": None,
-            "unstable_vertices": vertices.n_unstable, "static": static_gain_check(K, case.coefficients),
-            "wall_s": time.perf_counter() - t0}
+    return _analysed_row(label, res.generalised_plant, K, case, uncertainty, t0)
 
 
 def _pd_row(case, uncertainty: float) -> dict:
     t0 = time.perf_counter()
     gp = weighted_generalised_plant(case, uncertainty=uncertainty)
     tuned = tune_baseline(gp, "pd", name="pd")
-    mu = mu_analysis(gp, gp.scaled_controller(tuned.controller.system), design_frequency_grid(case.coefficients,
-                                                                                             case.band))
-    vertices = vertex_check(uncertain_plant(gp.box), tuned.controller.system)
-    return {"label": "tuned PD", "uncertainty": uncertainty, "rs": float(mu["rs_upper"].max()),
-            "np": float(mu["np_upper"].max()), "rp": float(mu["rp_upper"].max()),
-            "rp_lower": float(mu["rp_lower"].max()), "order": tuned.controller.order, "dk_order": None,
-            "unstable_vertices": vertices.n_unstable,
-            "static": static_gain_check(tuned.controller.system, case.coefficients),
-            "wall_s": time.perf_counter() - t0}
+    return _analysed_row("tuned PD", gp, tuned.controller.system, case, uncertainty, t0)
 
 
 def _print(row: dict) -> None:

@@ -25,6 +25,7 @@ import numpy as np
 
 from ..controller import LinearController
 from ..errors import InputError
+from ..model.dofs import CONTROL_INPUTS, MOTIONS
 
 __all__ = ["pid_controller", "pid_statespace"]
 
@@ -69,7 +70,7 @@ def pid_statespace(kp: Sequence[float], ki: Sequence[float] | None, kd: Sequence
         d = -np.array([[kp_[ch] + kd_[ch] / t]])
         blocks.append(control.ss(a, b, c, d))
     sys = control.append(*blocks)
-    return control.ss(sys.A, sys.B, sys.C, sys.D, inputs=["heave", "pitch"], outputs=["F_u", "M_u"])
+    return control.ss(sys.A, sys.B, sys.C, sys.D, inputs=list(MOTIONS), outputs=list(CONTROL_INPUTS))
 
 
 def pid_controller(kp: Sequence[float], kd: Sequence[float], tau: Sequence[float] | float,

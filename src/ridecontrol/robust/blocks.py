@@ -17,6 +17,7 @@ output (``n``-space, the columns of Δ_i) and drives the columns ``row_slice`` o
 from __future__ import annotations
 
 import enum
+import inspect
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -26,7 +27,17 @@ from ..errors import InputError
 
 
 class BlockKind(enum.Enum):
-    """Kind of one uncertainty block."""
+    """Kind of one uncertainty block.
+
+    Parameters
+    ----------
+    value : str
+        ``"real"``, ``"complex-repeated"`` or ``"complex-full"``: ``BlockKind("real")`` is
+        :attr:`REAL_REPEATED`.
+    """
+
+    # How a member is looked up by value (inspect would show EnumType.__call__'s functional-API signature).
+    __signature__ = inspect.Signature([inspect.Parameter("value", inspect.Parameter.POSITIONAL_ONLY)])
 
     REAL_REPEATED = "real"
     COMPLEX_REPEATED = "complex-repeated"
@@ -37,7 +48,7 @@ class BlockKind(enum.Enum):
 class Block:
     """One block Δ_i of the structure.
 
-    Attributes
+    Parameters
     ----------
     kind : BlockKind
         Real repeated scalar, complex repeated scalar or full complex block.
@@ -89,7 +100,7 @@ class Block:
 class BlockStructure:
     """A parsed block structure.
 
-    Attributes
+    Parameters
     ----------
     blocks : tuple of Block
         The blocks, in order.
@@ -122,6 +133,18 @@ class BlockStructure:
     def complex_blocks(self) -> tuple[Block, ...]:
         """The complex blocks, in order."""
         return tuple(b for b in self.blocks if not b.is_real)
+
+    def pairs(self) -> np.ndarray:
+        """The structure back in MATLAB convention, one ``[a, b]`` row per block.
+
+        Returns
+        -------
+        ndarray, shape (n_blocks, 2)
+            ``[-k, 0]`` real, ``[k, 0]`` repeated complex, ``[r, c]`` full complex
+            (a 1×1 complex scalar as ``[1, 1]``).
+        """
+        return np.array([[-b.rows, 0] if b.is_real else [b.rows, 0 if b.kind is BlockKind.COMPLEX_REPEATED else b.cols]
+                         for b in self.blocks], dtype=int)
 
     def assemble(self, parts: Sequence[np.ndarray]) -> np.ndarray:
         """Assemble ``Δ = blockdiag(parts)`` of shape ``(..., m, n)``.
@@ -172,12 +195,12 @@ class BlockStructure:
         Parameters
         ----------
         delta : ndarray
-            Array of shape ``(..., m, n)``.
+            A perturbation (or a stack of them) in the ``(..., m, n)`` layout.
 
         Returns
         -------
         ndarray
-            Shape ``(...,)``: max-abs deviation.
+            Max-abs deviation per perturbation, shape ``(...,)``.
         """
         delta = np.asarray(delta)
         mask = np.ones((self.m, self.n), dtype=bool)
@@ -216,11 +239,14 @@ def parse_blocks(blocks: Sequence[Sequence[int]] | np.ndarray) -> BlockStructure
         If ``blocks`` is empty, not a list of integer pairs, or has an entry outside
         the three allowed forms.
     """
-    arr = np.asarray(blocks)
+    try:
+        arr = np.asarray(blocks, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise InputError("blocks", f"must be a sequence of [a, b] integer pairs: {err}") from err
     if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] == 0:
         raise InputError("blocks", f"must be a non-empty sequence of [a, b] integer pairs, "
                                    f"got shape {arr.shape}")
-    if not np.all(np.isfinite(arr.astype(float))) or not np.all(arr == np.round(arr)):
+    if not np.all(np.isfinite(arr)) or not np.all(arr == np.round(arr)):
         raise InputError("blocks", "entries must be integers")
     out: list[Block] = []
     row = col = 0

@@ -29,7 +29,6 @@ Repeated real blocks (``[-k, 0]``, k > 1) keep the unit disc (``c = 0``, ``r = 1
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import control
@@ -37,8 +36,7 @@ import numpy as np
 
 from .blocks import BlockStructure
 from .dfit import DScaleFit, fit_dscale
-from .hinf import lower_lft
-from .lft import block_diagonal, scale_plant
+from .interconnect import closed_loop, identity, scale_plant
 from .mussv import MuResult
 
 __all__ = ["CentreFit", "GTransform", "disc_centres", "fit_centres", "transform_response", "transformed_plant",
@@ -100,7 +98,7 @@ def disc_centres(result: MuResult, beta: float) -> np.ndarray:
 class CentreFit:
     """Stable real-rational disc centres ``c_i(s) = θ_i0 + Σ_k θ_ik a_k/(s + a_k)``.
 
-    Attributes
+    Parameters
     ----------
     poles : numpy.ndarray, shape (p,)
         Pole magnitudes ``a_k > 0``, rad/s.
@@ -253,7 +251,7 @@ def _upper_radius_fit(dense: np.ndarray, r: np.ndarray, weight: np.ndarray, max_
 class GTransform:
     """The loop change ``δ = c + r δ'`` of the real scalar blocks at level β.
 
-    Attributes
+    Parameters
     ----------
     structure : BlockStructure
         The true (mixed) structure.
@@ -349,19 +347,15 @@ def transformed_plant(P: control.StateSpace, nmeas: int, ncon: int, transform: G
     Bq = np.hstack([B, B[:, :nw]])
     Cq = np.vstack([C, C[:nz]])
     Dq = np.vstack([np.hstack([D, D[:, :nw]]), np.hstack([D[:nz], D[:nz, :nw]])])
-    closed = lower_lft(control.ss(A, Bq, Cq, Dq), _centre_system(transform, nz, nw), nz, nw)
-    return scale_plant(closed, _radius_system(transform, nz), _identity(nw), nmeas, ncon)
-
-
-def _identity(n: int) -> control.StateSpace:
-    return control.StateSpace(np.zeros((0, 0)), np.zeros((0, n)), np.zeros((n, 0)), np.eye(n))
+    closed = closed_loop(control.ss(A, Bq, Cq, Dq), _centre_system(transform, nz, nw), nz, nw)
+    return scale_plant(closed, _radius_system(transform, nz), identity(nw), nmeas, ncon)
 
 
 def _centre_system(transform: GTransform, nz: int, nw: int) -> control.StateSpace:
     """``C(s)`` from ``z`` (nz) to ``w`` (nw): ``c_i`` at (row_start_i, col_start_i)."""
     blocks = scalar_real_blocks(transform.structure)
     parts = [transform.centres.block_system(i) for i in range(len(blocks))]
-    diag = block_diagonal(parts)
+    diag = control.append(*parts)
     B = np.zeros((diag.nstates, nz))
     Cm = np.zeros((nw, diag.nstates))
     Dm = np.zeros((nw, nz))
@@ -376,8 +370,8 @@ def _centre_system(transform: GTransform, nz: int, nw: int) -> control.StateSpac
 def _radius_system(transform: GTransform, nz: int) -> control.StateSpace:
     """``diag(R_i(s))`` on the real channels' outputs, identity elsewhere."""
     blocks = {b.col_start: i for i, b in enumerate(scalar_real_blocks(transform.structure))}
-    one = _identity(1)
-    return block_diagonal([transform.radii[blocks[j]].system if j in blocks else one for j in range(nz)])
+    one = identity(1)
+    return control.append(*(transform.radii[blocks[j]].system if j in blocks else one for j in range(nz)))
 
 
 def g_transform(result: MuResult, mu_curve: np.ndarray, omega: np.ndarray, dense: np.ndarray, *,

@@ -179,7 +179,7 @@ def _controller(vessel, scenario: Scenario, kind: str | None, path: str | None, 
     if path is not None:
         controller = load_any_controller(path)
         # A plain H-infinity design is accepted as "mu" (both come from ridecontrol design).
-        if kind not in (None, controller.kind) and not (kind == "mu" and controller.kind == "hinf"):
+        if kind not in (None, controller.kind):
             raise InputError("controller", f"--controller {kind} but {path} holds a {controller.kind!r} controller")
         return controller
     if kind in (None, "none"):

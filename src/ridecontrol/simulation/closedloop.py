@@ -31,7 +31,7 @@ from ..controller import LinearController
 from ..errors import InputError, UnstableSystemError
 from ..model.statespace import HeavePitchCoefficients
 from ..progress import log_progress, progress_stride
-from ..robust.design import closed_loop_matrix
+from ..robust.interconnect import closed_loop_matrix
 from ..vessel.vessel import Vessel
 from .plant import MEASURED_STATES, LinearPlant, first_order_hold, propagate_linear
 from .response import wave_response

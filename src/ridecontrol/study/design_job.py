@@ -18,9 +18,9 @@ import xarray as xr
 from ..baseline import tune_baseline
 from ..controller import LinearController
 from ..optimal.mpc_file import MpcDesign
-from ..robust.design import (DesignCase, VertexCheck, default_rolloff, design_case, design_frequency_grid,
-                             design_mu_controller, mu_analysis, static_gain_check, vertex_check,
-                             weighted_generalised_plant)
+from ..robust.design import (DesignCase, default_rolloff, design_case, design_frequency_grid, design_mu_controller,
+                             mu_analysis, mu_peaks, static_gain_check, weighted_generalised_plant)
+from ..robust.interconnect import VertexCheck, vertex_check
 from ..uncertainty import uncertain_plant
 from ..vessel.vessel import Vessel
 from ..waves.spectra import SeaState
@@ -94,7 +94,7 @@ class DesignJob:
         dict
             Curve name → peak.
         """
-        return {} if self.mu is None else {k: float(self.mu[k].max()) for k in self.mu.data_vars}
+        return {} if self.mu is None else mu_peaks(self.mu)
 
 
 def design_controller(vessel: Vessel, speed: float, sea_state: SeaState, spectrum: str,

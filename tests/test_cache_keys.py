@@ -34,6 +34,7 @@ from ridecontrol.study.robustness import RobustnessSettings, SampleWork
 from ridecontrol.vessel.vessel import Vessel, load_vessel
 from ridecontrol.waves import SeaState, nato_sea_state
 from study_support import damper, seed_design_cache
+from log_support import messages  # noqa: F401  (pytest fixture)
 
 _register()
 
@@ -164,7 +165,7 @@ def fake_design(monkeypatch):
     """Replace the D–K design by a damper (fast), counting the calls."""
     calls = []
 
-    def design(vessel, point, kinds, say):
+    def design(vessel, point, kinds):
         calls.append((vessel.name, tuple(kinds)))
         return {k: (damper(f"{k}-{point.speed:.2f}"), 12.5) for k in kinds}
 
@@ -172,22 +173,21 @@ def fake_design(monkeypatch):
     return calls
 
 
-def test_controller_cache_reuses_by_content_and_redesigns_other_content(vessel, tmp_path, fake_design):
+def test_controller_cache_reuses_by_content_and_redesigns_other_content(vessel, tmp_path, fake_design, messages):
     point = DesignPoint(speed=21.09, sea_state=nato_sea_state(5))
-    messages = []
-    first = cached_controllers(vessel, point, ("mu", "pd"), tmp_path, say=messages.append)
-    again = cached_controllers(vessel, point, ("mu", "pd"), tmp_path, say=messages.append)
+    first = cached_controllers(vessel, point, ("mu", "pd"), tmp_path)
+    again = cached_controllers(vessel, point, ("mu", "pd"), tmp_path)
     assert again == first and len(fake_design) == 1
     assert messages[-1].startswith("controllers for synthetic_41.00kn_hs3.25_tp9.70_p0.20: 2 of 2 reused")
     assert "designing them took 25.0 s" in messages[-1]
     # Added mass x1.5 under the same vessel name: designed again, and the message names the changed input.
     messages.clear()
-    cached_controllers(changed_hydro(vessel), point, ("mu",), tmp_path, say=messages.append)
+    cached_controllers(changed_hydro(vessel), point, ("mu",), tmp_path)
     assert len(fake_design) == 2
     assert any("was made with other vessel.hydro" in m and "designing it again" in m for m in messages)
 
 
-def test_copied_or_truncated_controller_entries_are_designed_again(vessel, tmp_path, fake_design):
+def test_copied_or_truncated_controller_entries_are_designed_again(vessel, tmp_path, fake_design, messages):
     slow = DesignPoint(speed=15.0, sea_state=nato_sea_state(5))
     fast = DesignPoint(speed=21.09, sea_state=nato_sea_state(5))
     files_slow = cached_controllers(vessel, slow, ("mu",), tmp_path)
@@ -195,14 +195,13 @@ def test_copied_or_truncated_controller_entries_are_designed_again(vessel, tmp_p
     assert len(fake_design) == 2
     # A controller copied over another speed's entry carries the other key: not trusted.
     shutil.copy(files_slow["mu"], files_fast["mu"])
-    messages = []
-    cached_controllers(vessel, fast, ("mu",), tmp_path, say=messages.append)
+    cached_controllers(vessel, fast, ("mu",), tmp_path)
     assert len(fake_design) == 3 and any("made from other inputs" in m for m in messages)
     # A truncated file: designed again, not a traceback.
     data = files_fast["mu"].read_bytes()
     files_fast["mu"].write_bytes(data[: len(data) // 2])
     messages.clear()
-    cached_controllers(vessel, fast, ("mu",), tmp_path, say=messages.append)
+    cached_controllers(vessel, fast, ("mu",), tmp_path)
     assert len(fake_design) == 4 and any("is unreadable" in m for m in messages)
     assert cached_controllers(vessel, fast, ("mu",), tmp_path) == files_fast and len(fake_design) == 4
 
@@ -250,31 +249,26 @@ def _grid_settings(hydro_file, **changes):
 CASES = (GridCase(4, 30.0), GridCase(5, 41.0))
 
 
-def test_unchanged_rerun_reuses_every_case_and_reports_the_time_saved(synthetic_hydro_file, tmp_path):
+def test_unchanged_rerun_reuses_every_case_and_reports_the_time_saved(synthetic_hydro_file, tmp_path, messages):
     import time
 
     pd = {"pd": damper("pd")}
     t0 = time.perf_counter()
-    first = run_grid(CASES, lambda c: pd, _grid_settings(synthetic_hydro_file), tmp_path, n_jobs=1,
-                     show_progress=False, say=lambda m: None)
+    first = run_grid(CASES, lambda c: pd, _grid_settings(synthetic_hydro_file), tmp_path, n_jobs=1)
     t1 = time.perf_counter()
-    messages = []
-    again = run_grid(CASES, lambda c: pd, _grid_settings(synthetic_hydro_file), tmp_path, n_jobs=1,
-                     show_progress=False, say=messages.append)
+    again = run_grid(CASES, lambda c: pd, _grid_settings(synthetic_hydro_file), tmp_path, n_jobs=1)
     t2 = time.perf_counter()
     print(f"\nfirst run {t1 - t0:.2f} s, unchanged rerun {t2 - t1:.2f} s; the rerun said: {messages[-1]}")
     assert again.identical(first)
     assert messages[-1].startswith("cases: 2 of 2 reused") and messages[-1].endswith("0 to run")
 
 
-def test_changed_options_recompute_and_a_corrupt_case_is_not_fatal(synthetic_hydro_file, tmp_path):
+def test_changed_options_recompute_and_a_corrupt_case_is_not_fatal(synthetic_hydro_file, tmp_path, messages):
     pd = {"pd": damper("pd")}
-    base = run_grid(CASES[:1], lambda c: pd, _grid_settings(synthetic_hydro_file), tmp_path, n_jobs=1,
-                    show_progress=False, say=lambda m: None)
+    base = run_grid(CASES[:1], lambda c: pd, _grid_settings(synthetic_hydro_file), tmp_path, n_jobs=1)
     # Other duration, seed and allocator on the same folder: recomputed, said so, and the result says 90 s / 7.
-    messages = []
     new = _grid_settings(synthetic_hydro_file, duration=90.0, seed=7, allocator=AllocatorChoice(PseudoInverseAllocator))
-    grid = run_grid(CASES, lambda c: pd, new, tmp_path, n_jobs=1, show_progress=False, say=messages.append)
+    grid = run_grid(CASES, lambda c: pd, new, tmp_path, n_jobs=1)
     assert any(m.startswith("case ssn4_30.00kn: ssn4_30.00kn-") and "options.allocator.factory, options.duration, "
                "options.seed" in m for m in messages)
     assert (grid.attrs["duration"], grid.attrs["seed"], grid.attrs["allocator"]) == (90.0, 7, "PseudoInverseAllocator")
@@ -286,7 +280,7 @@ def test_changed_options_recompute_and_a_corrupt_case_is_not_fatal(synthetic_hyd
     victim = max((tmp_path / "cases").glob("ssn5_41.00kn-*.nc"), key=os.path.getmtime)
     victim.write_bytes(victim.read_bytes()[:100])
     messages.clear()
-    again = run_grid(CASES, lambda c: pd, new, tmp_path, n_jobs=1, show_progress=False, say=messages.append)
+    again = run_grid(CASES, lambda c: pd, new, tmp_path, n_jobs=1)
     assert any("ssn5_41.00kn" in m and "is unreadable" in m for m in messages)
     assert again.identical(grid)
 

@@ -1,5 +1,6 @@
 """Study work units carry data, and a failing unit is reported at once while the others finish (issue 12)."""
 
+import logging
 import os
 import pickle
 import time
@@ -55,29 +56,27 @@ def test_a_case_runs_from_its_data_in_another_folder_without_the_files(tmp_path,
 
 @pytest.mark.parametrize("n_jobs", [1, 2], ids=["in-process", "loky-processes"])
 def test_a_failing_case_is_reported_with_its_message_the_others_finish_and_a_rerun_runs_only_it(
-        tmp_path, synthetic_hydro_file, n_jobs):
+        tmp_path, synthetic_hydro_file, n_jobs, caplog):
     bad = CASES[1]
 
     def controllers(case, broken=True):
         return {"pd": unstable("bad-pd") if broken and case == bad else damper("pd")}
 
-    messages = []
     with pytest.raises(IncompleteRunError) as info:
-        run_grid(CASES, controllers, settings(synthetic_hydro_file), tmp_path, n_jobs=n_jobs, show_progress=False,
-                 say=messages.append)
+        run_grid(CASES, controllers, settings(synthetic_hydro_file), tmp_path, n_jobs=n_jobs)
     # Reported with the case and the worker's own error; the summary lists it; the other two are stored.
-    failed = [m for m in messages if "failed" in m]
-    assert failed == [f"case {bad.case_id} failed: UnstableSystemError: controller 'bad-pd': the linear closed "
-                      f"loop is unstable (largest pole real part 1 1/s, must be < 0)"]
-    assert info.value.failures == ((bad.case_id, failed[0].split(" failed: ")[1]),)
+    assert info.value.failures == ((bad.case_id, "UnstableSystemError: controller 'bad-pd': the linear closed "
+                                    "loop is unstable (largest pole real part 1 1/s, must be < 0)"),)
     assert str(info.value).startswith("1 of 3 cases failed")
     stored = sorted(p.name.split("-")[0] for p in (tmp_path / "cases").glob("*.nc"))
     assert stored == sorted(c.case_id for c in CASES if c != bad)
-    # Rerun with the case fixed: only it runs (the other two are reused), and the grid is complete.
-    messages.clear()
-    grid = run_grid(CASES, lambda c: controllers(c, broken=False), settings(synthetic_hydro_file), tmp_path,
-                    n_jobs=n_jobs, show_progress=False, say=messages.append)
-    assert "cases: 2 of 3 reused" in messages[-1] and messages[-1].endswith("1 to run")
+    # Rerun with the case fixed: only it runs (the other two are reused, which is logged), and the grid is complete.
+    caplog.clear()
+    with caplog.at_level(logging.INFO, logger="ridecontrol"):
+        grid = run_grid(CASES, lambda c: controllers(c, broken=False), settings(synthetic_hydro_file), tmp_path,
+                        n_jobs=n_jobs)
+    reused = [m for m in caplog.messages if "reused" in m]
+    assert len(reused) == 1 and "cases: 2 of 3 reused" in reused[0] and reused[0].endswith("1 to run")
     assert list(grid["case"].values) == [c.case_id for c in CASES]
 
 

@@ -7,6 +7,7 @@ import pytest
 from ridecontrol.controller import LinearController
 from ridecontrol.study.grid import GridCase, GridSettings, run_grid
 from ridecontrol.study.tables import grid_rows
+from log_support import messages  # noqa: F401  (pytest fixture)
 
 CASES = (GridCase(4, 30.0), GridCase(5, 41.0))
 
@@ -30,28 +31,24 @@ def settings(hydro_file):
 
 def test_grid_runs_resumes_and_tabulates(tmp_path, synthetic_hydro_file, controller_files):
     out = tmp_path / "study"
-    grid = run_grid(CASES, lambda case: controller_files, settings(synthetic_hydro_file), out, n_jobs=2,
-                    show_progress=False)
+    grid = run_grid(CASES, lambda case: controller_files, settings(synthetic_hydro_file), out, n_jobs=2)
     assert list(grid["run"].values) == ["none", "pd", "mu"]
     assert list(grid["case"].values) == [c.case_id for c in CASES]
     assert float(grid["limit_violation"].max()) == 0.0
     # Resume: finished cases are not redone (their files keep their modification time) and give the same table.
     stamps = {p.name: p.stat().st_mtime_ns for p in (out / "cases").iterdir()}
-    again = run_grid(CASES, lambda case: controller_files, settings(synthetic_hydro_file), out, show_progress=False)
+    again = run_grid(CASES, lambda case: controller_files, settings(synthetic_hydro_file), out)
     assert {p.name: p.stat().st_mtime_ns for p in (out / "cases").iterdir()} == stamps
     assert again.identical(grid)
     headers, rows = grid_rows(grid)
     assert len(rows) == 2 and rows[1][0] == 5
 
 
-def test_interrupted_grid_only_runs_missing_cases(tmp_path, synthetic_hydro_file, controller_files):
+def test_interrupted_grid_only_runs_missing_cases(tmp_path, synthetic_hydro_file, controller_files, messages):
     out = tmp_path / "study"
-    run_grid(CASES[:1], lambda case: controller_files, settings(synthetic_hydro_file), out, n_jobs=1,
-             show_progress=False)
+    run_grid(CASES[:1], lambda case: controller_files, settings(synthetic_hydro_file), out, n_jobs=1)
     first = {p.name: p.stat().st_mtime_ns for p in (out / "cases").iterdir()}
-    messages = []
-    run_grid(CASES, lambda case: controller_files, settings(synthetic_hydro_file), out, n_jobs=1,
-             show_progress=False, say=messages.append)
+    run_grid(CASES, lambda case: controller_files, settings(synthetic_hydro_file), out, n_jobs=1)
     # The finished case's entry is untouched and reported as reused; one new entry appears for the missing case.
     now = {p.name: p.stat().st_mtime_ns for p in (out / "cases").iterdir()}
     assert {k: now[k] for k in first} == first and len(now) == 2
@@ -62,10 +59,10 @@ def test_grid_on_a_dask_cluster_matches_local(tmp_path, synthetic_hydro_file, co
     # The same case through joblib's Dask backend on a LocalCluster gives identical numbers.
     distributed = pytest.importorskip("distributed")
     local = run_grid(CASES[:1], lambda c: controller_files, settings(synthetic_hydro_file), tmp_path / "a",
-                     n_jobs=1, show_progress=False)
+                     n_jobs=1)
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None,
                                   host="127.0.0.1") as cl:
         remote = run_grid(CASES[:1], lambda c: controller_files, settings(synthetic_hydro_file), tmp_path / "b",
-                          scheduler=cl.scheduler_address, show_progress=False)
+                          scheduler=cl.scheduler_address)
     for name in local.data_vars:
         np.testing.assert_array_equal(local[name].values, remote[name].values)

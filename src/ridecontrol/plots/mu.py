@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import xarray as xr
 
+from .backend import pyplot
+
 _CURVES: tuple[tuple[str, str, str], ...] = (
     ("rs", "robust stability (8 real)", "tab:blue"),
     ("np", "nominal performance", "tab:green"),
@@ -29,11 +31,7 @@ def plot_mu(mu: xr.Dataset, title: str = "", encounter_peak: float | None = None
     matplotlib.figure.Figure
         The figure (save it with :func:`ridecontrol.io.save_figure`).
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
     w = mu["omega"].values
     for key, label, colour in _CURVES:

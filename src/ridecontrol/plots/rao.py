@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from .backend import finish, pyplot
+
 
 def plot_raos(raos: dict[str, xr.Dataset], lwl: float | None = None, title: str = ""):
     """Heave RAO |ξ3/a| and non-dimensional pitch RAO |ξ5/(k a)| against wave frequency.
@@ -23,11 +25,7 @@ def plot_raos(raos: dict[str, xr.Dataset], lwl: float | None = None, title: str 
     matplotlib.figure.Figure
         The figure.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     fig, (ax_h, ax_p) = plt.subplots(1, 2, figsize=(11, 3.8))
     for label, ds in raos.items():
         w = ds["omega"].values
@@ -46,7 +44,4 @@ def plot_raos(raos: dict[str, xr.Dataset], lwl: float | None = None, title: str 
                                   lambda r: np.sqrt(2 * np.pi * 9.81 / np.maximum(r, 1e-3) / lwl)))
             secondary.set_xticks([0.25, 0.5, 1.0, 2.0, 4.0])
             secondary.set_xlabel("λ / L")
-    if title:
-        fig.suptitle(title)
-    fig.tight_layout()
-    return fig
+    return finish(fig, title)

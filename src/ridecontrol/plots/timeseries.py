@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from .backend import finish, pyplot
+
 MOTION_PANELS: tuple[tuple[str, str, float], ...] = (
     ("heave", "heave [m]", 1.0),
     ("pitch", "pitch [deg]", 180.0 / np.pi),
@@ -43,11 +45,7 @@ def plot_panels(runs: dict[str, xr.Dataset], panels, window: tuple[float, float]
     matplotlib.figure.Figure
         The figure.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     ncols = 2 if len(panels) > 3 else 1
     nrows = int(np.ceil(len(panels) / ncols))
     fig, axes = plt.subplots(nrows, ncols, figsize=(6.5 * ncols, 2.2 * nrows), sharex=True, squeeze=False)
@@ -64,7 +62,4 @@ def plot_panels(runs: dict[str, xr.Dataset], panels, window: tuple[float, float]
     axes.flat[0].legend(loc="upper right", fontsize=8)
     for ax in list(axes.flat)[len(panels):]:
         ax.set_visible(False)
-    if title:
-        fig.suptitle(title)
-    fig.tight_layout()
-    return fig
+    return finish(fig, title)

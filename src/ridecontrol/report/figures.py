@@ -8,11 +8,14 @@ from __future__ import annotations
 
 import base64
 import io
+
 import numpy as np
 import xarray as xr
 
 from ..actuators.actuator_set import ActuatorSet
 from ..constants import KNOT
+from ..plots.backend import pyplot
+from ..plots.rao import plot_raos
 
 
 def png_data_uri(data: bytes) -> str:
@@ -44,23 +47,13 @@ def svg_data_uri(fig) -> str:
     str
         The URI.
     """
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     buffer = io.BytesIO()
     # A fixed hash salt keeps the SVG (and so the report) identical between runs.
     with plt.rc_context({"svg.hashsalt": "ridecontrol", "svg.fonttype": "path"}):
         fig.savefig(buffer, format="svg", bbox_inches="tight", metadata={"Date": None})
     plt.close(fig)
     return "data:image/svg+xml;base64," + base64.b64encode(buffer.getvalue()).decode("ascii")
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def layout_sketch(x_transom: float, x_bow: float, draft: float, actuators: ActuatorSet, tfoil_z: float,
@@ -85,7 +78,7 @@ def layout_sketch(x_transom: float, x_bow: float, draft: float, actuators: Actua
     matplotlib.figure.Figure
         The sketch.
     """
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(9, 2.6))
     hull_x = [x_transom, x_transom, x_bow - 0.12 * (x_bow - x_transom), x_bow, x_transom]
     hull_z = [0.0, -draft, -draft, 0.0, 0.0]
@@ -137,7 +130,7 @@ def spread_figure(mc: xr.Dataset, title: str = ""):
     matplotlib.figure.Figure
         The figure.
     """
-    plt = _pyplot()
+    plt = pyplot()
     samples = [str(s) for s in mc["sample"].values]
     random = [s for s in samples if s.startswith("mc")]
     runs = [str(r) for r in mc["run"].values if str(r) != "none"]
@@ -175,8 +168,6 @@ def rao_figure(vessel, speed: float, title: str = ""):
     matplotlib.figure.Figure
         The figure.
     """
-    from ..plots.rao import plot_raos
-
     grid = np.linspace(*vessel.omega_range, 200)
     return plot_raos({f"{speed / KNOT:.1f} kn": vessel.raos(grid, speed)}, lwl=vessel.lwl, title=title)
 

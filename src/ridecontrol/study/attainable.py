@@ -10,6 +10,7 @@ controller's objective value with the limit's on its own objective.
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,6 +23,8 @@ from ..simulation.closedloop import ClosedLoopRun, LoopSettings
 from ..simulation.scenario import Scenario
 from ..vessel.vessel import Vessel
 from .evaluation import AllocatorChoice, run_controller, summarise
+
+logger = logging.getLogger(__name__)
 
 FIGURES: dict[str, tuple[str, str]] = {
     "rms_pitch": ("pitch", "RMS pitch"),
@@ -55,7 +58,7 @@ class AttainableComparison:
 
 def attainable_comparison(vessel: Vessel, scenario: Scenario, controllers: dict, allocator: AllocatorChoice,
                           solver: QPSolver, *, settings: LoopSettings = LoopSettings(), start_time: float = 30.0,
-                          objectives: tuple[str, ...] = tuple(OBJECTIVES), say=None) -> AttainableComparison:
+                          objectives: tuple[str, ...] = tuple(OBJECTIVES)) -> AttainableComparison:
     """Fly every controller and compute every limit on the same record.
 
     Parameters
@@ -76,22 +79,19 @@ def attainable_comparison(vessel: Vessel, scenario: Scenario, controllers: dict,
         Statistics ignore samples before this time [s].
     objectives : tuple of str
         Limits to compute (those named in :data:`FIGURES` are needed for the shares).
-    say : callable, optional
-        Progress messages.
 
     Returns
     -------
     AttainableComparison
         Runs, limits and the summary.
     """
-    say = say or (lambda _msg: None)
     runs = {"none": run_controller(vessel, scenario, None, allocator, settings)}
     for label, controller in controllers.items():
-        say(f"flying {label}")
+        logger.info("flying %s", label)
         runs[label] = run_controller(vessel, scenario, controller, allocator, settings)
     limits = {}
     for name in objectives:
-        say(f"limit: {name}")
+        logger.info("limit: %s", name)
         limits[name] = clairvoyant_limit(vessel, scenario, name, solver, settings=settings, start_time=start_time)
     return AttainableComparison(runs, limits, _summary(runs, limits, start_time))
 

@@ -26,6 +26,7 @@ import dataclasses
 import enum
 import hashlib
 import json
+import logging
 import os
 import re
 from collections.abc import Callable, Mapping, Sequence
@@ -46,6 +47,8 @@ KEY_ATTR = "cache_key"
 INPUTS_ATTR = "cache_inputs_json"
 SECONDS_ATTR = "compute_seconds"
 _KEY_DIGITS = 16
+
+logger = logging.getLogger(__name__)
 
 
 def canonical(value: Any) -> Any:
@@ -393,16 +396,14 @@ class Entry:
     inputs: Mapping[str, Any]
 
 
-def find_entries(entries: Sequence[Entry], say: Callable[[str], None], unit: str, *, scope: str = "",
+def find_entries(entries: Sequence[Entry], unit: str, *, scope: str = "",
                  doing: str = "computing", check: Callable[[Path], str | None] | None = None) -> dict[str, xr.Dataset]:
-    """The valid entries among ``entries``, saying why a present one is not used and what the reuse saved.
+    """The valid entries among ``entries``, logging why a present one is not used and what the reuse saved.
 
     Parameters
     ----------
     entries : sequence of Entry
         Entries to look up.
-    say : callable
-        Messages.
     unit : str
         What an entry is (``"case"``, ``"sample"``, ``"controller"``).
     scope : str
@@ -427,10 +428,10 @@ def find_entries(entries: Sequence[Entry], say: Callable[[str], None], unit: str
             continue
         reason = reason or changed_inputs(entry.path, entry.inputs)
         if reason:
-            say(f"{unit} {entry.label}: {reason}; {doing} it again")
+            logger.info("%s %s: %s; %s it again", unit, entry.label, reason, doing)
     if found:
-        say(f"{unit}s{scope}: {len(found)} of {len(entries)} reused from {entries[0].path.parent} ({doing} them took "
-            f"{saved:.1f} s); {len(entries) - len(found)} to run")
+        logger.info("%ss%s: %d of %d reused from %s (%s them took %.1f s); %d to run", unit, scope, len(found),
+                    len(entries), entries[0].path.parent, doing, saved, len(entries) - len(found))
     return found
 
 

@@ -20,17 +20,22 @@ taken from a data file can place a file outside the cache folder.
 
 from __future__ import annotations
 
+import logging
 import time
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..baseline.tuning import tune_baseline, tune_baseline_rms
 from ..constants import KNOT
-from ..controller import LinearController, load_controller
+from ..controller import LinearController
 from ..errors import DataFileError
+from ..optimal.mpc_file import MpcDesign, load_any_controller
+from ..robust.design import DesignCase, MuDesign, closed_loop_rms, design_case, design_mu_controller
 from ..vessel.vessel import Vessel
 from ..waves.spectra import SeaState
 from .cache import Entry, cache_key, entry_path, find_entries, prepare_folder, safe_name, write_entry
+
+logger = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -52,32 +57,59 @@ class DesignPoint:
     uncertainty: float = 0.2
 
     def key(self, vessel: Vessel) -> str:
-        """File-name-safe identifier of the point for this vessel (the vessel name sanitised)."""
+        """File-name-safe identifier of the point for this vessel (the vessel name sanitised).
+
+        Parameters
+        ----------
+        vessel : Vessel
+            The vessel designed for; its name leads the identifier.
+
+        Returns
+        -------
+        str
+            E.g. ``wpc86_41.00kn_hs3.25_tp9.70_p0.20``.
+        """
         return (f"{safe_name(vessel.name, 40)}_{self.speed / KNOT:.2f}kn"
                 f"_hs{self.sea_state.hs:.2f}_tp{self.sea_state.tp:.2f}"
                 f"_p{self.uncertainty:.2f}")
 
 
-def design_point_case(vessel: Vessel, point: DesignPoint):
-    """The :class:`ridecontrol.robust.design.DesignCase` of a design point."""
-    from ..robust.design import design_case
+def design_point_case(vessel: Vessel, point: DesignPoint) -> DesignCase:
+    """The :class:`ridecontrol.robust.design.DesignCase` of a design point.
 
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    point : DesignPoint
+        Speed and design sea.
+
+    Returns
+    -------
+    ridecontrol.robust.design.DesignCase
+        The nominal model, weights and frequency grid the controllers of the point are designed on.
+    """
     return design_case(vessel, point.speed, point.sea_state.hs, point.sea_state.tp,
                        sea_state_number=point.sea_state.number)
 
 
-def design_mu(vessel: Vessel, point: DesignPoint, say: Callable[[str], None] | None = None):
+def design_mu(vessel: Vessel, point: DesignPoint) -> MuDesign:
     """Design the μ controller of a design point (not cached).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    point : DesignPoint
+        Speed, design sea and box size.
 
     Returns
     -------
     ridecontrol.robust.design.MuDesign
         Controller, μ curves, vertex check and D–K history.
     """
-    from ..robust.design import design_mu_controller
-
     return design_mu_controller(design_point_case(vessel, point), uncertainty=point.uncertainty,
-                                name=f"{point.key(vessel)}-mu", progress=say)
+                                name=f"{point.key(vessel)}-mu")
 
 
 def controller_inputs(vessel: Vessel, point: DesignPoint, kind: str) -> dict:
@@ -123,8 +155,8 @@ def controller_entry(vessel: Vessel, point: DesignPoint, kind: str, cache_dir: s
     return entry_path(cache_dir, f"{point.key(vessel)}-{kind}", key), key
 
 
-def cached_controllers(vessel: Vessel, point: DesignPoint, kinds: tuple[str, ...], cache_dir: str | Path,
-                       say: Callable[[str], None] | None = None) -> dict[str, Path]:
+def cached_controllers(vessel: Vessel, point: DesignPoint, kinds: tuple[str, ...],
+                       cache_dir: str | Path) -> dict[str, Path]:
     """Controller files of the given kinds at a design point, designing the missing ones.
 
     Parameters
@@ -136,25 +168,23 @@ def cached_controllers(vessel: Vessel, point: DesignPoint, kinds: tuple[str, ...
     kinds : tuple of str
         Any of ``"mu"``, ``"pd"``, ``"pid"``, ``"pd-rms"``, ``"mpc"`` (an MPC design file; needs no μ design).
     cache_dir : path-like
-        Folder of the cached files (see the module docstring).
-    say : callable, optional
-        Progress messages, including why an entry is designed again and the time a reuse saved.
+        Folder of the cached files (see the module docstring); why an entry is designed again and the
+        time a reuse saved are logged.
 
     Returns
     -------
     dict
         Kind → file.
     """
-    say = say or (lambda _msg: None)
     prepare_folder(cache_dir, field="design-cache")
     entries = {k: controller_entry(vessel, point, k, cache_dir) for k in kinds}
     lookup = [Entry(k, path, key, controller_inputs(vessel, point, k)) for k, (path, key) in entries.items()]
-    found = find_entries(lookup, say, "controller", scope=f" for {point.key(vessel)}", doing="designing",
+    found = find_entries(lookup, "controller", scope=f" for {point.key(vessel)}", doing="designing",
                          check=_controller_problem)
     missing = [k for k in kinds if k not in found]
     if missing:
-        say(f"designing {', '.join(missing)} for {point.key(vessel)}")
-        for kind, (controller, seconds) in _design(vessel, point, missing, say).items():
+        logger.info("designing %s for %s", ", ".join(missing), point.key(vessel))
+        for kind, (controller, seconds) in _design(vessel, point, missing).items():
             store_controller(vessel, point, kind, controller, cache_dir, seconds)
     return {k: entries[k][0] for k in kinds}
 
@@ -193,8 +223,6 @@ def store_controller(vessel: Vessel, point: DesignPoint, kind: str, controller: 
 
 def _controller_problem(path: Path) -> str | None:
     """None if the file holds a valid controller, else what is wrong with it."""
-    from ..optimal.mpc_file import load_any_controller
-
     try:
         load_any_controller(path)
     except DataFileError as exc:
@@ -202,21 +230,15 @@ def _controller_problem(path: Path) -> str | None:
     return None
 
 
-def _design(vessel: Vessel, point: DesignPoint, kinds: list[str],
-            say: Callable[[str], None]) -> dict[str, tuple[LinearController, float]]:
+def _design(vessel: Vessel, point: DesignPoint, kinds: list[str]) -> dict[str, tuple[LinearController, float]]:
     """Design the μ controller of the point and tune the requested baselines on it, timing each."""
-    from ..baseline.tuning import tune_baseline, tune_baseline_rms
-    from ..robust.design import closed_loop_rms
-
     out: dict[str, tuple] = {}
     if "mpc" in kinds:  # an MPC design file needs no μ design: its matrices are built for each run
-        from ..optimal.mpc_file import MpcDesign
-
         out["mpc"] = (MpcDesign(name=f"{point.key(vessel)}-mpc", speed=point.speed, sea_state=point.sea_state), 0.0)
         if kinds == ["mpc"]:
             return out
     start = time.perf_counter()
-    design = design_mu(vessel, point, say)
+    design = design_mu(vessel, point)
     out["mu"] = (design.controller, time.perf_counter() - start)
     for kind in (k for k in kinds if k in ("pd", "pid")):
         start = time.perf_counter()
@@ -245,6 +267,4 @@ def load_all(paths: dict[str, Path]) -> dict[str, LinearController]:
     dict
         Label → LinearController (or MpcDesign for an MPC file).
     """
-    from ..optimal.mpc_file import load_any_controller
-
     return {k: load_any_controller(p) for k, p in paths.items()}

@@ -62,7 +62,18 @@ class AllocatorChoice:
     options: tuple = ()
 
     def build(self, actuators: ActuatorSet):
-        """The allocator for these actuators."""
+        """The allocator for these actuators.
+
+        Parameters
+        ----------
+        actuators : ActuatorSet
+            The actuators it allocates to.
+
+        Returns
+        -------
+        Allocator
+            A new allocator of class ``factory`` with the options.
+        """
         return self.factory(actuators=actuators, **dict(self.options))
 
     @property
@@ -75,7 +86,7 @@ def run_controller(vessel: Vessel, scenario: Scenario, controller: LinearControl
                    allocator: AllocatorChoice, settings: LoopSettings = LoopSettings(),
                    true_coefficients: HeavePitchCoefficients | None = None,
                    coefficients: HeavePitchCoefficients | None = None,
-                   show_progress: bool = False, plant="memory") -> ClosedLoopRun:
+                   plant="memory") -> ClosedLoopRun:
     """One closed-loop run with the default actuators at the scenario's speed.
 
     Parameters
@@ -92,8 +103,6 @@ def run_controller(vessel: Vessel, scenario: Scenario, controller: LinearControl
         Loop timing and noise.
     true_coefficients, coefficients : HeavePitchCoefficients, optional
         See :func:`ridecontrol.simulation.closedloop.simulate_closed_loop`.
-    show_progress : bool
-        Progress bar.
     plant : str or LinearPlant
         Time-domain plant (``"memory"``, ``"constant"`` or a plant object).
 
@@ -109,8 +118,7 @@ def run_controller(vessel: Vessel, scenario: Scenario, controller: LinearControl
     alloc = allocator.build(actuators) if isinstance(controller, LinearController) else None
     servo = Servo.for_actuators(actuators) if controller is not None else None
     return simulate_closed_loop(vessel, scenario, controller, alloc, servo, settings=settings,
-                                coefficients=coefficients, true_coefficients=true_coefficients,
-                                show_progress=show_progress, plant=plant)
+                                coefficients=coefficients, true_coefficients=true_coefficients, plant=plant)
 
 
 def summarise(ds: xr.Dataset, start_time: float = 0.0, actuators: ActuatorSet | None = None) -> dict[str, float]:

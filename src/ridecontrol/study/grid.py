@@ -15,7 +15,6 @@ run again, a changed input runs it again and says why.
 from __future__ import annotations
 
 import json
-import math
 import os
 import time
 from collections.abc import Callable, Mapping, Sequence
@@ -24,9 +23,11 @@ from pathlib import Path
 
 import xarray as xr
 
+from ..allocation.exact import ExactAllocator
 from ..constants import KNOT
 from ..controller import LinearController, load_controller
 from ..errors import IncompleteRunError
+from ..model.particulars import WPC86_SPEEDS_MS
 from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario
 from ..vessel.vessel import Vessel, load_vessel
@@ -34,7 +35,7 @@ from ..waves.spectra import nato_sea_state
 from .cache import (Entry, cache_key, digest, entry_path, find_entries, options_of, prepare_folder, strip_cache_attrs,
                     write_entry)
 from .evaluation import AllocatorChoice, run_controller, summarise, summary_dataset
-from .parallel import ControllerData, WorkUnit, built_controllers, controller_data, run_units, stderr_say
+from .parallel import ControllerData, WorkUnit, built_controllers, controller_data, run_units
 
 
 @dataclass(frozen=True)
@@ -63,9 +64,9 @@ class GridCase:
         return self.speed_kn * KNOT
 
 
-PAPER_SPEEDS_KN: tuple[float, ...] = tuple(round(v * math.sqrt(22.0) / KNOT, 2)
-                                           for v in (1.952, 2.469, 3.086, 3.704, 4.497))
-"""The paper's five model speeds at full scale [kn]: 17.8, 22.51, 28.14, 33.77, 41.0."""
+PAPER_SPEEDS_KN: tuple[float, ...] = tuple(round(v / KNOT, 2) for v in WPC86_SPEEDS_MS if v > 0.0)
+"""The paper's five model speeds at full scale [kn]: 17.8, 22.51, 28.14, 33.77, 41.0 (the shipped data's
+non-zero speeds, :data:`ridecontrol.model.particulars.WPC86_SPEEDS_MS`)."""
 
 DEFAULT_GRID: tuple[GridCase, ...] = tuple(GridCase(s, v) for s in (3, 4, 5, 6) for v in (PAPER_SPEEDS_KN[2],
                                                                                          PAPER_SPEEDS_KN[4]))
@@ -99,15 +100,9 @@ class GridSettings:
     dt: float = 0.01
     seed: int = 1
     start_time: float = 30.0
-    allocator: AllocatorChoice = field(default_factory=lambda: _default_allocator())
+    allocator: AllocatorChoice = field(default_factory=lambda: AllocatorChoice(ExactAllocator))
     loop: LoopSettings = LoopSettings()
     plant: str = "memory"
-
-
-def _default_allocator() -> AllocatorChoice:
-    from ..allocation.exact import ExactAllocator
-
-    return AllocatorChoice(ExactAllocator)
 
 
 ControllerSource = LinearController | str | os.PathLike
@@ -235,8 +230,7 @@ def _plan(case: GridCase, controllers: Mapping[str, ControllerSource], vessel: V
 
 def run_grid(cases: Sequence[GridCase], controllers_for: Callable[[GridCase], Mapping[str, ControllerSource]],
              settings: GridSettings, outdir: str | Path, *, n_jobs: int = 2, scheduler: str | None = None,
-             show_progress: bool = True, vessel: Vessel | None = None,
-             say: Callable[[str], None] | None = None) -> xr.Dataset:
+             vessel: Vessel | None = None) -> xr.Dataset:
     """Run (or resume) a grid of cases and gather their summaries.
 
     Parameters
@@ -254,12 +248,8 @@ def run_grid(cases: Sequence[GridCase], controllers_for: Callable[[GridCase], Ma
         Local worker processes (1: in this process).
     scheduler : str, optional
         Address of a Dask scheduler; the cases then run on its workers.
-    show_progress : bool
-        Progress bar over cases.
     vessel : Vessel, optional
         The vessel's data; default: loaded from ``settings.vessel``.
-    say : callable, optional
-        Messages (reuse, recomputation, failures); default: stderr.
 
     Returns
     -------
@@ -274,7 +264,7 @@ def run_grid(cases: Sequence[GridCase], controllers_for: Callable[[GridCase], Ma
     vessel = vessel or load_vessel(settings.vessel)
     case_dir = prepare_folder(Path(outdir) / "cases", field="outdir")
     plans = [_plan(c, controllers_for(c), vessel, settings, case_dir) for c in cases]
-    todo = _missing(plans, say or stderr_say)
+    todo = _missing(plans)
     by_id = {p.case_id: p for p in todo}
     vessel_sha = digest(vessel)
 
@@ -285,16 +275,15 @@ def run_grid(cases: Sequence[GridCase], controllers_for: Callable[[GridCase], Ma
         write_entry(summary, plan.path, plan.key, plan.work.inputs(), seconds)
 
     units = [WorkUnit(p.case_id, run_case, p.work) for p in todo]
-    failures = run_units(units, store, n_jobs=n_jobs, scheduler=scheduler, total=len(plans), unit_name="case",
-                         show_progress=show_progress, say=say)
+    failures = run_units(units, store, n_jobs=n_jobs, scheduler=scheduler, total=len(plans), unit_name="case")
     if failures:
         raise IncompleteRunError(failures, total=len(plans), unit="case")
     return gather_cases([p.path for p in plans])
 
 
-def _missing(plans: Sequence[_CasePlan], say: Callable[[str], None]) -> list[_CasePlan]:
-    """The plans without a valid cache entry (saying why a present entry is not used)."""
-    found = find_entries([Entry(p.case_id, p.path, p.key, p.work.inputs()) for p in plans], say, "case")
+def _missing(plans: Sequence[_CasePlan]) -> list[_CasePlan]:
+    """The plans without a valid cache entry (logging why a present entry is not used)."""
+    found = find_entries([Entry(p.case_id, p.path, p.key, p.work.inputs()) for p in plans], "case")
     return [p for p in plans if p.case_id not in found]
 
 

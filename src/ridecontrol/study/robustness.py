@@ -17,8 +17,9 @@ interrupted or partly failed study run again computes only the missing samples.
 from __future__ import annotations
 
 import json
+import logging
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -27,17 +28,24 @@ import xarray as xr
 
 from ..errors import IncompleteRunError, UnstableSystemError
 from ..simulation.closedloop import LoopSettings
-from ..simulation.scenario import Scenario, design_coefficients
+from ..simulation.scenario import Scenario, design_coefficients, memory_plant
 from ..uncertainty.lft import COEFFICIENT_NAMES, parameter_box
 from ..vessel.vessel import Vessel, load_vessel
 from .cache import (RESULT_FORMAT_VERSION, Entry, cache_key, digest, entry_path, find_entries, options_of,
                     prepare_folder, write_entry)
 from .evaluation import AllocatorChoice, reduction, run_controller, summarise
 from .grid import ControllerSource, as_controller
-from .parallel import ControllerData, WorkUnit, built_controllers, controller_data, run_units, stderr_say
+from .parallel import ControllerData, WorkUnit, built_controllers, controller_data, run_units
+
+logger = logging.getLogger(__name__)
 
 METRICS: dict[str, str] = {"rms_heave": "m", "rms_pitch": "rad", "msi_bow": "%", "driving_energy": "J"}
 """Metrics kept per sample and run, with units."""
+
+REDUCTIONS: tuple[tuple[str, str, str], ...] = (("heave", "rms_heave", "heave_reduction"),
+                                                ("pitch", "rms_pitch", "pitch_reduction"),
+                                                ("bow MSI", "msi_bow", "msi_reduction"))
+"""(row label, metric, reduction variable) of each reduction the study reports."""
 
 
 @dataclass(frozen=True)
@@ -133,8 +141,6 @@ def perturbed_plant(vessel, settings: RobustnessSettings, nominal, true):
     """
     if settings.plant == "constant":
         return "constant", true
-    from ..simulation.scenario import memory_plant
-
     with np.errstate(divide="ignore", invalid="ignore"):
         scale_a = np.where(nominal.added_mass != 0, true.added_mass / nominal.added_mass, 1.0)
         scale_b = np.where(nominal.damping != 0, true.damping / nominal.damping, 1.0)
@@ -216,9 +222,9 @@ def run_sample(work: SampleWork) -> tuple[xr.Dataset, float]:
 
 
 def monte_carlo(controllers: Mapping[str, ControllerSource], settings: RobustnessSettings, n_samples: int = 50,
-                seed: int = 0, extra_points: dict[str, Sequence[float]] | None = None, n_jobs: int = 2,
-                show_progress: bool = True, *, scheduler: str | None = None, cache_dir: str | Path | None = None,
-                vessel: Vessel | None = None, say: Callable[[str], None] | None = None) -> xr.Dataset:
+                seed: int = 0, extra_points: dict[str, Sequence[float]] | None = None, n_jobs: int = 2, *,
+                scheduler: str | None = None, cache_dir: str | Path | None = None,
+                vessel: Vessel | None = None) -> xr.Dataset:
     """Monte Carlo over the coefficient box, plus named extra points.
 
     Parameters
@@ -235,16 +241,12 @@ def monte_carlo(controllers: Mapping[str, ControllerSource], settings: Robustnes
         Name → δ (e.g. ``{"mu_worst_case": δ}``), run after the samples.
     n_jobs : int
         Local worker processes (1: in this process).
-    show_progress : bool
-        Progress bar.
     scheduler : str, optional
         Address of a Dask scheduler to run the samples on.
     cache_dir : path-like, optional
         Folder of the per-sample cache entries; None: nothing is stored.
     vessel : Vessel, optional
         The vessel's data; default: loaded from ``settings.vessel``.
-    say : callable, optional
-        Messages (reuse, failures); default: stderr.
 
     Returns
     -------
@@ -266,7 +268,7 @@ def monte_carlo(controllers: Mapping[str, ControllerSource], settings: Robustnes
         points[name] = np.asarray(d, dtype=float)
     data = controller_data({k: as_controller(c) for k, c in controllers.items()})
     works = [SampleWork(label, tuple(float(x) for x in d), vessel, data, settings) for label, d in points.items()]
-    done = _cached_samples(works, cache_dir, say or stderr_say)
+    done = _cached_samples(works, cache_dir)
     todo = [w for w in works if w.label not in done]
     by_label = {w.label: w for w in todo}
 
@@ -279,8 +281,7 @@ def monte_carlo(controllers: Mapping[str, ControllerSource], settings: Robustnes
         done[label] = sample
 
     units = [WorkUnit(w.label, run_sample, w) for w in todo]
-    failures = run_units(units, store, n_jobs=n_jobs, scheduler=scheduler, total=len(works), unit_name="sample",
-                         show_progress=show_progress, say=say)
+    failures = run_units(units, store, n_jobs=n_jobs, scheduler=scheduler, total=len(works), unit_name="sample")
     if failures:
         raise IncompleteRunError(failures, total=len(works), unit="sample")
     attrs = {"sample_seed": seed, "n_samples": n_samples, "vessel_sha256": digest(vessel),
@@ -288,9 +289,8 @@ def monte_carlo(controllers: Mapping[str, ControllerSource], settings: Robustnes
     return _pack([done[w.label] for w in works], ["none", *controllers], settings, attrs)
 
 
-def _cached_samples(works: Sequence[SampleWork], cache_dir: str | Path | None,
-                    say: Callable[[str], None]) -> dict[str, xr.Dataset]:
-    """Samples with a valid cache entry (saying why a present entry is not used); none without a cache folder."""
+def _cached_samples(works: Sequence[SampleWork], cache_dir: str | Path | None) -> dict[str, xr.Dataset]:
+    """Samples with a valid cache entry (logging why a present entry is not used); none without a cache folder."""
     if cache_dir is None:
         return {}
     prepare_folder(cache_dir, field="outdir")
@@ -298,7 +298,7 @@ def _cached_samples(works: Sequence[SampleWork], cache_dir: str | Path | None,
     for work in works:
         key = cache_key(work.inputs())
         entries.append(Entry(work.label, entry_path(cache_dir, work.label, key), key, work.inputs()))
-    return find_entries(entries, say, "sample")
+    return find_entries(entries, "sample")
 
 
 def _pack(samples: Sequence[xr.Dataset], runs: list[str], settings: RobustnessSettings, attrs: dict) -> xr.Dataset:
@@ -311,8 +311,7 @@ def _pack(samples: Sequence[xr.Dataset], runs: list[str], settings: RobustnessSe
     for m, units in METRICS.items():
         ds[m] = (("sample", "run"), data[m], {"units": units})
     ds["stable"] = (("sample", "run"), stable, {"long_name": "linear closed loop stable"})
-    for metric, name in (("rms_heave", "heave_reduction"), ("rms_pitch", "pitch_reduction"),
-                         ("msi_bow", "msi_reduction")):
+    for _, metric, name in REDUCTIONS:
         ref = data[metric][:, :1]
         ds[name] = (("sample", "run"), np.vectorize(reduction)(data[metric], ref),
                     {"units": "%", "long_name": f"reduction of {metric} vs the same vessel uncontrolled"})
@@ -323,6 +322,27 @@ def _pack(samples: Sequence[xr.Dataset], runs: list[str], settings: RobustnessSe
                 "dt": sc.dt, "start_time": settings.start_time, "vessel": str(settings.vessel),
                 "result_format": RESULT_FORMAT_VERSION, **attrs}
     return ds
+
+
+def spread_statistics(values: np.ndarray) -> tuple[float, float, float, float, float]:
+    """Min, 5th percentile, median, 95th percentile and max of the finite values (all NaN if none is finite).
+
+    Parameters
+    ----------
+    values : ndarray
+        Reductions over the samples [%]; NaN where the closed loop was unstable.
+
+    Returns
+    -------
+    tuple of float
+        ``(min, p5, median, p95, max)``; NaN each when no sample is stable, so that a controller
+        unstable everywhere still gets its row.
+    """
+    v = values[np.isfinite(values)]
+    if not v.size:
+        return (float("nan"),) * 5
+    return (float(v.min()), float(np.percentile(v, 5)), float(np.median(v)), float(np.percentile(v, 95)),
+            float(v.max()))
 
 
 def spread_rows(mc: xr.Dataset, nominal: xr.Dataset | None = None) -> tuple[list[str], list[list]]:
@@ -338,8 +358,9 @@ def spread_rows(mc: xr.Dataset, nominal: xr.Dataset | None = None) -> tuple[list
     Returns
     -------
     headers, rows
-        Rows: controller × reduction with nominal, min, 5 %, median, 95 %, max, worst/nominal and the
-        named extra points.
+        Rows: controller × reduction with the count of stable samples, nominal, min, 5 %, median, 95 %, max,
+        worst/nominal and the named extra points; a controller stable in no sample shows ``0/N`` stable and
+        NaN statistics.
     """
     samples = [s for s in mc["sample"].values if str(s).startswith("mc")]
     # The nominal point, if run, is the "nominal %" column; the other named points get their own.
@@ -349,16 +370,11 @@ def spread_rows(mc: xr.Dataset, nominal: xr.Dataset | None = None) -> tuple[list
     rows = []
     for run in [str(r) for r in mc["run"].values if r != "none"]:
         n_stable = int(mc["stable"].sel(run=run, sample=samples).sum())
-        for name, metric in (("heave", "heave_reduction"), ("pitch", "pitch_reduction"), ("bow MSI", "msi_reduction")):
-            v = mc[metric].sel(run=run, sample=samples).values
-            v = v[np.isfinite(v)]
+        for name, base, metric in REDUCTIONS:
+            stats = spread_statistics(mc[metric].sel(run=run, sample=samples).values)
             nom = float("nan")
             if nominal is not None:
-                base = {"heave": "rms_heave", "pitch": "rms_pitch", "bow MSI": "msi_bow"}[name]
                 nom = reduction(float(nominal[base].sel(run=run)), float(nominal[base].sel(run="none")))
-            lo = float(v.min()) if v.size else float("nan")
-            rows.append([run, name, f"{n_stable}/{len(samples)}", nom, lo, float(np.percentile(v, 5)),
-                         float(np.median(v)), float(np.percentile(v, 95)), float(v.max()),
-                         lo / nom if nom else float("nan")]
+            rows.append([run, name, f"{n_stable}/{len(samples)}", nom, *stats, stats[0] / nom if nom else float("nan")]
                         + [float(mc[metric].sel(run=run, sample=e)) for e in extras])
     return headers, rows

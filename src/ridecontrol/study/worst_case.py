@@ -16,12 +16,13 @@ from pathlib import Path
 import numpy as np
 
 from ..controller import load_controller
+from ..model.dofs import CONTROL_INPUTS
 from ..robust.hinf import lower_lft
 from ..robust.lft import freqresp
 from ..robust.mussv import mussv
-from ..uncertainty.lft import N_DELTA, parameter_box, uncertain_plant
+from ..uncertainty.lft import COEFFICIENT_NAMES, N_DELTA, parameter_box, uncertain_plant
 from ..vessel.vessel import Vessel
-from .controllers import DesignPoint
+from .controllers import DesignPoint, design_point_case
 
 
 def robust_stability_loop(vessel: Vessel, point: DesignPoint, controller_file: str | Path):
@@ -41,12 +42,9 @@ def robust_stability_loop(vessel: Vessel, point: DesignPoint, controller_file: s
     control.StateSpace
         Eight inputs w, eight outputs z.
     """
-    from .controllers import design_point_case
-
     nominal = design_point_case(vessel, point).coefficients  # the model the controller was designed on
     plant = uncertain_plant(parameter_box(nominal, point.uncertainty)).statespace()
-    keep_inputs = list(range(N_DELTA)) + [N_DELTA + 2, N_DELTA + 3]  # w, u (drop the wave force)
-    p = plant[:, keep_inputs]
+    p = plant[:, [f"w_{n}" for n in COEFFICIENT_NAMES] + list(CONTROL_INPUTS)]  # w and u: the wave force is dropped
     k = load_controller(controller_file).system
     return lower_lft(p, k, 2, 2)
 

@@ -34,7 +34,7 @@ import scipy.sparse as sp
 from ..errors import InputError
 from ..simulation.plant import LinearPlant, first_order_hold, propagate_linear
 from ..simulation.scenario import WaveForcing
-from .actuation import OUTPUTS, ActuationModel
+from .actuation import OUTPUTS, ActuationModel, simulate_model
 from .objectives import MotionObjective
 from .qp import QPSolver, QuadraticProgram
 
@@ -354,8 +354,6 @@ def solve_limit_windowed(model: ActuationModel, wave: np.ndarray, objective: Mot
 def _evaluate(model: ActuationModel, wave: np.ndarray, objective: MotionObjective, weight_mask: np.ndarray,
               commands: np.ndarray, seconds: float, cpu: float, solver: str, iterations: int) -> LimitSolution:
     """Run the model with given commands from rest and package the result."""
-    from .actuation import simulate_model
-
     states, control = simulate_model(model, commands - model.rest)
     outputs = wave + control[:wave.shape[0]]
     counted = weight_mask > 0

@@ -310,7 +310,7 @@ class MpcController:
         self._solver = self._setup()
 
     def _setup(self):
-        import osqp
+        import osqp  # optional solver: needed only when an MPC is flown
 
         solver = osqp.OSQP()
         lower, upper = self.problem.bounds(np.zeros(3), np.zeros(3))

@@ -16,6 +16,7 @@ import numpy as np
 
 from ..actuators.actuator_set import ActuatorSet
 from ..actuators.servo import Servo
+from ..robust.design import design_case
 from ..simulation.closedloop import LoopSettings
 from ..simulation.plant import LinearPlant
 from ..vessel.vessel import Vessel
@@ -84,8 +85,6 @@ def design_mpc(vessel: Vessel, speed: float, sea_state: SeaState, *, settings: M
     MpcController
         The controller (reset, ready to fly).
     """
-    from ..robust.design import design_case
-
     case = design_case(vessel, speed, sea_state.hs, sea_state.tp, sea_state_number=sea_state.number)
     plant = plant if plant is not None else LinearPlant.from_coefficients(case.coefficients)
     actuators = ActuatorSet.default(speed=speed, layout=vessel.actuator_layout, rho=vessel.rho)

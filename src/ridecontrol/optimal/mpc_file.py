@@ -23,6 +23,7 @@ from ..simulation.closedloop import LoopSettings
 from ..vessel.vessel import Vessel
 from ..waves.spectra import SeaState
 from .mpc import MpcController, MpcSettings
+from .mpc_design import design_mpc
 
 _FORMAT = "ridecontrol.MpcDesign/1"
 
@@ -73,8 +74,6 @@ class MpcDesign:
         MpcController
             Ready to fly.
         """
-        from .mpc_design import design_mpc
-
         return design_mpc(vessel, self.speed, self.sea_state, settings=self.settings, dt=dt, loop=loop, name=self.name)
 
     def save(self, path: str | os.PathLike[str]) -> Path:

@@ -154,7 +154,7 @@ class ClarabelSolver:
         QPSolution
             The solution.
         """
-        import clarabel
+        import clarabel  # optional solver: needed only when this solver is used
 
         a, b, cones, rows, signs = _clarabel_conic_form(problem, clarabel)
         settings = clarabel.DefaultSettings()
@@ -222,7 +222,7 @@ class OsqpSolver:
         QPSolution
             The solution.
         """
-        import osqp
+        import osqp  # optional solver: needed only when this solver is used
 
         solver = osqp.OSQP()
         start, cpu = time.perf_counter(), time.process_time()

@@ -5,15 +5,15 @@ from __future__ import annotations
 import datetime as dt
 from pathlib import Path
 
-from .. import __version__
 from ..constants import KNOT
 from ..errors import RideControlError
 from ..io import write_text
+from ..vessel.vessel import BUILTIN_VESSELS, builtin_data_path, load_vessel
 from .folder import sha256_of
 from .limits import limits_section
 from .loading import StudyData, controller_names, find_controllers, load_study, study_vessel_name
 from .model import Cell, Problem, Report, Section, Table
-from .render import render_html
+from .render import VERSION, render_html
 from .sections import (comparison_section, controller_section, rao_section, sea_section, spread_section,
                        text_table, time_history_section, vessel_section)
 
@@ -38,8 +38,6 @@ def load_study_vessel(data: StudyData, vessel_name: str | None):
     (Vessel or None, str)
         The vessel and the sentence.
     """
-    from ..vessel.vessel import load_vessel
-
     recorded = study_vessel_name(data)
     name = vessel_name or recorded or "wpc86"
     if vessel_name:
@@ -75,7 +73,7 @@ def provenance_section(data: StudyData, vessel, command: str, when: dt.datetime)
     Section
         The section.
     """
-    rows = [("report made by", f"ridecontrol {__version__}"), ("date (UTC)", when.strftime("%Y-%m-%d %H:%M:%S")),
+    rows = [("report made by", f"ridecontrol {VERSION}"), ("date (UTC)", when.strftime("%Y-%m-%d %H:%M:%S")),
             ("command", command), ("study", f"{', '.join(data.kinds)} in {data.folder.root}")]
     sources = {"paper_case_summary.nc": data.summary, "table4.nc": data.grid, "robustness.nc": data.monte_carlo,
                **{f"run {k}": ds for k, ds in data.runs.items()}}
@@ -87,21 +85,13 @@ def provenance_section(data: StudyData, vessel, command: str, when: dt.datetime)
     rows += [(f"options recorded in {', '.join(names)}", options) for options, names in recorded.items()]
     hashes = dict(data.folder.hashes)
     hashes.update({str(f.path): f.sha256 for f in data.controllers.values()})
-    if vessel is not None and vessel.name in _builtin_vessels():
-        from ..vessel.vessel import builtin_data_path
-
+    if vessel is not None and vessel.name in BUILTIN_VESSELS:
         path = builtin_data_path(vessel.name)
         hashes[f"{path.name} (built-in vessel data)"] = sha256_of(path)
     hash_rows = [[Cell(name), Cell(digest)] for name, digest in sorted(hashes.items())]
     return Section("provenance", "Provenance", tables=[
         text_table("How this report and its study were made", rows),
         Table("SHA-256 of every data file read", ["file", "SHA-256"], hash_rows)])
-
-
-def _builtin_vessels() -> tuple[str, ...]:
-    from ..vessel.vessel import BUILTIN_VESSELS
-
-    return tuple(BUILTIN_VESSELS)
 
 
 def build_report(path: str | Path, design_cache: str | Path | None = None, vessel_name: str | None = None,

@@ -168,7 +168,7 @@ class StudyFolder:
             self._fail(path, "not a PNG image (wrong file signature)")
             return None
         try:
-            from PIL import Image
+            from PIL import Image  # Pillow (matplotlib's dependency) is loaded only when a PNG is checked
 
             with Image.open(io.BytesIO(data)) as image:
                 image.load()

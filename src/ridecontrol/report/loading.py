@@ -12,10 +12,13 @@ from pathlib import Path
 
 import xarray as xr
 
+from ..constants import KNOT
 from ..controller import LinearController
-from ..optimal.mpc_file import load_any_controller
 from ..errors import InputError, RideControlError
-from .folder import StudyFolder
+from ..optimal.mpc_file import load_any_controller
+from ..study.controllers import DesignPoint
+from ..waves.spectra import SeaState, nato_sea_state
+from .folder import StudyFolder, sha256_of
 from .model import Problem
 
 DEMO_RUNS: tuple[str, ...] = ("none", "pd", "pd-rms", "mu")
@@ -217,10 +220,6 @@ def controller_names(data: StudyData, vessel) -> list[str]:
     list of str
         File stems, without duplicates, in the order found.
     """
-    from ..constants import KNOT
-    from ..study.controllers import DesignPoint
-    from ..waves.spectra import SeaState, nato_sea_state
-
     names = [str(ds.attrs["controller"]) for ds in data.runs.values()
              if str(ds.attrs.get("controller", "none")) != "none"]
     points = []
@@ -250,8 +249,6 @@ def find_controllers(data: StudyData, names: list[str], search: list[Path]) -> N
     search : list of pathlib.Path
         Folders to look in, in order.
     """
-    from .folder import sha256_of
-
     for name in names:
         path = next((found for d in search if (found := _controller_file(d, name)) is not None), None)
         if path is None:

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
-from importlib import resources
+from importlib import metadata, resources
 
 import jinja2
 
-from .. import __version__
 from .model import Report
+
+VERSION: str = metadata.version("ridecontrol")
+"""Version of the installed package, printed on every report (read from its metadata: the report
+package does not import the top-level package)."""
 
 TEMPLATE = "report.html.j2"
 """Template file in ``ridecontrol/report/templates``."""
@@ -39,7 +42,7 @@ def render_html(report: Report) -> str:
     str
         HTML text; figures are data URIs, styles inline, no script and no external reference.
     """
-    return environment().get_template(TEMPLATE).render(report=report, version=__version__)
+    return environment().get_template(TEMPLATE).render(report=report, version=VERSION)
 
 
 __all__ = ["TEMPLATE", "environment", "render_html"]

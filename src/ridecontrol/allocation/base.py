@@ -21,8 +21,8 @@ produce at this speed within its angle limits (``ActuatorSet.force_scale`` and
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
 
 from ..actuators.actuator_set import ActuatorSet
 
@@ -31,7 +31,7 @@ from ..actuators.actuator_set import ActuatorSet
 class AllocationResult:
     """Outcome of one allocation.
 
-    Attributes
+    Parameters
     ----------
     angles : tuple of 3 float
         Fin, flap and tab angles [rad].
@@ -57,26 +57,111 @@ class AllocationResult:
     reachable: bool
 
 
-@runtime_checkable
-class Allocator(Protocol):
-    """Anything that turns a force/moment demand into actuator angles."""
+class Allocator(ABC):
+    """Turns a force/moment demand into actuator angles; each allocator implements :meth:`_solve`.
 
-    actuators: ActuatorSet
+    The request is checked here once for every allocator; ``_solve`` gets it validated.
+
+    Parameters
+    ----------
+    actuators : ActuatorSet, optional
+        Actuators to allocate to; default the wpc86 set at its design speed.
+    """
+
+    def __init__(self, actuators: ActuatorSet | None = None) -> None:
+        self.actuators = actuators if actuators is not None else ActuatorSet.default()
 
     def allocate(self, demand: tuple[float, float], previous: tuple[float, float, float],
                  dt: float) -> AllocationResult:
-        """Angles for ``demand = (F_u, M_u)`` from ``previous = (fin, flap, tab)`` over ``dt``."""
-        ...
+        """Angles that produce the demand from the previous angles within this step's limits.
+
+        Parameters
+        ----------
+        demand : (float, float)
+            Demanded heave force F_u [N] and pitch moment M_u [N m].
+        previous : (float, float, float)
+            Fin, flap and tab angles at the start of the step [rad], within the angle limits.
+        dt : float
+            Step length [s], > 0: the rate limits allow ``rate·dt`` of travel.
+
+        Returns
+        -------
+        AllocationResult
+            The angles and what they achieve; ``iterations`` and ``reachable`` as the allocator's class says.
+
+        Raises
+        ------
+        InputError
+            NaN demand, ``dt`` ≤ 0, previous angles outside the limits.
+        """
+        f, m, prev, step = self.actuators.validate_request(demand, previous, dt)
+        return self._solve(f, m, prev, step)
+
+    @abstractmethod
+    def _solve(self, f: float, m: float, previous: tuple[float, float, float], dt: float) -> AllocationResult:
+        """The allocation of a validated request (force, moment, previous angles, step)."""
 
 
 def make_result(actuators: ActuatorSet, f: float, m: float, previous: tuple[float, float, float],
                 angles: tuple[float, float, float], dt: float, iterations: int, reachable: bool
                 ) -> AllocationResult:
-    """Evaluate angles with the actuator model and package them as a result."""
+    """Evaluate angles with the actuator model and package them as a result.
+
+    Parameters
+    ----------
+    actuators : ActuatorSet
+        The actuator model (lift curves, energy).
+    f, m : float
+        Demanded force [N] and moment [N m].
+    previous : (float, float, float)
+        Angles at the start of the step [rad].
+    angles : (float, float, float)
+        Chosen fin, flap and tab angles [rad].
+    dt : float
+        Step length [s].
+    iterations : int
+        The allocator's work count.
+    reachable : bool
+        Whether the allocator judged the demand reachable.
+
+    Returns
+    -------
+    AllocationResult
+        Angles, achieved force and moment, residual and driving energy.
+    """
     fin, flap, tab = angles
     fa, ma = actuators.force_moment_of(fin, flap, tab)
     return AllocationResult(angles, (fa, ma), (fa - f, ma - m),
                             actuators.energy_of(previous, fin, flap, tab, dt), iterations, reachable)
+
+
+def judged_result(actuators: ActuatorSet, f: float, m: float, previous: tuple[float, float, float],
+                  angles: tuple[float, float, float], dt: float, iterations: int) -> AllocationResult:
+    """The result of angles found by search or clipping: reachable if they meet the demand to 1e-6.
+
+    Parameters
+    ----------
+    actuators : ActuatorSet
+        The actuator model.
+    f, m : float
+        Demanded force [N] and moment [N m].
+    previous : (float, float, float)
+        Angles at the start of the step [rad].
+    angles : (float, float, float)
+        Chosen angles [rad].
+    dt : float
+        Step length [s].
+    iterations : int
+        The allocator's work count.
+
+    Returns
+    -------
+    AllocationResult
+        As :func:`make_result`, ``reachable`` when the weighted residual (force and moment scales) is ≤ 1e-6.
+    """
+    result = make_result(actuators, f, m, previous, angles, dt, iterations, False)
+    reachable = actuators.weighted_residual((f, m), result.achieved) <= 1e-6
+    return AllocationResult(result.angles, result.achieved, result.residual, result.energy, iterations, reachable)
 
 
 def closest_lift_coefficients(actuators: ActuatorSet, f: float, m: float, u_range: tuple[float, float],
@@ -87,6 +172,15 @@ def closest_lift_coefficients(actuators: ActuatorSet, f: float, m: float, u_rang
     where ``F = k_T u + k_F v`` and ``M = −x_T k_T u − x_F k_F v``: a strictly convex
     quadratic on a rectangle, so the unconstrained solution if it lies inside, else
     the best of the four edge minimisers.
+
+    Parameters
+    ----------
+    actuators : ActuatorSet
+        Lift per unit coefficient and positions of the T-foils and tabs.
+    f, m : float
+        Demanded force [N] and moment [N m].
+    u_range, v_range : (float, float)
+        Reachable T-foil and tab lift coefficients this step.
 
     Returns
     -------

@@ -18,12 +18,14 @@ All scalar ``math`` — no numpy in the hot path.
 
 from __future__ import annotations
 
-from ..actuators.actuator_set import ActuatorSet
-from .base import AllocationResult, closest_lift_coefficients, make_result
+from .base import AllocationResult, Allocator, closest_lift_coefficients, make_result
 
 
-class ExactAllocator:
+class ExactAllocator(Allocator):
     """Global minimum-energy allocation (closest achievable first if unreachable).
+
+    ``iterations`` of a result counts the candidate effective angles examined; ``reachable``
+    says whether the demand lies within this step's limits.
 
     Parameters
     ----------
@@ -31,25 +33,9 @@ class ExactAllocator:
         Actuators to allocate to; default the wpc86 set at its design speed.
     """
 
-    def __init__(self, actuators: ActuatorSet | None = None) -> None:
-        self.actuators = actuators if actuators is not None else ActuatorSet.default()
-
-    def allocate(self, demand: tuple[float, float], previous: tuple[float, float, float],
-                 dt: float) -> AllocationResult:
-        """Angles for ``demand = (F_u [N], M_u [N m])`` from ``previous`` (fin, flap, tab) [rad] over ``dt`` [s].
-
-        Returns
-        -------
-        AllocationResult
-            ``iterations`` counts the candidate effective angles examined.
-
-        Raises
-        ------
-        InputError
-            NaN demand, ``dt`` ≤ 0, previous angles outside the limits.
-        """
+    def _solve(self, f: float, m: float, prev: tuple[float, float, float], dt: float) -> AllocationResult:
+        """The closed-form optimum (steps 1–6 of the module docstring) of a validated request."""
         act = self.actuators
-        f, m, prev, dt = act.validate_request(demand, previous, dt)
         lo_, hi_, rate = act.limits.lower, act.limits.upper, act.limits.rate
         a1, a2, a3 = prev
         f0, f1 = max(lo_[0], a1 - rate[0] * dt), min(hi_[0], a1 + rate[0] * dt)

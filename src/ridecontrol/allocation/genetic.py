@@ -50,7 +50,7 @@ import numpy as np
 
 from ..actuators.actuator_set import ActuatorSet
 from ..errors import InputError
-from .base import AllocationResult, make_result
+from .base import AllocationResult, Allocator, judged_result
 
 
 @dataclass(frozen=True)
@@ -135,6 +135,20 @@ def adaptive_rate(fitness: np.ndarray, f_min: float, f_avg: float, high: float, 
 
     For minimisation, ``f ≤ f_avg``: ``(high − low)/2·cos(π (f − f_avg)/(f_min − f_avg)) + (high + low)/2``
     (equal to ``high`` at the mean and ``low`` at the minimum).
+
+    Parameters
+    ----------
+    fitness : ndarray
+        Fitness of each individual (lower is better).
+    f_min, f_avg : float
+        Best and mean fitness of the population.
+    high, low : float
+        Rate given to the individuals at or worse than the mean, and to the best.
+
+    Returns
+    -------
+    ndarray
+        The crossover or mutation rate of each individual.
     """
     span = f_min - f_avg
     if span < 0.0:
@@ -240,8 +254,11 @@ class _Problem:
         return energy * self.e_scale + self.pen * gap
 
 
-class GeneticPatternAllocator:
+class GeneticPatternAllocator(Allocator):
     """Minimum-energy allocation by the paper's improved GA plus Hooke–Jeeves pattern search.
+
+    ``iterations`` of a result is the GA generations plus the pattern-search iterations;
+    ``reachable`` says whether the answer meets the demand to 1e-6 of the force/moment scales.
 
     Parameters
     ----------
@@ -257,35 +274,19 @@ class GeneticPatternAllocator:
     def __init__(self, actuators: ActuatorSet | None = None,
                  parameters: GeneticPatternParameters | None = None,
                  seed: int | np.random.Generator | None = 0) -> None:
-        self.actuators = actuators if actuators is not None else ActuatorSet.default()
+        super().__init__(actuators)
         self.parameters = parameters if parameters is not None else GeneticPatternParameters()
         self.rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
 
-    def allocate(self, demand: tuple[float, float], previous: tuple[float, float, float],
-                 dt: float) -> AllocationResult:
-        """Angles for ``demand = (F_u [N], M_u [N m])`` from ``previous`` (fin, flap, tab) [rad] over ``dt`` [s].
-
-        Returns
-        -------
-        AllocationResult
-            ``iterations`` = GA generations + pattern-search iterations.
-
-        Raises
-        ------
-        InputError
-            NaN demand, ``dt`` ≤ 0, previous angles outside the limits.
-        """
+    def _solve(self, f: float, m: float, prev: tuple[float, float, float], dt: float) -> AllocationResult:
+        """GA on the coded box, then pattern search from its best, for a validated request."""
         act = self.actuators
-        f, m, prev, dt = act.validate_request(demand, previous, dt)
         prob = _Problem(act, f, m, prev, dt, self.parameters.penalty)
         z_best, generations = self._genetic(prob)
         x0 = tuple(prob.lower[i] + z_best[i] * (prob.upper[i] - prob.lower[i]) for i in range(3))
         x, hj_iterations = self._pattern_search(prob, x0)
         angles = tuple(float(v) for v in prob.angles(*x))
-        result = make_result(act, f, m, prev, angles, dt, generations + hj_iterations, False)
-        reachable = act.weighted_residual((f, m), result.achieved) <= 1e-6
-        return AllocationResult(result.angles, result.achieved, result.residual, result.energy,
-                                result.iterations, reachable)
+        return judged_result(act, f, m, prev, angles, dt, generations + hj_iterations)
 
     # ------------------------------------------------------------------ GA
     def _genetic(self, prob: _Problem) -> tuple[np.ndarray, int]:

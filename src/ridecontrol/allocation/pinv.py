@@ -13,11 +13,14 @@ from __future__ import annotations
 import numpy as np
 
 from ..actuators.actuator_set import ActuatorSet
-from .base import AllocationResult, make_result
+from .base import AllocationResult, Allocator, judged_result
 
 
-class PseudoInverseAllocator:
+class PseudoInverseAllocator(Allocator):
     """Linearised pseudo-inverse allocation with clipping.
+
+    ``iterations`` of a result is 1; ``reachable`` reports whether the clipped answer meets the
+    demand to 1e-6 of the force/moment scales.
 
     Parameters
     ----------
@@ -26,7 +29,8 @@ class PseudoInverseAllocator:
     """
 
     def __init__(self, actuators: ActuatorSet | None = None) -> None:
-        self.actuators = act = actuators if actuators is not None else ActuatorSet.default()
+        super().__init__(actuators)
+        act = self.actuators
         tcurve, fcurve = act.tfoil.lift, act.tab.lift
         bt = act.tfoil_force_per_cl * tcurve.slope(0.0)
         bf = act.tab_force_per_cl * fcurve.slope(0.0)
@@ -37,20 +41,12 @@ class PseudoInverseAllocator:
         self._offset = (ft0 + ff0, -xt * ft0 - xf * ff0)
         self._pinv = tuple(tuple(float(v) for v in row) for row in np.linalg.pinv(b))
 
-    def allocate(self, demand: tuple[float, float], previous: tuple[float, float, float],
-                 dt: float) -> AllocationResult:
-        """Angles for ``demand = (F_u [N], M_u [N m])`` from ``previous`` (fin, flap, tab) [rad] over ``dt`` [s].
-
-        ``reachable`` reports whether the clipped answer meets the demand to 1e-6
-        of the force/moment scales.
-        """
+    def _solve(self, f: float, m: float, prev: tuple[float, float, float], dt: float) -> AllocationResult:
+        """``B⁺·(demand − d0)`` clipped to this step's angle and rate limits."""
         act = self.actuators
-        f, m, prev, dt = act.validate_request(demand, previous, dt)
         df, dm = f - self._offset[0], m - self._offset[1]
         angles = []
         for row, (lo, hi) in zip(self._pinv, act.feasible_intervals(prev, dt)):
             x = row[0] * df + row[1] * dm
             angles.append(lo if x < lo else hi if x > hi else x)
-        result = make_result(act, f, m, prev, (angles[0], angles[1], angles[2]), dt, 1, False)
-        reachable = act.weighted_residual((f, m), result.achieved) <= 1e-6
-        return AllocationResult(result.angles, result.achieved, result.residual, result.energy, 1, reachable)
+        return judged_result(act, f, m, prev, (angles[0], angles[1], angles[2]), dt, 1)

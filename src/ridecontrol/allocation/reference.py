@@ -129,7 +129,26 @@ def dense_search_allocate(actuators: ActuatorSet, demand: tuple[float, float],
 
 def dense_search_residual(actuators: ActuatorSet, demand: tuple[float, float],
                           previous: tuple[float, float, float], dt: float, *, n: int = 61) -> float:
-    """Least weighted residual ``hypot(ΔF/F_s, ΔM/M_s)`` over an n³ grid of the rate-limited box."""
+    """Least weighted residual ``hypot(ΔF/F_s, ΔM/M_s)`` over an n³ grid of the rate-limited box.
+
+    Parameters
+    ----------
+    actuators : ActuatorSet
+        The actuator model.
+    demand : (float, float)
+        Demanded force [N] and moment [N m].
+    previous : (float, float, float)
+        Angles at the start of the step [rad].
+    dt : float
+        Step length [s].
+    n : int
+        Grid points along each angle.
+
+    Returns
+    -------
+    float
+        The least residual found on the grid.
+    """
     f, m, prev, dt = actuators.validate_request(demand, previous, dt)
     axes = [np.linspace(lo, hi, n) for lo, hi in actuators.feasible_intervals(prev, dt)]
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)

@@ -108,13 +108,38 @@ class LimitProblem:
     n_steps: int
 
     def commands(self, x: np.ndarray) -> np.ndarray:
-        """Commanded angles [rad] (absolute) of each control step, shape (N, 3)."""
-        blocks = x.reshape(self.n_steps, self.model.n_states + 3)
-        return blocks[:, self.model.n_states:] + self.model.rest
+        """Commanded angles [rad] (absolute) of each control step.
+
+        Parameters
+        ----------
+        x : ndarray
+            The QP's solution ``[s[K]; c̃[K]]`` per step.
+
+        Returns
+        -------
+        ndarray, shape (N, 3)
+            Fin, flap and tab commands.
+        """
+        return self._blocks(x)[:, self.model.n_states:] + self.model.rest
 
     def states(self, x: np.ndarray) -> np.ndarray:
-        """Model states ``s[K] = [x; δ̃]`` at the start of each control step, shape (N, ns)."""
-        return x.reshape(self.n_steps, self.model.n_states + 3)[:, :self.model.n_states]
+        """Model states ``s[K] = [x; δ̃]`` at the start of each control step.
+
+        Parameters
+        ----------
+        x : ndarray
+            The QP's solution ``[s[K]; c̃[K]]`` per step.
+
+        Returns
+        -------
+        ndarray, shape (N, ns)
+            The states.
+        """
+        return self._blocks(x)[:, :self.model.n_states]
+
+    def _blocks(self, x: np.ndarray) -> np.ndarray:
+        """The solution as one row ``[s; c̃]`` per control step."""
+        return x.reshape(self.n_steps, self.model.n_states + 3)
 
 
 def limit_problem(model: ActuationModel, wave: np.ndarray, objective: MotionObjective,

@@ -203,7 +203,20 @@ class MpcProblem:
     delta0: np.ndarray
 
     def bounds(self, delta0: np.ndarray, previous: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Row bounds for the current achieved angles ``δ̃₀`` and the previous command (relative to rest)."""
+        """Row bounds for the current achieved angles and the previous command.
+
+        Parameters
+        ----------
+        delta0 : ndarray, shape (3,)
+            Achieved angles ``δ̃₀`` now, relative to rest [rad].
+        previous : ndarray, shape (3,)
+            The previous command, relative to rest [rad].
+
+        Returns
+        -------
+        (ndarray, ndarray)
+            Lower and upper bounds of the constraint rows.
+        """
         first = self.slew[:3]
         lower = np.concatenate([self.box_lower, delta0 - self.gap, previous - first, -self.slew[3:]])
         upper = np.concatenate([self.box_upper, delta0 + self.gap, previous + first, self.slew[3:]])

@@ -43,7 +43,18 @@ class MotionObjective:
     weights: np.ndarray
 
     def value(self, outputs: np.ndarray) -> float:
-        """``Σ_o w_o mean(y_o²)`` of output samples of shape (n, len(OUTPUTS))."""
+        """``Σ_o w_o mean(y_o²)`` of output samples.
+
+        Parameters
+        ----------
+        outputs : ndarray, shape (n, len(OUTPUTS))
+            Output samples.
+
+        Returns
+        -------
+        float
+            The weighted mean square.
+        """
         return float(np.mean(outputs**2, axis=0) @ self.weights)
 
 

@@ -14,8 +14,8 @@ of the solver that produced it.
 from __future__ import annotations
 
 import time
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from typing import Protocol
 
 import numpy as np
 import scipy.sparse as sp
@@ -75,7 +75,18 @@ class QuadraticProgram:
         return int(self.lower.shape[0])
 
     def objective(self, x: np.ndarray) -> float:
-        """``½ xᵀPx + qᵀx + constant``."""
+        """``½ xᵀPx + qᵀx + constant``.
+
+        Parameters
+        ----------
+        x : ndarray, shape (n,)
+            A point.
+
+        Returns
+        -------
+        float
+            The objective there.
+        """
         return float(0.5 * x @ (self.p @ x) + self.q @ x + self.constant)
 
 
@@ -111,19 +122,42 @@ class QPSolution:
     solver: str
 
 
-class QPSolver(Protocol):
-    """Anything that solves a :class:`QuadraticProgram`."""
+class QPSolver(ABC):
+    """A solver of :class:`QuadraticProgram`; each one implements :meth:`_solve` and has a ``name``."""
 
     name: str
 
     def solve(self, problem: QuadraticProgram) -> QPSolution:
-        """Solve to optimality or raise :class:`SolverError`."""
-        ...
+        """Solve to optimality.
+
+        Parameters
+        ----------
+        problem : QuadraticProgram
+            The problem.
+
+        Returns
+        -------
+        QPSolution
+            The solution, its objective including the problem's constant.
+
+        Raises
+        ------
+        SolverError
+            If the solver stops without an optimal (or, for Clarabel, almost optimal) solution.
+        """
+        x, y, iterations, seconds, cpu = self._solve(problem)
+        return QPSolution(x, y, problem.objective(x), seconds, cpu, iterations, self.name)
+
+    @abstractmethod
+    def _solve(self, problem: QuadraticProgram) -> tuple[np.ndarray, np.ndarray, int, float, float]:
+        """``(x, y, iterations, wall seconds, CPU seconds)`` of the solver's own run, or raise SolverError."""
 
 
 @dataclass(frozen=True)
-class ClarabelSolver:
+class ClarabelSolver(QPSolver):
     """Clarabel's interior-point method (sparse LDLᵀ of the KKT system).
+
+    Equalities go to a zero cone, finite bounds to a non-negative cone.
 
     Parameters
     ----------
@@ -134,6 +168,8 @@ class ClarabelSolver:
     regularization : float
         Static regularisation of the KKT factorisation (Clarabel's default 1e-8 stalls,
         "AlmostSolved", on plants with extra states outside the cost; 1e-7 does not).
+    name : str
+        Solver name in the solutions.
     """
 
     tolerance: float = 1e-8
@@ -141,19 +177,8 @@ class ClarabelSolver:
     regularization: float = 1e-7
     name: str = "clarabel"
 
-    def solve(self, problem: QuadraticProgram) -> QPSolution:
-        """Solve with Clarabel (equalities as a zero cone, finite bounds as a non-negative cone).
-
-        Parameters
-        ----------
-        problem : QuadraticProgram
-            The problem.
-
-        Returns
-        -------
-        QPSolution
-            The solution.
-        """
+    def _solve(self, problem: QuadraticProgram) -> tuple[np.ndarray, np.ndarray, int, float, float]:
+        """Clarabel's run on the conic form of the problem, multipliers mapped back to its rows."""
         import clarabel  # optional solver: needed only when this solver is used
 
         a, b, cones, rows, signs = _clarabel_conic_form(problem, clarabel)
@@ -173,7 +198,7 @@ class ClarabelSolver:
         # Conic duals z ≥ 0 of s = b − A x; map back to one multiplier per original row.
         y = np.zeros(problem.n_constraints)
         np.add.at(y, rows, signs * np.asarray(result.z))
-        return QPSolution(x, y, problem.objective(x), seconds, cpu, int(result.iterations), self.name)
+        return x, y, int(result.iterations), seconds, cpu
 
 
 def _clarabel_conic_form(problem: QuadraticProgram, clarabel):
@@ -194,7 +219,7 @@ def _clarabel_conic_form(problem: QuadraticProgram, clarabel):
 
 
 @dataclass(frozen=True)
-class OsqpSolver:
+class OsqpSolver(QPSolver):
     """OSQP's operator-splitting (ADMM) method, polished.
 
     Parameters
@@ -203,25 +228,16 @@ class OsqpSolver:
         Absolute and relative tolerance.
     max_iterations : int
         Iteration cap.
+    name : str
+        Solver name in the solutions.
     """
 
     tolerance: float = 1e-6
     max_iterations: int = 200000
     name: str = "osqp"
 
-    def solve(self, problem: QuadraticProgram) -> QPSolution:
-        """Solve with OSQP.
-
-        Parameters
-        ----------
-        problem : QuadraticProgram
-            The problem.
-
-        Returns
-        -------
-        QPSolution
-            The solution.
-        """
+    def _solve(self, problem: QuadraticProgram) -> tuple[np.ndarray, np.ndarray, int, float, float]:
+        """OSQP's run with polishing and adaptive ρ."""
         import osqp  # optional solver: needed only when this solver is used
 
         solver = osqp.OSQP()
@@ -235,9 +251,7 @@ class OsqpSolver:
         status = str(result.info.status)
         if "solved" not in status or "inaccurate" in status:
             raise SolverError(f"osqp: {status} after {result.info.iter} iterations")
-        x = np.asarray(result.x)
-        return QPSolution(x, np.asarray(result.y), problem.objective(x), seconds, cpu, int(result.info.iter),
-                          self.name)
+        return np.asarray(result.x), np.asarray(result.y), int(result.info.iter), seconds, cpu
 
 
 QP_SOLVERS: dict[str, type] = {"clarabel": ClarabelSolver, "osqp": OsqpSolver}
@@ -266,7 +280,7 @@ def make_solver(name: str) -> QPSolver:
 class KKTResiduals:
     """Optimality conditions of a QP solution, each as a scaled residual (0 at the optimum).
 
-    Attributes
+    Parameters
     ----------
     primal : float
         Largest bound violation of ``A x`` relative to ``1 + |bounds|``.

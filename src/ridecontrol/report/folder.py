@@ -60,14 +60,36 @@ class StudyFolder:
     hashes: dict[str, str] = field(default_factory=dict)
 
     def name_of(self, path: Path) -> str:
-        """Path shown to the reader: relative to the folder when inside it."""
+        """Path shown to the reader: relative to the folder when inside it.
+
+        Parameters
+        ----------
+        path : pathlib.Path
+            A file the report read.
+
+        Returns
+        -------
+        str
+            The path as the report shows it.
+        """
         try:
             return str(path.resolve().relative_to(self.root.resolve()))
         except ValueError:
             return str(path)
 
     def has(self, name: str) -> bool:
-        """True when ``name`` exists in the folder."""
+        """Whether the folder holds a file or folder of this name.
+
+        Parameters
+        ----------
+        name : str
+            Name relative to the folder.
+
+        Returns
+        -------
+        bool
+            True when it exists.
+        """
         return (self.root / name).exists()
 
     def _locate(self, name: str | Path, required: bool) -> Path | None:

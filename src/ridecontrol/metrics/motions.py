@@ -14,7 +14,7 @@ def rms(x: np.ndarray) -> float:
     Parameters
     ----------
     x : ndarray
-        Samples.
+        Samples of a record (any unit); the mean is not removed.
 
     Returns
     -------
@@ -30,7 +30,7 @@ def significant_double_amplitude(x: np.ndarray) -> float:
     Parameters
     ----------
     x : ndarray
-        Samples.
+        Samples of a zero-mean record (the standard deviation is about the mean).
 
     Returns
     -------
@@ -46,7 +46,7 @@ def peak(x: np.ndarray) -> float:
     Parameters
     ----------
     x : ndarray
-        Samples.
+        Samples of a record; the sign of each is ignored.
 
     Returns
     -------

@@ -26,14 +26,14 @@ def format_cell(value) -> str:
 
 
 def to_markdown(headers: Sequence[str], rows: Sequence[Sequence]) -> str:
-    """A GitHub-flavoured Markdown table.
+    """A GitHub-flavoured Markdown table (one ``|``-separated line per row, a ``---`` rule under the header).
 
     Parameters
     ----------
     headers : sequence of str
-        Column titles.
+        Column titles, the header row.
     rows : sequence of sequences
-        Table body.
+        Table body; floats shown to four significant figures (:func:`format_cell`).
 
     Returns
     -------
@@ -51,9 +51,9 @@ def to_csv(headers: Sequence[str], rows: Sequence[Sequence]) -> str:
     Parameters
     ----------
     headers : sequence of str
-        Column titles.
+        Column titles, the first CSV record.
     rows : sequence of sequences
-        Table body.
+        Table body; floats written with ``repr``, so they read back exactly.
 
     Returns
     -------
@@ -72,10 +72,9 @@ def to_text(headers: Sequence[str], rows: Sequence[Sequence]) -> str:
 
     Parameters
     ----------
-    headers : sequence of str
-        Column titles.
-    rows : sequence of sequences
-        Table body.
+    headers, rows : sequence
+        Column titles (above a rule of dashes) and the table body (sequences of cells); the first
+        column is left-aligned, the others right-aligned.
 
     Returns
     -------

@@ -150,13 +150,13 @@ def force_response(plant: LinearPlant, force: np.ndarray, dt: float, x_bow: floa
     Parameters
     ----------
     plant : LinearPlant
-        Vessel dynamics.
+        Vessel dynamics (its control input is used).
     force : ndarray, shape (n, 2)
-        Control force [N] and moment [N m] at each integration step.
+        Control force [N] and moment [N m] at each integration step, held over the step.
     dt : float
         Integration step [s].
     x_bow : float
-        Bow position [m].
+        Position [m] of the bow acceleration output.
 
     Returns
     -------

@@ -48,13 +48,13 @@ def wave_outputs(plant: LinearPlant, forcing: WaveForcing, dt: float, x_bow: flo
     Parameters
     ----------
     plant : LinearPlant
-        Vessel dynamics.
+        Vessel dynamics (its wave input is used).
     forcing : WaveForcing
-        Wave force samples.
+        Wave force samples, held first-order between steps as the simulator does.
     dt : float
-        Integration step [s].
+        Integration step of the forcing [s].
     x_bow : float
-        Bow position [m].
+        Bow position [m], where the vertical acceleration is taken.
 
     Returns
     -------
@@ -107,39 +107,23 @@ class LimitProblem:
     model: ActuationModel
     n_steps: int
 
-    def commands(self, x: np.ndarray) -> np.ndarray:
-        """Commanded angles [rad] (absolute) of each control step.
+    def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The QP's solution as model states and absolute commands of each control step.
 
         Parameters
         ----------
         x : ndarray
-            The QP's solution ``[s[K]; c̃[K]]`` per step.
+            The QP's solution, ``[s[K]; c̃[K]]`` per step.
 
         Returns
         -------
-        ndarray, shape (N, 3)
-            Fin, flap and tab commands.
+        states : ndarray, shape (N, ns)
+            Model states ``s[K] = [x; δ̃]`` at the start of each control step.
+        commands : ndarray, shape (N, 3)
+            Commanded fin, flap and tab angles [rad] (absolute, the rest angles added).
         """
-        return self._blocks(x)[:, self.model.n_states:] + self.model.rest
-
-    def states(self, x: np.ndarray) -> np.ndarray:
-        """Model states ``s[K] = [x; δ̃]`` at the start of each control step.
-
-        Parameters
-        ----------
-        x : ndarray
-            The QP's solution ``[s[K]; c̃[K]]`` per step.
-
-        Returns
-        -------
-        ndarray, shape (N, ns)
-            The states.
-        """
-        return self._blocks(x)[:, :self.model.n_states]
-
-    def _blocks(self, x: np.ndarray) -> np.ndarray:
-        """The solution as one row ``[s; c̃]`` per control step."""
-        return x.reshape(self.n_steps, self.model.n_states + 3)
+        blocks = x.reshape(self.n_steps, self.model.n_states + 3)
+        return blocks[:, :self.model.n_states], blocks[:, self.model.n_states:] + self.model.rest
 
 
 def limit_problem(model: ActuationModel, wave: np.ndarray, objective: MotionObjective,
@@ -279,13 +263,13 @@ def solve_limit(model: ActuationModel, wave: np.ndarray, objective: MotionObject
     model : ActuationModel
         Control-step model.
     wave : ndarray, shape (n, len(OUTPUTS))
-        Wave-driven outputs.
+        Wave-driven outputs of the whole record, all seen at once (at least two control steps).
     objective : MotionObjective
-        The objective.
+        The objective the QP minimises.
     weight_mask : ndarray, shape (n,)
         Samples counted by the statistics.
     solver : QPSolver
-        The QP solver.
+        Solves the one QP.
     initial : ndarray, shape (ns,), optional
         Model state at the start (default: at rest).
     effective_cap : (float, float), optional
@@ -300,8 +284,7 @@ def solve_limit(model: ActuationModel, wave: np.ndarray, objective: MotionObject
         raise InputError("duration", "the record must span at least two control steps")
     problem = limit_problem(model, wave, objective, weight_mask, initial, effective_cap)
     sol = solver.solve(problem.qp)
-    commands = problem.commands(sol.x)
-    states = problem.states(sol.x)
+    states, commands = problem.split(sol.x)
     n = wave.shape[0]
     control = (np.einsum("jos,ks->kjo", model.m_out, states)
                + np.einsum("joc,kc->kjo", model.n_out, commands - model.rest)).reshape(-1, len(OUTPUTS))[:n]
@@ -337,15 +320,15 @@ def solve_limit_windowed(model: ActuationModel, wave: np.ndarray, objective: Mot
     Parameters
     ----------
     model : ActuationModel
-        Control-step model.
+        Control-step model, the same in every window.
     wave : ndarray, shape (n, len(OUTPUTS))
-        Wave-driven outputs.
+        Wave-driven outputs of the record; each window sees its own part.
     objective : MotionObjective
-        The objective.
+        The objective of every window and of the stitched result.
     weight_mask : ndarray, shape (n,)
-        Samples counted by the statistics.
+        Samples counted by the statistics, cut like the record.
     solver : QPSolver
-        The QP solver.
+        Solves each window's QP.
     window, preview : float
         Kept and look-ahead length of each window [s] (window ≥ one control step, preview ≥ 0).
     effective_cap : (float, float), optional

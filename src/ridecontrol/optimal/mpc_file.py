@@ -112,12 +112,12 @@ def load_mpc_design(path: str | os.PathLike[str]) -> MpcDesign:
     Parameters
     ----------
     path : path-like
-        NetCDF file.
+        NetCDF file of an MPC design (format ``ridecontrol.MpcDesign/1``).
 
     Returns
     -------
     MpcDesign
-        The design.
+        The design; the controller is built from it per run.
 
     Raises
     ------

@@ -18,12 +18,12 @@ def plot_raos(raos: dict[str, xr.Dataset], lwl: float | None = None, title: str 
     lwl : float, optional
         Waterline length [m]; if given a top axis shows λ/L.
     title : str
-        Figure title.
+        Title above both panels (none if empty).
 
     Returns
     -------
     matplotlib.figure.Figure
-        The figure.
+        Two panels, heave left and pitch right, one line per label.
     """
     plt = pyplot()
     fig, (ax_h, ax_p) = plt.subplots(1, 2, figsize=(11, 3.8))

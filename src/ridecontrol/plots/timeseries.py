@@ -38,12 +38,12 @@ def plot_panels(runs: dict[str, xr.Dataset], panels, window: tuple[float, float]
     window : (float, float), optional
         Time window [s] to show; default the whole record.
     title : str
-        Figure title.
+        Title above the panels (none if empty).
 
     Returns
     -------
     matplotlib.figure.Figure
-        The figure.
+        One axis per panel on a shared time axis, one line per run.
     """
     plt = pyplot()
     ncols = 2 if len(panels) > 3 else 1

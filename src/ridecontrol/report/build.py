@@ -60,7 +60,7 @@ def provenance_section(data: StudyData, vessel, command: str, when: dt.datetime)
     Parameters
     ----------
     data : StudyData
-        The loaded study.
+        The loaded study; its recorded options and file hashes are read.
     vessel : Vessel or None
         The vessel (its data file is hashed when it is a built-in).
     command : str
@@ -71,7 +71,7 @@ def provenance_section(data: StudyData, vessel, command: str, when: dt.datetime)
     Returns
     -------
     Section
-        The section.
+        ``provenance``: how the report and the study were made, and the SHA-256 of every file read.
     """
     rows = [("report made by", f"ridecontrol {VERSION}"), ("date (UTC)", when.strftime("%Y-%m-%d %H:%M:%S")),
             ("command", command), ("study", f"{', '.join(data.kinds)} in {data.folder.root}")]

@@ -123,12 +123,12 @@ def spread_figure(mc: xr.Dataset, title: str = ""):
     mc : xarray.Dataset
         The robustness file (``sample`` × ``run``); samples named ``mc…`` are the random ones.
     title : str
-        Figure title.
+        Title above the panels; default: the number of random samples.
 
     Returns
     -------
     matplotlib.figure.Figure
-        The figure.
+        One box-plot axis per reduction of :data:`SPREAD_METRICS` in the file.
     """
     plt = pyplot()
     samples = [str(s) for s in mc["sample"].values]
@@ -161,12 +161,12 @@ def rao_figure(vessel, speed: float, title: str = ""):
     speed : float
         Ship speed [m/s].
     title : str
-        Figure title.
+        Passed to :func:`ridecontrol.plots.rao.plot_raos`.
 
     Returns
     -------
     matplotlib.figure.Figure
-        The figure.
+        The RAOs over the vessel's frequency range, labelled with the speed in knots.
     """
     grid = np.linspace(*vessel.omega_range, 200)
     return plot_raos({f"{speed / KNOT:.1f} kn": vessel.raos(grid, speed)}, lwl=vessel.lwl, title=title)

@@ -11,14 +11,18 @@ from __future__ import annotations
 import csv
 import hashlib
 import io
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TypeVar
 
 import xarray as xr
 
 from .model import Problem
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+_Content = TypeVar("_Content")
 
 
 def sha256_of(path: Path) -> str:
@@ -27,7 +31,7 @@ def sha256_of(path: Path) -> str:
     Parameters
     ----------
     path : pathlib.Path
-        The file.
+        The file, read in blocks of 1 MiB.
 
     Returns
     -------
@@ -106,6 +110,19 @@ class StudyFolder:
     def _remember(self, path: Path) -> None:
         self.hashes[self.name_of(path)] = sha256_of(path)
 
+    def _read(self, name: str | Path, required: bool, load: Callable[[Path], _Content]) -> _Content | None:
+        """The file loaded by ``load``, or None with the problem recorded (missing and required, or unreadable)."""
+        path = self._locate(name, required)
+        if path is None:
+            return None
+        try:
+            content = load(path)
+        except Unreadable as why:
+            self._fail(path, str(why))
+            return None
+        self._remember(path)
+        return content
+
     def netcdf(self, name: str | Path, required: bool = True) -> xr.Dataset | None:
         """A NetCDF file loaded into memory, or None (problem recorded when required or corrupt).
 
@@ -121,17 +138,7 @@ class StudyFolder:
         xarray.Dataset or None
             The data.
         """
-        path = self._locate(name, required)
-        if path is None:
-            return None
-        try:
-            with xr.open_dataset(path, engine="netcdf4", auto_complex=True) as ds:
-                data = ds.load()
-        except Exception as exc:  # any reader failure means "unreadable"; say which and go on
-            self._fail(path, f"not a readable NetCDF file ({type(exc).__name__}: {exc})")
-            return None
-        self._remember(path)
-        return data
+        return self._read(name, required, load_netcdf)
 
     def csv_table(self, name: str, required: bool = True) -> tuple[list[str], list[list[str]]] | None:
         """A CSV file as header and rows of strings, or None when missing or malformed.
@@ -139,33 +146,16 @@ class StudyFolder:
         Parameters
         ----------
         name : str
-            File name relative to the folder.
+            CSV file name relative to the folder.
         required : bool
-            Record a problem when the file is missing.
+            Whether a missing table is a problem of the report.
 
         Returns
         -------
         (headers, rows) or None
-            Cells exactly as written in the file.
+            Cells exactly as written in the file (see :func:`load_csv` for what is malformed).
         """
-        path = self._locate(name, required)
-        if path is None:
-            return None
-        try:
-            records = list(csv.reader(io.StringIO(path.read_text(encoding="utf-8"))))
-        except (UnicodeDecodeError, csv.Error) as exc:
-            self._fail(path, f"not a readable CSV file ({exc})")
-            return None
-        if len(records) < 2:
-            self._fail(path, "no data rows (header only or empty)")
-            return None
-        headers, rows = records[0], records[1:]
-        for number, row in enumerate(rows, start=2):
-            if len(row) != len(headers):
-                self._fail(path, f"line {number} has {len(row)} cells, the header has {len(headers)}")
-                return None
-        self._remember(path)
-        return headers, rows
+        return self._read(name, required, load_csv)
 
     def png(self, name: str, required: bool = True) -> bytes | None:
         """A PNG image's bytes after checking that it decodes, or None.
@@ -173,32 +163,107 @@ class StudyFolder:
         Parameters
         ----------
         name : str
-            File name relative to the folder.
+            Image file name relative to the folder.
         required : bool
-            Record a problem when the file is missing.
+            Whether a missing image is a problem (an optional figure is skipped silently).
 
         Returns
         -------
         bytes or None
-            The file's content.
+            The file's content, as embedded in the report.
         """
-        path = self._locate(name, required)
-        if path is None:
-            return None
-        data = path.read_bytes()
-        if not data.startswith(PNG_SIGNATURE):
-            self._fail(path, "not a PNG image (wrong file signature)")
-            return None
-        try:
-            from PIL import Image  # Pillow (matplotlib's dependency) is loaded only when a PNG is checked
-
-            with Image.open(io.BytesIO(data)) as image:
-                image.load()
-        except Exception as exc:  # truncated or damaged image data
-            self._fail(path, f"damaged PNG image ({type(exc).__name__}: {exc})")
-            return None
-        self._remember(path)
-        return data
+        return self._read(name, required, load_png)
 
 
-__all__ = ["PNG_SIGNATURE", "StudyFolder", "sha256_of"]
+class Unreadable(Exception):
+    """A present file that cannot be used; the message says why (it becomes the report's problem)."""
+
+
+def load_netcdf(path: Path) -> xr.Dataset:
+    """A NetCDF file loaded into memory.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The file, opened with the netCDF4 engine and closed again.
+
+    Returns
+    -------
+    xarray.Dataset
+        Its data (complex variables decoded).
+
+    Raises
+    ------
+    Unreadable
+        If any reader fails on it.
+    """
+    try:
+        with xr.open_dataset(path, engine="netcdf4", auto_complex=True) as ds:
+            return ds.load()
+    except Exception as exc:  # any reader failure means "unreadable"; say which and go on
+        raise Unreadable(f"not a readable NetCDF file ({type(exc).__name__}: {exc})") from exc
+
+
+def load_csv(path: Path) -> tuple[list[str], list[list[str]]]:
+    """A CSV file's header and rows, every row as long as the header.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The file (UTF-8).
+
+    Returns
+    -------
+    (headers, rows)
+        Cells as strings.
+
+    Raises
+    ------
+    Unreadable
+        If it is not CSV text, has no data row or a row of another length.
+    """
+    try:
+        records = list(csv.reader(io.StringIO(path.read_text(encoding="utf-8"))))
+    except (UnicodeDecodeError, csv.Error) as exc:
+        raise Unreadable(f"not a readable CSV file ({exc})") from exc
+    if len(records) < 2:
+        raise Unreadable("no data rows (header only or empty)")
+    headers, rows = records[0], records[1:]
+    for number, row in enumerate(rows, start=2):
+        if len(row) != len(headers):
+            raise Unreadable(f"line {number} has {len(row)} cells, the header has {len(headers)}")
+    return headers, rows
+
+
+def load_png(path: Path) -> bytes:
+    """A PNG file's bytes, after checking its signature and that it decodes.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The file, decoded once with Pillow to find damaged data.
+
+    Returns
+    -------
+    bytes
+        Its content, unchanged.
+
+    Raises
+    ------
+    Unreadable
+        If it is not a PNG image or its data are damaged.
+    """
+    data = path.read_bytes()
+    if not data.startswith(PNG_SIGNATURE):
+        raise Unreadable("not a PNG image (wrong file signature)")
+    try:
+        from PIL import Image  # Pillow (matplotlib's dependency) is loaded only when a PNG is checked
+
+        with Image.open(io.BytesIO(data)) as image:
+            image.load()
+    except Exception as exc:  # truncated or damaged image data
+        raise Unreadable(f"damaged PNG image ({type(exc).__name__}: {exc})") from exc
+    return data
+
+
+__all__ = ["PNG_SIGNATURE", "StudyFolder", "Unreadable", "load_csv", "load_netcdf", "load_png", "sha256_of"]

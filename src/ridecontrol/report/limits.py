@@ -112,12 +112,12 @@ def limits_section(data: StudyData) -> Section:
     Parameters
     ----------
     data : StudyData
-        The loaded study.
+        The loaded study; its runs, summary file and table4 grid are read.
 
     Returns
     -------
     Section
-        The section.
+        ``limits``: actuator angles, rates and time at the stops.
     """
     section = Section("limits", "Limits check")
     controlled = {k: ds for k, ds in data.runs.items()

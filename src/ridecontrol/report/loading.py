@@ -211,7 +211,7 @@ def controller_names(data: StudyData, vessel) -> list[str]:
     Parameters
     ----------
     data : StudyData
-        The loaded study.
+        The loaded study; its runs, robustness file and table4 grid name the design points.
     vessel : ridecontrol.vessel.vessel.Vessel or None
         Vessel of the study; without it only the names the runs record are known.
 
@@ -301,7 +301,7 @@ def study_vessel_name(data: StudyData) -> str | None:
     Parameters
     ----------
     data : StudyData
-        The loaded study.
+        The loaded study; the ``vessel`` attribute of its runs is read.
 
     Returns
     -------

@@ -69,7 +69,7 @@ def vessel_section(vessel, speed: float | None, note: str) -> Section:
     Returns
     -------
     Section
-        The section.
+        ``vessel``: the particulars and actuators tables and the layout sketch.
     """
     section = Section("vessel", "Vessel and actuators", [note])
     if vessel is None:
@@ -103,12 +103,12 @@ def sea_section(data: StudyData) -> Section:
     Parameters
     ----------
     data : StudyData
-        The loaded study.
+        The loaded study; its scenario attributes and the table4 grid are read.
 
     Returns
     -------
     Section
-        The section.
+        ``sea``: the sea, speed and record table, and the grid's cases.
     """
     section = Section("sea", "Sea and speed")
     a = data.scenario_attrs
@@ -142,16 +142,16 @@ def rao_section(data: StudyData, vessel, speed: float | None) -> Section:
     Parameters
     ----------
     data : StudyData
-        The loaded study.
+        The loaded study; the RAO figures it holds are used first.
     vessel : Vessel or None
-        The vessel.
+        The vessel whose data the RAOs are drawn from when the study holds none.
     speed : float or None
-        Full-scale speed [m/s].
+        Full-scale speed of the study [m/s].
 
     Returns
     -------
     Section
-        The section.
+        ``raos``: the RAO figures, or a sentence why there are none.
     """
     section = Section("raos", "Response amplitude operators")
     written = [n for n in data.pngs if n.endswith("_rao.png")]
@@ -203,12 +203,12 @@ def controller_section(data: StudyData) -> Section:
     Parameters
     ----------
     data : StudyData
-        The loaded study.
+        The loaded study; its controller files and their metadata are read.
 
     Returns
     -------
     Section
-        The section.
+        ``controllers``: one row of design figures per controller file.
     """
     section = Section("controllers", "Controllers compared")
     # An MPC design file has no fixed order: its matrices are built for each run.
@@ -233,12 +233,12 @@ def comparison_section(data: StudyData) -> Section:
     Parameters
     ----------
     data : StudyData
-        The loaded study.
+        The loaded study; its CSV tables are read.
 
     Returns
     -------
     Section
-        The section.
+        ``comparison``: each CSV table, captioned by :data:`CSV_TITLES`.
     """
     section = Section("comparison", "Comparison tables")
     for name, (headers, rows) in data.csv_tables.items():
@@ -256,12 +256,12 @@ def time_history_section(data: StudyData) -> Section:
     Parameters
     ----------
     data : StudyData
-        The loaded study.
+        The loaded study; its PNG figures are read.
 
     Returns
     -------
     Section
-        The section.
+        ``time-histories``: the motion and actuator-angle figures.
     """
     section = Section("time-histories", "Time histories")
     titles = {"motions": "Motions (the paper's Fig. 10 analogue)",
@@ -283,12 +283,12 @@ def spread_section(data: StudyData) -> Section:
     Parameters
     ----------
     data : StudyData
-        The loaded study.
+        The loaded study; its robustness file is read.
 
     Returns
     -------
     Section
-        The section.
+        ``monte-carlo``: the stable count and the box plots of the reductions.
     """
     section = Section("monte-carlo", "Monte Carlo spread")
     mc = data.monte_carlo

@@ -441,12 +441,12 @@ def stored_seconds(ds: xr.Dataset) -> float:
     Parameters
     ----------
     ds : xarray.Dataset
-        A cache entry.
+        A cache entry, as read back.
 
     Returns
     -------
     float
-        Seconds.
+        Seconds the entry took to compute.
     """
     return float(ds.attrs.get(SECONDS_ATTR, 0.0))
 
@@ -457,7 +457,7 @@ def strip_cache_attrs(ds: xr.Dataset) -> xr.Dataset:
     Parameters
     ----------
     ds : xarray.Dataset
-        A cache entry.
+        A cache entry with its bookkeeping attributes.
 
     Returns
     -------

@@ -80,7 +80,7 @@ def design_point_case(vessel: Vessel, point: DesignPoint) -> DesignCase:
     Parameters
     ----------
     vessel : Vessel
-        The vessel.
+        The vessel whose coefficients at the point's speed are the nominal model.
     point : DesignPoint
         Speed and design sea.
 
@@ -99,7 +99,7 @@ def design_mu(vessel: Vessel, point: DesignPoint) -> MuDesign:
     Parameters
     ----------
     vessel : Vessel
-        The vessel.
+        The vessel designed for (its name leads the controller's name).
     point : DesignPoint
         Speed, design sea and box size.
 
@@ -138,11 +138,11 @@ def controller_entry(vessel: Vessel, point: DesignPoint, kind: str, cache_dir: s
     Parameters
     ----------
     vessel : Vessel
-        The vessel.
+        The vessel; its content enters the key, its name the file name.
     point : DesignPoint
-        Design point.
+        Design point, named in the file name.
     kind : str
-        Controller kind.
+        Controller kind, the file name's last part before the key.
     cache_dir : path-like
         Cache folder.
 
@@ -162,9 +162,9 @@ def cached_controllers(vessel: Vessel, point: DesignPoint, kinds: tuple[str, ...
     Parameters
     ----------
     vessel : Vessel
-        The vessel.
+        The vessel the controllers are for.
     point : DesignPoint
-        Design point.
+        Where they are designed.
     kinds : tuple of str
         Any of ``"mu"``, ``"pd"``, ``"pid"``, ``"pd-rms"``, ``"mpc"`` (an MPC design file; needs no μ design).
     cache_dir : path-like

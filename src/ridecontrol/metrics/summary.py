@@ -5,11 +5,12 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from ..model.dofs import MOTIONS
 from .motions import peak, rms, significant_double_amplitude, vertical_acceleration_at
 from .msi import msi_from_record
 
-BASE_QUANTITIES: tuple[str, ...] = ("heave", "pitch", "heave_velocity", "pitch_velocity",
-                                    "heave_acceleration", "pitch_acceleration")
+BASE_QUANTITIES: tuple[str, ...] = (*MOTIONS, *(f"{m}_{rate}" for rate in ("velocity", "acceleration")
+                                                for m in MOTIONS))
 POINTS: tuple[str, ...] = ("bow", "cg", "stern")
 STATISTICS: tuple[str, ...] = ("rms", "significant", "peak")
 

@@ -28,9 +28,10 @@ import numpy as np
 
 from ..actuators.actuator_set import ActuatorSet
 from ..errors import InputError
+from ..model.dofs import MOTIONS
 from ..simulation.plant import LinearPlant, zero_order_hold
 
-OUTPUTS: tuple[str, ...] = ("heave", "pitch", "heave_acceleration", "pitch_acceleration", "bow_acceleration")
+OUTPUTS: tuple[str, ...] = (*MOTIONS, *(f"{m}_acceleration" for m in MOTIONS), "bow_acceleration")
 """Motion outputs the model predicts, in this order."""
 
 

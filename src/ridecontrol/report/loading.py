@@ -15,6 +15,7 @@ import xarray as xr
 from ..constants import KNOT
 from ..controller import LinearController
 from ..errors import InputError, RideControlError
+from ..model.dofs import MOTIONS
 from ..optimal.mpc_file import load_any_controller
 from ..study.controllers import DesignPoint
 from ..waves.spectra import SeaState, nato_sea_state
@@ -151,7 +152,7 @@ def _add_run(data: StudyData, name: str, label: str, required: bool) -> None:
     ds = data.folder.netcdf(name, required=required)
     if ds is None:
         return
-    missing = [v for v in ("time", "heave", "pitch") if v not in ds.variables]
+    missing = [v for v in ("time", *MOTIONS) if v not in ds.variables]
     if missing:
         data.folder.problems.append(Problem(name, f"not a simulation result: no {', '.join(missing)}"))
         return

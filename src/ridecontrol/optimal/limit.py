@@ -26,17 +26,21 @@ the fin/flap split, which the objective does not see, unique.
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
 
 from ..errors import InputError
+from ..progress import log_progress
 from ..simulation.plant import LinearPlant, first_order_hold, propagate_linear
 from ..simulation.scenario import WaveForcing
 from .actuation import OUTPUTS, ActuationModel, simulate_model
 from .objectives import MotionObjective
 from .qp import QPSolver, QuadraticProgram
+
+logger = logging.getLogger(__name__)
 
 COMMAND_PENALTY: float = 1e-6
 """Weight of ``Σ|c − δ|²`` relative to the motion cost's mean curvature in the commands."""
@@ -345,7 +349,8 @@ def solve_limit_windowed(model: ActuationModel, wave: np.ndarray, objective: Mot
     n = wave.shape[0]
     state = np.zeros(model.n_states)
     commands, seconds, cpu, iterations = [], 0.0, 0.0, 0
-    for start in range(0, n, keep):
+    starts = range(0, n, keep)
+    for done, start in enumerate(starts, start=1):
         stop = min(n, start + keep + look)
         if stop - start < 2 * m:
             stop = min(n, start + 2 * m)
@@ -355,6 +360,7 @@ def solve_limit_windowed(model: ActuationModel, wave: np.ndarray, objective: Mot
         commands.append(part.commands[:kept])
         seconds, cpu, iterations = seconds + part.seconds, cpu + part.cpu_seconds, iterations + part.iterations
         state = part.states[kept] if kept < part.states.shape[0] else state
+        log_progress(logger, "limit windows", done, len(starts))
     return _evaluate(model, wave, objective, weight_mask, np.concatenate(commands), seconds, cpu, part.solver,
                      iterations)
 

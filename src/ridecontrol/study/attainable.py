@@ -19,6 +19,7 @@ import xarray as xr
 from ..optimal.clairvoyant import LimitRun, clairvoyant_limit
 from ..optimal.objectives import OBJECTIVES, motion_objective, output_records
 from ..optimal.qp import QPSolver
+from ..progress import log_progress
 from ..simulation.closedloop import ClosedLoopRun, LoopSettings
 from ..simulation.scenario import Scenario
 from ..vessel.vessel import Vessel
@@ -85,14 +86,18 @@ def attainable_comparison(vessel: Vessel, scenario: Scenario, controllers: dict,
     AttainableComparison
         Runs, limits and the summary.
     """
+    total = 1 + len(controllers) + len(objectives)
     runs = {"none": run_controller(vessel, scenario, None, allocator, settings)}
+    log_progress(logger, "attainable", 1, total)
     for label, controller in controllers.items():
         logger.info("flying %s", label)
         runs[label] = run_controller(vessel, scenario, controller, allocator, settings)
+        log_progress(logger, "attainable", len(runs), total)
     limits = {}
     for name in objectives:
         logger.info("limit: %s", name)
         limits[name] = clairvoyant_limit(vessel, scenario, name, solver, settings=settings, start_time=start_time)
+        log_progress(logger, "attainable", len(runs) + len(limits), total)
     return AttainableComparison(runs, limits, _summary(runs, limits, start_time))
 
 

@@ -13,6 +13,7 @@ the exact allocator, the paper's GA + pattern search and the pseudo-inverse.
 from __future__ import annotations
 
 import argparse
+import logging
 import math
 import os
 
@@ -34,10 +35,11 @@ def main() -> None:
     parser.add_argument("--cache", default=".ridecontrol/controllers")
     parser.add_argument("--plant", choices=("memory", "constant"), default="memory")
     args = parser.parse_args()
+    logging.basicConfig(level=logging.INFO, format="%(message)s")  # the design cache's messages
     vessel = load_vessel("wpc86")
     speed = 41.0 * KNOT
     point = DesignPoint(speed=speed, sea_state=nato_sea_state(5))
-    mu = load_controller(cached_controllers(vessel, point, ("mu", "pd"), args.cache, say=print)["mu"])
+    mu = load_controller(cached_controllers(vessel, point, ("mu", "pd"), args.cache)["mu"])
     scenario = Scenario(nato_sea_state(5), speed, duration=args.duration, seed=1, dt=0.01)
     names = ["exact", "pinv"] + ([] if args.no_ga else ["ga"])
     print(f"wpc86, SSN 5, 41 kn, {args.duration:.0f} s at dt 0.01 s, μ controller at 20 Hz, {args.plant} plant")

@@ -21,6 +21,7 @@ workers over 1, and checks that every configuration gives identical numbers.
 from __future__ import annotations
 
 import argparse
+import logging
 import os
 import tempfile
 import time
@@ -40,8 +41,7 @@ def timed_grid(cases, controllers_for, settings, vessel, **where) -> tuple[float
     """Wall time of one run of the grid from an empty case folder, and its result."""
     with tempfile.TemporaryDirectory() as outdir:
         start = time.perf_counter()
-        result = run_grid(cases, controllers_for, settings, outdir, vessel=vessel, show_progress=False,
-                          say=lambda message: None, **where)
+        result = run_grid(cases, controllers_for, settings, outdir, vessel=vessel, **where)
         return time.perf_counter() - start, result
 
 
@@ -62,13 +62,14 @@ def main() -> None:
     parser.add_argument("--cache", default=".ridecontrol/controllers", help="design cache")
     parser.add_argument("--dask", action="store_true", help="also on a Dask LocalCluster of 1 and 2 processes")
     args = parser.parse_args()
+    logging.basicConfig(level=logging.INFO, format="%(message)s")  # the design cache's messages
     vessel = load_vessel(args.vessel)
     cases = parse_cases(args.cases)
     design_sea = nato_sea_state(DESIGN_SEA_STATE)
     files = {}
     for speed in sorted({c.speed for c in cases}):
         files[speed] = cached_controllers(vessel, DesignPoint(speed=speed, sea_state=design_sea),
-                                          ("mu", "pd", "pd-rms"), args.cache, say=print)
+                                          ("mu", "pd", "pd-rms"), args.cache)
 
     def controllers_for(case):
         return {k: files[case.speed][k] for k in ("pd", "pd-rms", "mu")}

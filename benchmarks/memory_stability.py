@@ -17,6 +17,7 @@ U²/ω_e² A33 term, hydrostatic C): its largest pole on the memory plant.
 from __future__ import annotations
 
 import argparse
+import logging
 import os
 import time
 
@@ -56,6 +57,7 @@ def main() -> None:
     parser.add_argument("--cache", default=".ridecontrol/controllers")
     parser.add_argument("--vertices", type=int, default=256)
     args = parser.parse_args()
+    logging.basicConfig(level=logging.INFO, format="%(message)s")  # the design cache's messages
     vessel = load_vessel("wpc86")
     speeds = [float(u) for u in vessel.hydro["forward_speed"].values if u > 0]
     nominal_plants = {u: memory_plant(vessel, u) for u in speeds}
@@ -63,7 +65,7 @@ def main() -> None:
     for kn in (28.14, 41.0):
         speed = kn * KNOT
         point = DesignPoint(speed=speed, sea_state=nato_sea_state(5))
-        files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), args.cache, say=print)
+        files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), args.cache)
         t0 = time.perf_counter()
         plants = list(vertex_plants(vessel, speed, args.vertices))
         fit_seconds = time.perf_counter() - t0

@@ -4,7 +4,32 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 from collections.abc import Sequence
+
+DISPLAY_FACTORS: dict[str, float] = {"m": 1.0, "m/s": 1.0, "m/s²": 1.0, "%": 1.0,
+                                     "deg": math.degrees(1.0), "deg/s": math.degrees(1.0), "deg/s²": math.degrees(1.0)}
+"""Factor from the SI value (m…, rad…) to the unit shown: angles are degrees at the user interface."""
+
+
+def column(name: str, title: str, unit: str) -> tuple[str, str, float]:
+    """A displayed quantity: its variable, its title with the unit, and the factor to that unit.
+
+    Parameters
+    ----------
+    name : str
+        Variable of the dataset (in SI units).
+    title : str
+        What the reader sees, without the unit.
+    unit : str
+        Unit shown, a key of :data:`DISPLAY_FACTORS`.
+
+    Returns
+    -------
+    (str, str, float)
+        ``(name, "title [unit]", factor)``.
+    """
+    return name, f"{title} [{unit}]", DISPLAY_FACTORS[unit]
 
 
 def format_cell(value) -> str:

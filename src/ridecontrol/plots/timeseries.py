@@ -5,23 +5,20 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from ..metrics.tables import column
+from ..model.dofs import MOTIONS
 from .backend import finish, pyplot
 
-MOTION_PANELS: tuple[tuple[str, str, float], ...] = (
-    ("heave", "heave [m]", 1.0),
-    ("pitch", "pitch [deg]", 180.0 / np.pi),
-    ("heave_velocity", "heave velocity [m/s]", 1.0),
-    ("pitch_velocity", "pitch velocity [deg/s]", 180.0 / np.pi),
-    ("heave_acceleration", "heave acceleration [m/s²]", 1.0),
-    ("pitch_acceleration", "pitch acceleration [deg/s²]", 180.0 / np.pi),
-)
-"""(variable, axis label, display factor) of each motion panel."""
+_MOTION_UNITS: dict[str, tuple[str, str, str]] = {"heave": ("m", "m/s", "m/s²"), "pitch": ("deg", "deg/s", "deg/s²")}
+"""Displayed unit of each motion, its velocity and its acceleration."""
 
-ACTUATOR_PANELS: tuple[tuple[str, str, float], ...] = (
-    ("fin_angle", "fin angle [deg]", 180.0 / np.pi),
-    ("flap_angle", "flap angle [deg]", 180.0 / np.pi),
-    ("tab_angle", "trim-tab angle [deg]", 180.0 / np.pi),
-)
+MOTION_PANELS: tuple[tuple[str, str, float], ...] = tuple(
+    column(f"{m}{suffix}", f"{m}{suffix.replace('_', ' ')}", _MOTION_UNITS[m][i])
+    for i, suffix in enumerate(("", "_velocity", "_acceleration")) for m in MOTIONS)
+"""(variable, axis label, display factor) of each motion panel: heave and pitch, their rates, their accelerations."""
+
+ACTUATOR_PANELS: tuple[tuple[str, str, float], ...] = tuple(
+    column(f"{name}_angle", f"{title} angle", "deg") for name, title in (("fin", "fin"), ("flap", "flap"), ("tab", "trim-tab")))
 """(variable, axis label, display factor) of each actuator panel."""
 
 

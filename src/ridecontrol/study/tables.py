@@ -2,20 +2,15 @@
 
 from __future__ import annotations
 
-import math
-
 import xarray as xr
 
+from ..metrics.tables import DISPLAY_FACTORS, column
 from .evaluation import reduction
 
 TABLE_METRICS: tuple[tuple[str, str, float], ...] = (
-    ("rms_heave", "RMS heave [m]", 1.0),
-    ("rms_pitch", "RMS pitch [deg]", 180.0 / math.pi),
-    ("rms_heave_acceleration", "RMS heave acc. [m/s²]", 1.0),
-    ("rms_pitch_acceleration", "RMS pitch acc. [deg/s²]", 180.0 / math.pi),
-    ("rms_bow_acceleration", "RMS bow acc. [m/s²]", 1.0),
-    ("msi_bow", "bow MSI [%]", 1.0),
-)
+    column("rms_heave", "RMS heave", "m"), column("rms_pitch", "RMS pitch", "deg"),
+    column("rms_heave_acceleration", "RMS heave acc.", "m/s²"), column("rms_pitch_acceleration", "RMS pitch acc.", "deg/s²"),
+    column("rms_bow_acceleration", "RMS bow acc.", "m/s²"), column("msi_bow", "bow MSI", "%"))
 """(metric, column title, display factor) shown in comparison tables."""
 
 
@@ -85,7 +80,7 @@ def grid_rows(grid: xr.Dataset, controller: str = "mu", baseline: str = "pd") ->
     if mpc:
         headers += ["MPC heave/pitch/MSI red. vs none %"]
     rows = []
-    deg = 180.0 / math.pi
+    deg = DISPLAY_FACTORS["deg"]
     for case in grid["case"].values:
         g = grid.sel(case=case)
 

@@ -29,6 +29,7 @@ import json
 import logging
 import os
 import re
+import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -394,6 +395,62 @@ class Entry:
     path: Path
     key: str
     inputs: Mapping[str, Any]
+
+    @classmethod
+    def of(cls, label: str, inputs: Mapping[str, Any], folder: str | os.PathLike[str]) -> Entry:
+        """The entry of a result in a folder: its key made from the inputs, its file named by label and key.
+
+        Parameters
+        ----------
+        label : str
+            Name of the result (a case id, a sample name).
+        inputs : mapping
+            Everything that determines the result.
+        folder : path-like
+            Cache folder.
+
+        Returns
+        -------
+        Entry
+            The entry (its file need not exist yet).
+        """
+        key = cache_key(inputs)
+        return cls(label, entry_path(folder, label, key), key, inputs)
+
+    def write(self, ds: xr.Dataset, seconds: float) -> Path:
+        """Store a result as this entry (atomically, see :func:`write_entry`).
+
+        Parameters
+        ----------
+        ds : xarray.Dataset
+            The result.
+        seconds : float
+            Time it took to compute [s].
+
+        Returns
+        -------
+        pathlib.Path
+            The entry's file.
+        """
+        return write_entry(ds, self.path, self.key, self.inputs, seconds)
+
+
+def timed(compute: Callable[[], Any]) -> tuple[Any, float]:
+    """A result and the wall time it took (what a cache entry records as its compute time).
+
+    Parameters
+    ----------
+    compute : callable
+        Computes the result, no arguments.
+
+    Returns
+    -------
+    (object, float)
+        The result and the seconds.
+    """
+    start = time.perf_counter()
+    result = compute()
+    return result, time.perf_counter() - start
 
 
 def find_entries(entries: Sequence[Entry], unit: str, *, scope: str = "",

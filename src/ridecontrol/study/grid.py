@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import json
 import os
-import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -32,8 +31,7 @@ from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario
 from ..vessel.vessel import Vessel, load_vessel
 from ..waves.spectra import nato_sea_state
-from .cache import (Entry, cache_key, digest, entry_path, find_entries, options_of, prepare_folder, strip_cache_attrs,
-                    write_entry)
+from .cache import Entry, digest, find_entries, options_of, prepare_folder, strip_cache_attrs, timed
 from .evaluation import AllocatorChoice, run_controller, summarise, summary_dataset
 from .parallel import ControllerData, WorkUnit, built_controllers, controller_data, run_units
 
@@ -202,18 +200,15 @@ def run_case(work: CaseWork) -> tuple[xr.Dataset, float]:
     (xarray.Dataset, float)
         The case summary (:func:`evaluate_case`) and the compute time [s].
     """
-    start = time.perf_counter()
-    summary = evaluate_case(work.case, built_controllers(work.controllers), work.settings, work.vessel)
-    return summary, time.perf_counter() - start
+    return timed(lambda: evaluate_case(work.case, built_controllers(work.controllers), work.settings, work.vessel))
 
 
 @dataclass(frozen=True)
 class _CasePlan:
-    """A case with its work unit, cache key and entry."""
+    """A case with its work unit and its cache entry."""
 
     work: CaseWork
-    key: str
-    path: Path
+    entry: Entry
 
     @property
     def case_id(self) -> str:
@@ -222,10 +217,9 @@ class _CasePlan:
 
 def _plan(case: GridCase, controllers: Mapping[str, ControllerSource], vessel: Vessel, settings: GridSettings,
           case_dir: Path) -> _CasePlan:
-    """The work unit, key and entry path of a case."""
+    """The work unit and cache entry of a case."""
     work = CaseWork(case, vessel, controller_data({k: as_controller(c) for k, c in controllers.items()}), settings)
-    key = cache_key(work.inputs())
-    return _CasePlan(work, key, entry_path(case_dir, case.case_id, key))
+    return _CasePlan(work, Entry.of(case.case_id, work.inputs(), case_dir))
 
 
 def run_grid(cases: Sequence[GridCase], controllers_for: Callable[[GridCase], Mapping[str, ControllerSource]],
@@ -272,18 +266,18 @@ def run_grid(cases: Sequence[GridCase], controllers_for: Callable[[GridCase], Ma
         summary, seconds = outcome
         plan = by_id[case_id]
         summary.attrs["vessel_sha256"] = vessel_sha
-        write_entry(summary, plan.path, plan.key, plan.work.inputs(), seconds)
+        plan.entry.write(summary, seconds)
 
     units = [WorkUnit(p.case_id, run_case, p.work) for p in todo]
     failures = run_units(units, store, n_jobs=n_jobs, scheduler=scheduler, total=len(plans), unit_name="case")
     if failures:
         raise IncompleteRunError(failures, total=len(plans), unit="case")
-    return gather_cases([p.path for p in plans])
+    return gather_cases([p.entry.path for p in plans])
 
 
 def _missing(plans: Sequence[_CasePlan]) -> list[_CasePlan]:
     """The plans without a valid cache entry (logging why a present entry is not used)."""
-    found = find_entries([Entry(p.case_id, p.path, p.key, p.work.inputs()) for p in plans], "case")
+    found = find_entries([p.entry for p in plans], "case")
     return [p for p in plans if p.case_id not in found]
 
 

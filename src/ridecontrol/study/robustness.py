@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import json
 import logging
-import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,8 +30,7 @@ from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario, design_coefficients, memory_plant
 from ..uncertainty.lft import COEFFICIENT_NAMES, parameter_box
 from ..vessel.vessel import Vessel, load_vessel
-from .cache import (RESULT_FORMAT_VERSION, Entry, cache_key, digest, entry_path, find_entries, options_of,
-                    prepare_folder, write_entry)
+from .cache import RESULT_FORMAT_VERSION, Entry, digest, find_entries, options_of, prepare_folder, timed
 from .evaluation import AllocatorChoice, reduction, run_controller, summarise
 from .grid import ControllerSource, as_controller
 from .parallel import ControllerData, WorkUnit, built_controllers, controller_data, run_units
@@ -216,9 +214,9 @@ def run_sample(work: SampleWork) -> tuple[xr.Dataset, float]:
     (xarray.Dataset, float)
         :func:`sample_dataset` of the sample and the compute time [s].
     """
-    start = time.perf_counter()
-    result = evaluate_sample(np.asarray(work.delta), built_controllers(work.controllers), work.settings, work.vessel)
-    return sample_dataset(work.label, np.asarray(work.delta), result), time.perf_counter() - start
+    delta = np.asarray(work.delta)
+    return timed(lambda: sample_dataset(work.label, delta, evaluate_sample(delta, built_controllers(work.controllers),
+                                                                           work.settings, work.vessel)))
 
 
 def monte_carlo(controllers: Mapping[str, ControllerSource], settings: RobustnessSettings, n_samples: int = 50,
@@ -275,9 +273,7 @@ def monte_carlo(controllers: Mapping[str, ControllerSource], settings: Robustnes
     def store(label: str, outcome: tuple[xr.Dataset, float]) -> None:
         sample, seconds = outcome
         if cache_dir is not None:
-            work = by_label[label]
-            key = cache_key(work.inputs())
-            write_entry(sample, entry_path(cache_dir, label, key), key, work.inputs(), seconds)
+            Entry.of(label, by_label[label].inputs(), cache_dir).write(sample, seconds)
         done[label] = sample
 
     units = [WorkUnit(w.label, run_sample, w) for w in todo]
@@ -294,11 +290,7 @@ def _cached_samples(works: Sequence[SampleWork], cache_dir: str | Path | None) -
     if cache_dir is None:
         return {}
     prepare_folder(cache_dir, field="outdir")
-    entries = []
-    for work in works:
-        key = cache_key(work.inputs())
-        entries.append(Entry(work.label, entry_path(cache_dir, work.label, key), key, work.inputs()))
-    return find_entries(entries, "sample")
+    return find_entries([Entry.of(work.label, work.inputs(), cache_dir) for work in works], "sample")
 
 
 def _pack(samples: Sequence[xr.Dataset], runs: list[str], settings: RobustnessSettings, attrs: dict) -> xr.Dataset:

@@ -423,9 +423,9 @@ class Entry:
         Parameters
         ----------
         ds : xarray.Dataset
-            The result.
+            The result; its key, inputs and compute time are added to its attributes.
         seconds : float
-            Time it took to compute [s].
+            Time it took to compute [s], reported when the entry is reused.
 
         Returns
         -------

@@ -97,6 +97,9 @@ def motion_outputs(plant: LinearPlant, states: np.ndarray, wave_force: np.ndarra
 class LimitProblem:
     """The limit's QP and what is needed to read its solution.
 
+    The variables are ``[s[K]; c̃[K]]`` for each control step K: the model state at the
+    step's start and the command relative to rest; :meth:`split` reads a solution.
+
     Parameters
     ----------
     qp : QuadraticProgram

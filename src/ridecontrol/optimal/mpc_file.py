@@ -32,6 +32,9 @@ _FORMAT = "ridecontrol.MpcDesign/1"
 class MpcDesign:
     """What an MPC is designed from (picklable; the controller is built per run).
 
+    A file holds only these settings (:meth:`save`); :meth:`build` makes the controller
+    for a run's time step and loop, since its prediction matrices depend on them.
+
     Parameters
     ----------
     name : str

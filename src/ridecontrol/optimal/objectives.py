@@ -71,7 +71,12 @@ def motion_objective(name: str, reference_rms: np.ndarray) -> MotionObjective:
     Returns
     -------
     MotionObjective
-        The objective.
+        Weight of each output: its weight in :data:`OBJECTIVES` over the reference's mean square.
+
+    Raises
+    ------
+    InputError
+        If the name is unknown or a weighted output has no positive reference RMS.
     """
     if name not in OBJECTIVES:
         raise InputError("objective", f"must be one of {', '.join(OBJECTIVES)}, got {name!r}")

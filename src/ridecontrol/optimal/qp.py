@@ -94,6 +94,8 @@ class QuadraticProgram:
 class QPSolution:
     """A solver's answer.
 
+    Its optimality can be checked independently of the solver with :func:`kkt_residuals`.
+
     Parameters
     ----------
     x : ndarray
@@ -269,7 +271,12 @@ def make_solver(name: str) -> QPSolver:
     Returns
     -------
     QPSolver
-        The solver.
+        A new solver of that class.
+
+    Raises
+    ------
+    InputError
+        If no solver has that name.
     """
     if name not in QP_SOLVERS:
         raise InputError("solver", f"must be one of {', '.join(QP_SOLVERS)}, got {name!r}")

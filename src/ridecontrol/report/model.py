@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 class Cell:
     """One table cell: the text shown and, for numbers, the exact value behind it.
 
+    The page shows the text and keeps the exact value in the cell's ``data-value`` attribute.
+
     Parameters
     ----------
     text : str
@@ -101,6 +103,8 @@ class Figure:
 @dataclass(frozen=True)
 class Problem:
     """A file the report expected and could not use.
+
+    The page lists every problem in a box at its top; the sections render without the file.
 
     Parameters
     ----------

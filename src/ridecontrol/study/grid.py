@@ -164,6 +164,8 @@ def as_controller(source: ControllerSource) -> LinearController:
 class CaseWork:
     """The work unit of one case: everything it needs as data, nothing as a path.
 
+    :func:`run_case` runs it, in this process or on a worker; :meth:`inputs` keys its cache entry.
+
     Parameters
     ----------
     case : GridCase

@@ -175,6 +175,8 @@ def sample_dataset(label: str, delta: np.ndarray, result: dict) -> xr.Dataset:
 class SampleWork:
     """The work unit of one sample: everything it needs as data.
 
+    :func:`run_sample` runs it, in this process or on a worker; :meth:`inputs` keys its cache entry.
+
     Parameters
     ----------
     label : str

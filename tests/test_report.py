@@ -80,8 +80,7 @@ def write_robustness(out: Path, files: dict[str, str]) -> None:
     settings = RobustnessSettings(vessel="wpc86", scenario=Scenario(nato_sea_state(5), 41.0 * KNOT, duration=100.0,
                                                                     seed=1, dt=0.01),
                                   uncertainty=0.2, allocator=AllocatorChoice(ExactAllocator))
-    mc = monte_carlo(files, settings, n_samples=2, seed=0, extra_points={"nominal": [0.0] * 8}, n_jobs=1,
-                     show_progress=False)
+    mc = monte_carlo(files, settings, n_samples=2, seed=0, extra_points={"nominal": [0.0] * 8}, n_jobs=1)
     headers, rows = spread_rows(mc, mc.sel(sample="nominal"))
     write_netcdf(mc, out / "robustness.nc")
     write_text(to_csv(headers, rows), out / "robustness.csv")

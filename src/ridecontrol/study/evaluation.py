@@ -13,22 +13,19 @@ import numpy as np
 import xarray as xr
 
 from ..actuators.actuator_set import ActuatorSet
-from ..allocation import ExactAllocator, GeneticPatternAllocator, PseudoInverseAllocator
 from ..actuators.servo import Servo
+from ..allocation import ExactAllocator, GeneticPatternAllocator, PseudoInverseAllocator
 from ..controller import LinearController
-from ..metrics.summary import motion_statistics
-from ..simulation.closedloop import ClosedLoopRun, LoopSettings, simulate_closed_loop
-from ..simulation.scenario import Scenario
+from ..metrics.summary import BASE_QUANTITIES, motion_statistics
 from ..model.statespace import HeavePitchCoefficients
+from ..simulation.closedloop import ClosedLoopRun, LoopSettings, simulate_closed_loop
+from ..simulation.results import MOTION_VARIABLES
+from ..simulation.scenario import Scenario
 from ..vessel.vessel import Vessel
 
 SUMMARY_METRICS: dict[str, tuple[str, str]] = {
-    "rms_heave": ("m", "RMS heave"),
-    "rms_pitch": ("rad", "RMS pitch"),
-    "rms_heave_velocity": ("m/s", "RMS heave velocity"),
-    "rms_pitch_velocity": ("rad/s", "RMS pitch velocity"),
-    "rms_heave_acceleration": ("m/s^2", "RMS heave acceleration"),
-    "rms_pitch_acceleration": ("rad/s^2", "RMS pitch acceleration"),
+    # the RMS of each motion quantity, in the units of the simulation record
+    **{f"rms_{q}": (MOTION_VARIABLES[q][0], f"RMS {q.replace('_', ' ')}") for q in BASE_QUANTITIES},
     "rms_bow_acceleration": ("m/s^2", "RMS vertical acceleration at the bow"),
     "msi_bow": ("%", "motion sickness incidence at the bow (2 h)"),
     "msi_cg": ("%", "motion sickness incidence at the CG (2 h)"),

@@ -64,7 +64,7 @@ def design_mpc(vessel: Vessel, speed: float, sea_state: SeaState, *, settings: M
     Parameters
     ----------
     vessel : Vessel
-        The vessel.
+        The vessel: its coefficients at the speed (the default plant) and its actuator layout.
     speed : float
         Full-scale speed [m/s].
     sea_state : SeaState

@@ -135,7 +135,7 @@ class QPSolver(ABC):
         Parameters
         ----------
         problem : QuadraticProgram
-            The problem.
+            The problem (not modified).
 
         Returns
         -------

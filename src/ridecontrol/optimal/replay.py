@@ -69,7 +69,7 @@ def schedule_controller(name: str) -> LinearController:
     Parameters
     ----------
     name : str
-        Run label.
+        Run label, the controller's name in the record.
 
     Returns
     -------

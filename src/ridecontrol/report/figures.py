@@ -24,12 +24,12 @@ def png_data_uri(data: bytes) -> str:
     Parameters
     ----------
     data : bytes
-        PNG file content.
+        PNG file content (a figure the study wrote), embedded unchanged.
 
     Returns
     -------
     str
-        The URI.
+        ``data:image/png;base64,…``.
     """
     return "data:image/png;base64," + base64.b64encode(data).decode("ascii")
 

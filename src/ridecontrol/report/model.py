@@ -60,6 +60,8 @@ def number_cell(value: float | str, digits: int = 4) -> Cell:
 class Table:
     """A table of the report.
 
+    Rendered as an HTML table whose ``data-source`` and ``data-title`` attributes name it.
+
     Parameters
     ----------
     title : str

@@ -18,7 +18,8 @@ MOTION_PANELS: tuple[tuple[str, str, float], ...] = tuple(
 """(variable, axis label, display factor) of each motion panel: heave and pitch, their rates, their accelerations."""
 
 ACTUATOR_PANELS: tuple[tuple[str, str, float], ...] = tuple(
-    column(f"{name}_angle", f"{title} angle", "deg") for name, title in (("fin", "fin"), ("flap", "flap"), ("tab", "trim-tab")))
+    column(f"{name}_angle", f"{title} angle", "deg")
+    for name, title in (("fin", "fin"), ("flap", "flap"), ("tab", "trim-tab")))
 """(variable, axis label, display factor) of each actuator panel."""
 
 

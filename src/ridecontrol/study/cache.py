@@ -116,6 +116,32 @@ def options_of(settings: Any) -> dict:
     return fields
 
 
+def unit_inputs(result: str, vessel: Any, controllers: Sequence[tuple[str, Any]], settings: Any,
+                **unit: Any) -> dict:
+    """The cache-key inputs of a study's work unit: what it computes, for which vessel, controllers and options.
+
+    Parameters
+    ----------
+    result : str
+        Kind of result (e.g. ``"table4-case"``), so that units of different studies never share a key.
+    vessel : Vessel
+        The vessel (its data enter by content).
+    controllers : sequence of (str, ControllerData)
+        Run label and controller, in run order.
+    settings : dataclass
+        The study's shared settings (:func:`options_of`).
+    **unit
+        What tells this unit from the others of the study (the case, the perturbation).
+
+    Returns
+    -------
+    dict
+        Inputs for :func:`cache_key`.
+    """
+    return {"result": result, "vessel": vessel, **unit, "controllers": [list(pair) for pair in controllers],
+            "options": options_of(settings)}
+
+
 def digest(value: Any) -> str:
     """SHA-256 (hex) of the canonical form of ``value``.
 

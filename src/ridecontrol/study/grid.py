@@ -31,7 +31,7 @@ from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario
 from ..vessel.vessel import Vessel, load_vessel
 from ..waves.spectra import nato_sea_state
-from .cache import Entry, digest, find_entries, options_of, prepare_folder, strip_cache_attrs, timed
+from .cache import Entry, digest, find_entries, options_of, prepare_folder, strip_cache_attrs, timed, unit_inputs
 from .evaluation import AllocatorChoice, run_controller, summarise, summary_dataset
 from .parallel import ControllerData, WorkUnit, built_controllers, controller_data, run_units
 
@@ -185,8 +185,7 @@ class CaseWork:
 
     def inputs(self) -> dict:
         """Everything that determines the case's result (the cache key's inputs)."""
-        return {"result": "table4-case", "vessel": self.vessel, "case": self.case,
-                "controllers": [list(pair) for pair in self.controllers], "options": options_of(self.settings)}
+        return unit_inputs("table4-case", self.vessel, self.controllers, self.settings, case=self.case)
 
 
 def run_case(work: CaseWork) -> tuple[xr.Dataset, float]:

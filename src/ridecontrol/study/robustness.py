@@ -30,7 +30,7 @@ from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario, design_coefficients, memory_plant
 from ..uncertainty.lft import COEFFICIENT_NAMES, parameter_box
 from ..vessel.vessel import Vessel, load_vessel
-from .cache import RESULT_FORMAT_VERSION, Entry, digest, find_entries, options_of, prepare_folder, timed
+from .cache import RESULT_FORMAT_VERSION, Entry, digest, find_entries, options_of, prepare_folder, timed, unit_inputs
 from .evaluation import AllocatorChoice, reduction, run_controller, summarise
 from .grid import ControllerSource, as_controller
 from .parallel import ControllerData, WorkUnit, built_controllers, controller_data, run_units
@@ -199,8 +199,7 @@ class SampleWork:
 
     def inputs(self) -> dict:
         """Everything that determines the sample's result (the cache key's inputs)."""
-        return {"result": "robustness-sample", "vessel": self.vessel, "delta": list(self.delta),
-                "controllers": [list(pair) for pair in self.controllers], "options": options_of(self.settings)}
+        return unit_inputs("robustness-sample", self.vessel, self.controllers, self.settings, delta=list(self.delta))
 
 
 def run_sample(work: SampleWork) -> tuple[xr.Dataset, float]:

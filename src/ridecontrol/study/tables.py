@@ -9,7 +9,8 @@ from .evaluation import reduction
 
 TABLE_METRICS: tuple[tuple[str, str, float], ...] = (
     column("rms_heave", "RMS heave", "m"), column("rms_pitch", "RMS pitch", "deg"),
-    column("rms_heave_acceleration", "RMS heave acc.", "m/s²"), column("rms_pitch_acceleration", "RMS pitch acc.", "deg/s²"),
+    column("rms_heave_acceleration", "RMS heave acc.", "m/s²"),
+    column("rms_pitch_acceleration", "RMS pitch acc.", "deg/s²"),
     column("rms_bow_acceleration", "RMS bow acc.", "m/s²"), column("msi_bow", "bow MSI", "%"))
 """(metric, column title, display factor) shown in comparison tables."""
 

@@ -184,11 +184,11 @@ class SampleWork:
     delta : tuple of float
         Normalised perturbation.
     vessel : Vessel
-        The vessel with its hydrodynamic data.
+        The nominal vessel with its hydrodynamic data (the sample perturbs its coefficients).
     controllers : tuple of (str, ControllerData)
-        Run label and controller, in run order.
+        Run label and controller matrices, in run order; the same for every sample.
     settings : RobustnessSettings
-        Shared settings.
+        Sea, box size and loop, shared by the samples.
     """
 
     label: str

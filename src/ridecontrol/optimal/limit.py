@@ -26,17 +26,21 @@ the fin/flap split, which the objective does not see, unique.
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
 
 from ..errors import InputError
+from ..progress import log_progress
 from ..simulation.plant import LinearPlant, first_order_hold, propagate_linear
 from ..simulation.scenario import WaveForcing
-from .actuation import OUTPUTS, ActuationModel
+from .actuation import OUTPUTS, ActuationModel, simulate_model
 from .objectives import MotionObjective
 from .qp import QPSolver, QuadraticProgram
+
+logger = logging.getLogger(__name__)
 
 COMMAND_PENALTY: float = 1e-6
 """Weight of ``Σ|c − δ|²`` relative to the motion cost's mean curvature in the commands."""
@@ -48,13 +52,13 @@ def wave_outputs(plant: LinearPlant, forcing: WaveForcing, dt: float, x_bow: flo
     Parameters
     ----------
     plant : LinearPlant
-        Vessel dynamics.
+        Vessel dynamics (its wave input is used).
     forcing : WaveForcing
-        Wave force samples.
+        Wave force samples, held first-order between steps as the simulator does.
     dt : float
-        Integration step [s].
+        Integration step of the forcing [s].
     x_bow : float
-        Bow position [m].
+        Bow position [m], where the vertical acceleration is taken.
 
     Returns
     -------
@@ -93,6 +97,9 @@ def motion_outputs(plant: LinearPlant, states: np.ndarray, wave_force: np.ndarra
 class LimitProblem:
     """The limit's QP and what is needed to read its solution.
 
+    The variables are ``[s[K]; c̃[K]]`` for each control step K: the model state at the
+    step's start and the command relative to rest; :meth:`split` reads a solution.
+
     Parameters
     ----------
     qp : QuadraticProgram
@@ -107,14 +114,23 @@ class LimitProblem:
     model: ActuationModel
     n_steps: int
 
-    def commands(self, x: np.ndarray) -> np.ndarray:
-        """Commanded angles [rad] (absolute) of each control step, shape (N, 3)."""
-        blocks = x.reshape(self.n_steps, self.model.n_states + 3)
-        return blocks[:, self.model.n_states:] + self.model.rest
+    def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The QP's solution as model states and absolute commands of each control step.
 
-    def states(self, x: np.ndarray) -> np.ndarray:
-        """Model states ``s[K] = [x; δ̃]`` at the start of each control step, shape (N, ns)."""
-        return x.reshape(self.n_steps, self.model.n_states + 3)[:, :self.model.n_states]
+        Parameters
+        ----------
+        x : ndarray
+            The QP's solution, ``[s[K]; c̃[K]]`` per step.
+
+        Returns
+        -------
+        states : ndarray, shape (N, ns)
+            Model states ``s[K] = [x; δ̃]`` at the start of each control step.
+        commands : ndarray, shape (N, 3)
+            Commanded fin, flap and tab angles [rad] (absolute, the rest angles added).
+        """
+        blocks = x.reshape(self.n_steps, self.model.n_states + 3)
+        return blocks[:, :self.model.n_states], blocks[:, self.model.n_states:] + self.model.rest
 
 
 def limit_problem(model: ActuationModel, wave: np.ndarray, objective: MotionObjective,
@@ -254,13 +270,13 @@ def solve_limit(model: ActuationModel, wave: np.ndarray, objective: MotionObject
     model : ActuationModel
         Control-step model.
     wave : ndarray, shape (n, len(OUTPUTS))
-        Wave-driven outputs.
+        Wave-driven outputs of the whole record, all seen at once (at least two control steps).
     objective : MotionObjective
-        The objective.
+        The objective the QP minimises.
     weight_mask : ndarray, shape (n,)
         Samples counted by the statistics.
     solver : QPSolver
-        The QP solver.
+        Solves the one QP.
     initial : ndarray, shape (ns,), optional
         Model state at the start (default: at rest).
     effective_cap : (float, float), optional
@@ -275,8 +291,7 @@ def solve_limit(model: ActuationModel, wave: np.ndarray, objective: MotionObject
         raise InputError("duration", "the record must span at least two control steps")
     problem = limit_problem(model, wave, objective, weight_mask, initial, effective_cap)
     sol = solver.solve(problem.qp)
-    commands = problem.commands(sol.x)
-    states = problem.states(sol.x)
+    states, commands = problem.split(sol.x)
     n = wave.shape[0]
     control = (np.einsum("jos,ks->kjo", model.m_out, states)
                + np.einsum("joc,kc->kjo", model.n_out, commands - model.rest)).reshape(-1, len(OUTPUTS))[:n]
@@ -312,15 +327,15 @@ def solve_limit_windowed(model: ActuationModel, wave: np.ndarray, objective: Mot
     Parameters
     ----------
     model : ActuationModel
-        Control-step model.
+        Control-step model, the same in every window.
     wave : ndarray, shape (n, len(OUTPUTS))
-        Wave-driven outputs.
+        Wave-driven outputs of the record; each window sees its own part.
     objective : MotionObjective
-        The objective.
+        The objective of every window and of the stitched result.
     weight_mask : ndarray, shape (n,)
-        Samples counted by the statistics.
+        Samples counted by the statistics, cut like the record.
     solver : QPSolver
-        The QP solver.
+        Solves each window's QP.
     window, preview : float
         Kept and look-ahead length of each window [s] (window ≥ one control step, preview ≥ 0).
     effective_cap : (float, float), optional
@@ -337,7 +352,8 @@ def solve_limit_windowed(model: ActuationModel, wave: np.ndarray, objective: Mot
     n = wave.shape[0]
     state = np.zeros(model.n_states)
     commands, seconds, cpu, iterations = [], 0.0, 0.0, 0
-    for start in range(0, n, keep):
+    starts = range(0, n, keep)
+    for done, start in enumerate(starts, start=1):
         stop = min(n, start + keep + look)
         if stop - start < 2 * m:
             stop = min(n, start + 2 * m)
@@ -347,6 +363,7 @@ def solve_limit_windowed(model: ActuationModel, wave: np.ndarray, objective: Mot
         commands.append(part.commands[:kept])
         seconds, cpu, iterations = seconds + part.seconds, cpu + part.cpu_seconds, iterations + part.iterations
         state = part.states[kept] if kept < part.states.shape[0] else state
+        log_progress(logger, "limit windows", done, len(starts))
     return _evaluate(model, wave, objective, weight_mask, np.concatenate(commands), seconds, cpu, part.solver,
                      iterations)
 
@@ -354,8 +371,6 @@ def solve_limit_windowed(model: ActuationModel, wave: np.ndarray, objective: Mot
 def _evaluate(model: ActuationModel, wave: np.ndarray, objective: MotionObjective, weight_mask: np.ndarray,
               commands: np.ndarray, seconds: float, cpu: float, solver: str, iterations: int) -> LimitSolution:
     """Run the model with given commands from rest and package the result."""
-    from .actuation import simulate_model
-
     states, control = simulate_model(model, commands - model.rest)
     outputs = wave + control[:wave.shape[0]]
     counted = weight_mask > 0

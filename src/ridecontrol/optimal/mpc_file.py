@@ -23,6 +23,7 @@ from ..simulation.closedloop import LoopSettings
 from ..vessel.vessel import Vessel
 from ..waves.spectra import SeaState
 from .mpc import MpcController, MpcSettings
+from .mpc_design import design_mpc
 
 _FORMAT = "ridecontrol.MpcDesign/1"
 
@@ -30,6 +31,9 @@ _FORMAT = "ridecontrol.MpcDesign/1"
 @dataclass(frozen=True)
 class MpcDesign:
     """What an MPC is designed from (picklable; the controller is built per run).
+
+    A file holds only these settings (:meth:`save`); :meth:`build` makes the controller
+    for a run's time step and loop, since its prediction matrices depend on them.
 
     Parameters
     ----------
@@ -73,8 +77,6 @@ class MpcDesign:
         MpcController
             Ready to fly.
         """
-        from .mpc_design import design_mpc
-
         return design_mpc(vessel, self.speed, self.sea_state, settings=self.settings, dt=dt, loop=loop, name=self.name)
 
     def save(self, path: str | os.PathLike[str]) -> Path:
@@ -113,12 +115,12 @@ def load_mpc_design(path: str | os.PathLike[str]) -> MpcDesign:
     Parameters
     ----------
     path : path-like
-        NetCDF file.
+        NetCDF file of an MPC design (format ``ridecontrol.MpcDesign/1``).
 
     Returns
     -------
     MpcDesign
-        The design.
+        The design; the controller is built from it per run.
 
     Raises
     ------

@@ -43,7 +43,18 @@ class MotionObjective:
     weights: np.ndarray
 
     def value(self, outputs: np.ndarray) -> float:
-        """``Σ_o w_o mean(y_o²)`` of output samples of shape (n, len(OUTPUTS))."""
+        """``Σ_o w_o mean(y_o²)`` of output samples.
+
+        Parameters
+        ----------
+        outputs : ndarray, shape (n, len(OUTPUTS))
+            Output samples.
+
+        Returns
+        -------
+        float
+            The weighted mean square.
+        """
         return float(np.mean(outputs**2, axis=0) @ self.weights)
 
 
@@ -60,7 +71,12 @@ def motion_objective(name: str, reference_rms: np.ndarray) -> MotionObjective:
     Returns
     -------
     MotionObjective
-        The objective.
+        Weight of each output: its weight in :data:`OBJECTIVES` over the reference's mean square.
+
+    Raises
+    ------
+    InputError
+        If the name is unknown or a weighted output has no positive reference RMS.
     """
     if name not in OBJECTIVES:
         raise InputError("objective", f"must be one of {', '.join(OBJECTIVES)}, got {name!r}")

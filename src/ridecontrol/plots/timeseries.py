@@ -5,21 +5,21 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-MOTION_PANELS: tuple[tuple[str, str, float], ...] = (
-    ("heave", "heave [m]", 1.0),
-    ("pitch", "pitch [deg]", 180.0 / np.pi),
-    ("heave_velocity", "heave velocity [m/s]", 1.0),
-    ("pitch_velocity", "pitch velocity [deg/s]", 180.0 / np.pi),
-    ("heave_acceleration", "heave acceleration [m/s²]", 1.0),
-    ("pitch_acceleration", "pitch acceleration [deg/s²]", 180.0 / np.pi),
-)
-"""(variable, axis label, display factor) of each motion panel."""
+from ..metrics.tables import column
+from ..model.dofs import MOTIONS
+from .backend import finish, pyplot
 
-ACTUATOR_PANELS: tuple[tuple[str, str, float], ...] = (
-    ("fin_angle", "fin angle [deg]", 180.0 / np.pi),
-    ("flap_angle", "flap angle [deg]", 180.0 / np.pi),
-    ("tab_angle", "trim-tab angle [deg]", 180.0 / np.pi),
-)
+_MOTION_UNITS: dict[str, tuple[str, str, str]] = {"heave": ("m", "m/s", "m/s²"), "pitch": ("deg", "deg/s", "deg/s²")}
+"""Displayed unit of each motion, its velocity and its acceleration."""
+
+MOTION_PANELS: tuple[tuple[str, str, float], ...] = tuple(
+    column(f"{m}{suffix}", f"{m}{suffix.replace('_', ' ')}", _MOTION_UNITS[m][i])
+    for i, suffix in enumerate(("", "_velocity", "_acceleration")) for m in MOTIONS)
+"""(variable, axis label, display factor) of each motion panel: heave and pitch, their rates, their accelerations."""
+
+ACTUATOR_PANELS: tuple[tuple[str, str, float], ...] = tuple(
+    column(f"{name}_angle", f"{title} angle", "deg")
+    for name, title in (("fin", "fin"), ("flap", "flap"), ("tab", "trim-tab")))
 """(variable, axis label, display factor) of each actuator panel."""
 
 
@@ -36,18 +36,14 @@ def plot_panels(runs: dict[str, xr.Dataset], panels, window: tuple[float, float]
     window : (float, float), optional
         Time window [s] to show; default the whole record.
     title : str
-        Figure title.
+        Title above the panels (none if empty).
 
     Returns
     -------
     matplotlib.figure.Figure
-        The figure.
+        One axis per panel on a shared time axis, one line per run.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     ncols = 2 if len(panels) > 3 else 1
     nrows = int(np.ceil(len(panels) / ncols))
     fig, axes = plt.subplots(nrows, ncols, figsize=(6.5 * ncols, 2.2 * nrows), sharex=True, squeeze=False)
@@ -64,7 +60,4 @@ def plot_panels(runs: dict[str, xr.Dataset], panels, window: tuple[float, float]
     axes.flat[0].legend(loc="upper right", fontsize=8)
     for ax in list(axes.flat)[len(panels):]:
         ax.set_visible(False)
-    if title:
-        fig.suptitle(title)
-    fig.tight_layout()
-    return fig
+    return finish(fig, title)

@@ -12,10 +12,14 @@ from pathlib import Path
 
 import xarray as xr
 
+from ..constants import KNOT
 from ..controller import LinearController
-from ..optimal.mpc_file import load_any_controller
 from ..errors import InputError, RideControlError
-from .folder import StudyFolder
+from ..model.dofs import MOTIONS
+from ..optimal.mpc_file import load_any_controller
+from ..study.controllers import DesignPoint
+from ..waves.spectra import SeaState, nato_sea_state
+from .folder import StudyFolder, sha256_of
 from .model import Problem
 
 DEMO_RUNS: tuple[str, ...] = ("none", "pd", "pd-rms", "mu")
@@ -148,7 +152,7 @@ def _add_run(data: StudyData, name: str, label: str, required: bool) -> None:
     ds = data.folder.netcdf(name, required=required)
     if ds is None:
         return
-    missing = [v for v in ("time", "heave", "pitch") if v not in ds.variables]
+    missing = [v for v in ("time", *MOTIONS) if v not in ds.variables]
     if missing:
         data.folder.problems.append(Problem(name, f"not a simulation result: no {', '.join(missing)}"))
         return
@@ -208,7 +212,7 @@ def controller_names(data: StudyData, vessel) -> list[str]:
     Parameters
     ----------
     data : StudyData
-        The loaded study.
+        The loaded study; its runs, robustness file and table4 grid name the design points.
     vessel : ridecontrol.vessel.vessel.Vessel or None
         Vessel of the study; without it only the names the runs record are known.
 
@@ -217,10 +221,6 @@ def controller_names(data: StudyData, vessel) -> list[str]:
     list of str
         File stems, without duplicates, in the order found.
     """
-    from ..constants import KNOT
-    from ..study.controllers import DesignPoint
-    from ..waves.spectra import SeaState, nato_sea_state
-
     names = [str(ds.attrs["controller"]) for ds in data.runs.values()
              if str(ds.attrs.get("controller", "none")) != "none"]
     points = []
@@ -250,8 +250,6 @@ def find_controllers(data: StudyData, names: list[str], search: list[Path]) -> N
     search : list of pathlib.Path
         Folders to look in, in order.
     """
-    from .folder import sha256_of
-
     for name in names:
         path = next((found for d in search if (found := _controller_file(d, name)) is not None), None)
         if path is None:
@@ -304,7 +302,7 @@ def study_vessel_name(data: StudyData) -> str | None:
     Parameters
     ----------
     data : StudyData
-        The loaded study.
+        The loaded study; the ``vessel`` attribute of its runs is read.
 
     Returns
     -------

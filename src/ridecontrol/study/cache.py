@@ -26,8 +26,10 @@ import dataclasses
 import enum
 import hashlib
 import json
+import logging
 import os
 import re
+import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -46,6 +48,8 @@ KEY_ATTR = "cache_key"
 INPUTS_ATTR = "cache_inputs_json"
 SECONDS_ATTR = "compute_seconds"
 _KEY_DIGITS = 16
+
+logger = logging.getLogger(__name__)
 
 
 def canonical(value: Any) -> Any:
@@ -110,6 +114,32 @@ def options_of(settings: Any) -> dict:
     fields = dict(canonical(settings)["fields"])
     fields.pop("vessel", None)
     return fields
+
+
+def unit_inputs(result: str, vessel: Any, controllers: Sequence[tuple[str, Any]], settings: Any,
+                **unit: Any) -> dict:
+    """The cache-key inputs of a study's work unit: what it computes, for which vessel, controllers and options.
+
+    Parameters
+    ----------
+    result : str
+        Kind of result (e.g. ``"table4-case"``), so that units of different studies never share a key.
+    vessel : Vessel
+        The vessel (its data enter by content).
+    controllers : sequence of (str, ControllerData)
+        Run label and controller, in run order.
+    settings : dataclass
+        The study's shared settings (:func:`options_of`).
+    **unit
+        What tells this unit from the others of the study (the case, the perturbation).
+
+    Returns
+    -------
+    dict
+        Inputs for :func:`cache_key`.
+    """
+    return {"result": result, "vessel": vessel, **unit, "controllers": [list(pair) for pair in controllers],
+            "options": options_of(settings)}
 
 
 def digest(value: Any) -> str:
@@ -392,17 +422,71 @@ class Entry:
     key: str
     inputs: Mapping[str, Any]
 
+    @classmethod
+    def of(cls, label: str, inputs: Mapping[str, Any], folder: str | os.PathLike[str]) -> Entry:
+        """The entry of a result in a folder: its key made from the inputs, its file named by label and key.
 
-def find_entries(entries: Sequence[Entry], say: Callable[[str], None], unit: str, *, scope: str = "",
+        Parameters
+        ----------
+        label : str
+            Name of the result (a case id, a sample name).
+        inputs : mapping
+            Everything that determines the result.
+        folder : path-like
+            Cache folder.
+
+        Returns
+        -------
+        Entry
+            The entry (its file need not exist yet).
+        """
+        key = cache_key(inputs)
+        return cls(label, entry_path(folder, label, key), key, inputs)
+
+    def write(self, ds: xr.Dataset, seconds: float) -> Path:
+        """Store a result as this entry (atomically, see :func:`write_entry`).
+
+        Parameters
+        ----------
+        ds : xarray.Dataset
+            The result; its key, inputs and compute time are added to its attributes.
+        seconds : float
+            Time it took to compute [s], reported when the entry is reused.
+
+        Returns
+        -------
+        pathlib.Path
+            The entry's file.
+        """
+        return write_entry(ds, self.path, self.key, self.inputs, seconds)
+
+
+def timed(compute: Callable[[], Any]) -> tuple[Any, float]:
+    """A result and the wall time it took (what a cache entry records as its compute time).
+
+    Parameters
+    ----------
+    compute : callable
+        Computes the result, no arguments.
+
+    Returns
+    -------
+    (object, float)
+        The result and the seconds.
+    """
+    start = time.perf_counter()
+    result = compute()
+    return result, time.perf_counter() - start
+
+
+def find_entries(entries: Sequence[Entry], unit: str, *, scope: str = "",
                  doing: str = "computing", check: Callable[[Path], str | None] | None = None) -> dict[str, xr.Dataset]:
-    """The valid entries among ``entries``, saying why a present one is not used and what the reuse saved.
+    """The valid entries among ``entries``, logging why a present one is not used and what the reuse saved.
 
     Parameters
     ----------
     entries : sequence of Entry
         Entries to look up.
-    say : callable
-        Messages.
     unit : str
         What an entry is (``"case"``, ``"sample"``, ``"controller"``).
     scope : str
@@ -427,10 +511,10 @@ def find_entries(entries: Sequence[Entry], say: Callable[[str], None], unit: str
             continue
         reason = reason or changed_inputs(entry.path, entry.inputs)
         if reason:
-            say(f"{unit} {entry.label}: {reason}; {doing} it again")
+            logger.info("%s %s: %s; %s it again", unit, entry.label, reason, doing)
     if found:
-        say(f"{unit}s{scope}: {len(found)} of {len(entries)} reused from {entries[0].path.parent} ({doing} them took "
-            f"{saved:.1f} s); {len(entries) - len(found)} to run")
+        logger.info("%ss%s: %d of %d reused from %s (%s them took %.1f s); %d to run", unit, scope, len(found),
+                    len(entries), entries[0].path.parent, doing, saved, len(entries) - len(found))
     return found
 
 
@@ -440,12 +524,12 @@ def stored_seconds(ds: xr.Dataset) -> float:
     Parameters
     ----------
     ds : xarray.Dataset
-        A cache entry.
+        A cache entry, as read back.
 
     Returns
     -------
     float
-        Seconds.
+        Seconds the entry took to compute.
     """
     return float(ds.attrs.get(SECONDS_ATTR, 0.0))
 
@@ -456,7 +540,7 @@ def strip_cache_attrs(ds: xr.Dataset) -> xr.Dataset:
     Parameters
     ----------
     ds : xarray.Dataset
-        A cache entry.
+        A cache entry with its bookkeeping attributes.
 
     Returns
     -------

@@ -13,22 +13,19 @@ import numpy as np
 import xarray as xr
 
 from ..actuators.actuator_set import ActuatorSet
-from ..allocation import ExactAllocator, GeneticPatternAllocator, PseudoInverseAllocator
 from ..actuators.servo import Servo
+from ..allocation import ExactAllocator, GeneticPatternAllocator, PseudoInverseAllocator
 from ..controller import LinearController
-from ..metrics.summary import motion_statistics
-from ..simulation.closedloop import ClosedLoopRun, LoopSettings, simulate_closed_loop
-from ..simulation.scenario import Scenario
+from ..metrics.summary import BASE_QUANTITIES, motion_statistics
 from ..model.statespace import HeavePitchCoefficients
+from ..simulation.closedloop import ClosedLoopRun, LoopSettings, simulate_closed_loop
+from ..simulation.results import MOTION_VARIABLES
+from ..simulation.scenario import Scenario
 from ..vessel.vessel import Vessel
 
 SUMMARY_METRICS: dict[str, tuple[str, str]] = {
-    "rms_heave": ("m", "RMS heave"),
-    "rms_pitch": ("rad", "RMS pitch"),
-    "rms_heave_velocity": ("m/s", "RMS heave velocity"),
-    "rms_pitch_velocity": ("rad/s", "RMS pitch velocity"),
-    "rms_heave_acceleration": ("m/s^2", "RMS heave acceleration"),
-    "rms_pitch_acceleration": ("rad/s^2", "RMS pitch acceleration"),
+    # the RMS of each motion quantity, in the units of the simulation record
+    **{f"rms_{q}": (MOTION_VARIABLES[q][0], f"RMS {q.replace('_', ' ')}") for q in BASE_QUANTITIES},
     "rms_bow_acceleration": ("m/s^2", "RMS vertical acceleration at the bow"),
     "msi_bow": ("%", "motion sickness incidence at the bow (2 h)"),
     "msi_cg": ("%", "motion sickness incidence at the CG (2 h)"),
@@ -62,7 +59,18 @@ class AllocatorChoice:
     options: tuple = ()
 
     def build(self, actuators: ActuatorSet):
-        """The allocator for these actuators."""
+        """The allocator for these actuators.
+
+        Parameters
+        ----------
+        actuators : ActuatorSet
+            The actuators it allocates to.
+
+        Returns
+        -------
+        Allocator
+            A new allocator of class ``factory`` with the options.
+        """
         return self.factory(actuators=actuators, **dict(self.options))
 
     @property
@@ -75,7 +83,7 @@ def run_controller(vessel: Vessel, scenario: Scenario, controller: LinearControl
                    allocator: AllocatorChoice, settings: LoopSettings = LoopSettings(),
                    true_coefficients: HeavePitchCoefficients | None = None,
                    coefficients: HeavePitchCoefficients | None = None,
-                   show_progress: bool = False, plant="memory") -> ClosedLoopRun:
+                   plant="memory") -> ClosedLoopRun:
     """One closed-loop run with the default actuators at the scenario's speed.
 
     Parameters
@@ -92,8 +100,6 @@ def run_controller(vessel: Vessel, scenario: Scenario, controller: LinearControl
         Loop timing and noise.
     true_coefficients, coefficients : HeavePitchCoefficients, optional
         See :func:`ridecontrol.simulation.closedloop.simulate_closed_loop`.
-    show_progress : bool
-        Progress bar.
     plant : str or LinearPlant
         Time-domain plant (``"memory"``, ``"constant"`` or a plant object).
 
@@ -109,8 +115,7 @@ def run_controller(vessel: Vessel, scenario: Scenario, controller: LinearControl
     alloc = allocator.build(actuators) if isinstance(controller, LinearController) else None
     servo = Servo.for_actuators(actuators) if controller is not None else None
     return simulate_closed_loop(vessel, scenario, controller, alloc, servo, settings=settings,
-                                coefficients=coefficients, true_coefficients=true_coefficients,
-                                show_progress=show_progress, plant=plant)
+                                coefficients=coefficients, true_coefficients=true_coefficients, plant=plant)
 
 
 def summarise(ds: xr.Dataset, start_time: float = 0.0, actuators: ActuatorSet | None = None) -> dict[str, float]:

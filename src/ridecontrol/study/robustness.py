@@ -17,8 +17,8 @@ interrupted or partly failed study run again computes only the missing samples.
 from __future__ import annotations
 
 import json
-import time
-from collections.abc import Callable, Mapping, Sequence
+import logging
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -27,17 +27,23 @@ import xarray as xr
 
 from ..errors import IncompleteRunError, UnstableSystemError
 from ..simulation.closedloop import LoopSettings
-from ..simulation.scenario import Scenario, design_coefficients
+from ..simulation.scenario import Scenario, design_coefficients, memory_plant
 from ..uncertainty.lft import COEFFICIENT_NAMES, parameter_box
 from ..vessel.vessel import Vessel, load_vessel
-from .cache import (RESULT_FORMAT_VERSION, Entry, cache_key, digest, entry_path, find_entries, options_of,
-                    prepare_folder, write_entry)
+from .cache import RESULT_FORMAT_VERSION, Entry, digest, find_entries, options_of, prepare_folder, timed, unit_inputs
 from .evaluation import AllocatorChoice, reduction, run_controller, summarise
 from .grid import ControllerSource, as_controller
-from .parallel import ControllerData, WorkUnit, built_controllers, controller_data, run_units, stderr_say
+from .parallel import ControllerData, WorkUnit, built_controllers, controller_data, run_units
+
+logger = logging.getLogger(__name__)
 
 METRICS: dict[str, str] = {"rms_heave": "m", "rms_pitch": "rad", "msi_bow": "%", "driving_energy": "J"}
 """Metrics kept per sample and run, with units."""
+
+REDUCTIONS: tuple[tuple[str, str, str], ...] = (("heave", "rms_heave", "heave_reduction"),
+                                                ("pitch", "rms_pitch", "pitch_reduction"),
+                                                ("bow MSI", "msi_bow", "msi_reduction"))
+"""(row label, metric, reduction variable) of each reduction the study reports."""
 
 
 @dataclass(frozen=True)
@@ -133,8 +139,6 @@ def perturbed_plant(vessel, settings: RobustnessSettings, nominal, true):
     """
     if settings.plant == "constant":
         return "constant", true
-    from ..simulation.scenario import memory_plant
-
     with np.errstate(divide="ignore", invalid="ignore"):
         scale_a = np.where(nominal.added_mass != 0, true.added_mass / nominal.added_mass, 1.0)
         scale_b = np.where(nominal.damping != 0, true.damping / nominal.damping, 1.0)
@@ -171,6 +175,8 @@ def sample_dataset(label: str, delta: np.ndarray, result: dict) -> xr.Dataset:
 class SampleWork:
     """The work unit of one sample: everything it needs as data.
 
+    :func:`run_sample` runs it, in this process or on a worker; :meth:`inputs` keys its cache entry.
+
     Parameters
     ----------
     label : str
@@ -178,11 +184,11 @@ class SampleWork:
     delta : tuple of float
         Normalised perturbation.
     vessel : Vessel
-        The vessel with its hydrodynamic data.
+        The nominal vessel with its hydrodynamic data (the sample perturbs its coefficients).
     controllers : tuple of (str, ControllerData)
-        Run label and controller, in run order.
+        Run label and controller matrices, in run order; the same for every sample.
     settings : RobustnessSettings
-        Shared settings.
+        Sea, box size and loop, shared by the samples.
     """
 
     label: str
@@ -193,8 +199,7 @@ class SampleWork:
 
     def inputs(self) -> dict:
         """Everything that determines the sample's result (the cache key's inputs)."""
-        return {"result": "robustness-sample", "vessel": self.vessel, "delta": list(self.delta),
-                "controllers": [list(pair) for pair in self.controllers], "options": options_of(self.settings)}
+        return unit_inputs("robustness-sample", self.vessel, self.controllers, self.settings, delta=list(self.delta))
 
 
 def run_sample(work: SampleWork) -> tuple[xr.Dataset, float]:
@@ -210,15 +215,15 @@ def run_sample(work: SampleWork) -> tuple[xr.Dataset, float]:
     (xarray.Dataset, float)
         :func:`sample_dataset` of the sample and the compute time [s].
     """
-    start = time.perf_counter()
-    result = evaluate_sample(np.asarray(work.delta), built_controllers(work.controllers), work.settings, work.vessel)
-    return sample_dataset(work.label, np.asarray(work.delta), result), time.perf_counter() - start
+    delta = np.asarray(work.delta)
+    return timed(lambda: sample_dataset(work.label, delta, evaluate_sample(delta, built_controllers(work.controllers),
+                                                                           work.settings, work.vessel)))
 
 
 def monte_carlo(controllers: Mapping[str, ControllerSource], settings: RobustnessSettings, n_samples: int = 50,
-                seed: int = 0, extra_points: dict[str, Sequence[float]] | None = None, n_jobs: int = 2,
-                show_progress: bool = True, *, scheduler: str | None = None, cache_dir: str | Path | None = None,
-                vessel: Vessel | None = None, say: Callable[[str], None] | None = None) -> xr.Dataset:
+                seed: int = 0, extra_points: dict[str, Sequence[float]] | None = None, n_jobs: int = 2, *,
+                scheduler: str | None = None, cache_dir: str | Path | None = None,
+                vessel: Vessel | None = None) -> xr.Dataset:
     """Monte Carlo over the coefficient box, plus named extra points.
 
     Parameters
@@ -235,16 +240,12 @@ def monte_carlo(controllers: Mapping[str, ControllerSource], settings: Robustnes
         Name → δ (e.g. ``{"mu_worst_case": δ}``), run after the samples.
     n_jobs : int
         Local worker processes (1: in this process).
-    show_progress : bool
-        Progress bar.
     scheduler : str, optional
         Address of a Dask scheduler to run the samples on.
     cache_dir : path-like, optional
         Folder of the per-sample cache entries; None: nothing is stored.
     vessel : Vessel, optional
         The vessel's data; default: loaded from ``settings.vessel``.
-    say : callable, optional
-        Messages (reuse, failures); default: stderr.
 
     Returns
     -------
@@ -266,21 +267,18 @@ def monte_carlo(controllers: Mapping[str, ControllerSource], settings: Robustnes
         points[name] = np.asarray(d, dtype=float)
     data = controller_data({k: as_controller(c) for k, c in controllers.items()})
     works = [SampleWork(label, tuple(float(x) for x in d), vessel, data, settings) for label, d in points.items()]
-    done = _cached_samples(works, cache_dir, say or stderr_say)
+    done = _cached_samples(works, cache_dir)
     todo = [w for w in works if w.label not in done]
     by_label = {w.label: w for w in todo}
 
     def store(label: str, outcome: tuple[xr.Dataset, float]) -> None:
         sample, seconds = outcome
         if cache_dir is not None:
-            work = by_label[label]
-            key = cache_key(work.inputs())
-            write_entry(sample, entry_path(cache_dir, label, key), key, work.inputs(), seconds)
+            Entry.of(label, by_label[label].inputs(), cache_dir).write(sample, seconds)
         done[label] = sample
 
     units = [WorkUnit(w.label, run_sample, w) for w in todo]
-    failures = run_units(units, store, n_jobs=n_jobs, scheduler=scheduler, total=len(works), unit_name="sample",
-                         show_progress=show_progress, say=say)
+    failures = run_units(units, store, n_jobs=n_jobs, scheduler=scheduler, total=len(works), unit_name="sample")
     if failures:
         raise IncompleteRunError(failures, total=len(works), unit="sample")
     attrs = {"sample_seed": seed, "n_samples": n_samples, "vessel_sha256": digest(vessel),
@@ -288,17 +286,12 @@ def monte_carlo(controllers: Mapping[str, ControllerSource], settings: Robustnes
     return _pack([done[w.label] for w in works], ["none", *controllers], settings, attrs)
 
 
-def _cached_samples(works: Sequence[SampleWork], cache_dir: str | Path | None,
-                    say: Callable[[str], None]) -> dict[str, xr.Dataset]:
-    """Samples with a valid cache entry (saying why a present entry is not used); none without a cache folder."""
+def _cached_samples(works: Sequence[SampleWork], cache_dir: str | Path | None) -> dict[str, xr.Dataset]:
+    """Samples with a valid cache entry (logging why a present entry is not used); none without a cache folder."""
     if cache_dir is None:
         return {}
     prepare_folder(cache_dir, field="outdir")
-    entries = []
-    for work in works:
-        key = cache_key(work.inputs())
-        entries.append(Entry(work.label, entry_path(cache_dir, work.label, key), key, work.inputs()))
-    return find_entries(entries, say, "sample")
+    return find_entries([Entry.of(work.label, work.inputs(), cache_dir) for work in works], "sample")
 
 
 def _pack(samples: Sequence[xr.Dataset], runs: list[str], settings: RobustnessSettings, attrs: dict) -> xr.Dataset:
@@ -311,8 +304,7 @@ def _pack(samples: Sequence[xr.Dataset], runs: list[str], settings: RobustnessSe
     for m, units in METRICS.items():
         ds[m] = (("sample", "run"), data[m], {"units": units})
     ds["stable"] = (("sample", "run"), stable, {"long_name": "linear closed loop stable"})
-    for metric, name in (("rms_heave", "heave_reduction"), ("rms_pitch", "pitch_reduction"),
-                         ("msi_bow", "msi_reduction")):
+    for _, metric, name in REDUCTIONS:
         ref = data[metric][:, :1]
         ds[name] = (("sample", "run"), np.vectorize(reduction)(data[metric], ref),
                     {"units": "%", "long_name": f"reduction of {metric} vs the same vessel uncontrolled"})
@@ -323,6 +315,27 @@ def _pack(samples: Sequence[xr.Dataset], runs: list[str], settings: RobustnessSe
                 "dt": sc.dt, "start_time": settings.start_time, "vessel": str(settings.vessel),
                 "result_format": RESULT_FORMAT_VERSION, **attrs}
     return ds
+
+
+def spread_statistics(values: np.ndarray) -> tuple[float, float, float, float, float]:
+    """Min, 5th percentile, median, 95th percentile and max of the finite values (all NaN if none is finite).
+
+    Parameters
+    ----------
+    values : ndarray
+        Reductions over the samples [%]; NaN where the closed loop was unstable.
+
+    Returns
+    -------
+    tuple of float
+        ``(min, p5, median, p95, max)``; NaN each when no sample is stable, so that a controller
+        unstable everywhere still gets its row.
+    """
+    v = values[np.isfinite(values)]
+    if not v.size:
+        return (float("nan"),) * 5
+    return (float(v.min()), float(np.percentile(v, 5)), float(np.median(v)), float(np.percentile(v, 95)),
+            float(v.max()))
 
 
 def spread_rows(mc: xr.Dataset, nominal: xr.Dataset | None = None) -> tuple[list[str], list[list]]:
@@ -338,8 +351,9 @@ def spread_rows(mc: xr.Dataset, nominal: xr.Dataset | None = None) -> tuple[list
     Returns
     -------
     headers, rows
-        Rows: controller × reduction with nominal, min, 5 %, median, 95 %, max, worst/nominal and the
-        named extra points.
+        Rows: controller × reduction with the count of stable samples, nominal, min, 5 %, median, 95 %, max,
+        worst/nominal and the named extra points; a controller stable in no sample shows ``0/N`` stable and
+        NaN statistics.
     """
     samples = [s for s in mc["sample"].values if str(s).startswith("mc")]
     # The nominal point, if run, is the "nominal %" column; the other named points get their own.
@@ -349,16 +363,11 @@ def spread_rows(mc: xr.Dataset, nominal: xr.Dataset | None = None) -> tuple[list
     rows = []
     for run in [str(r) for r in mc["run"].values if r != "none"]:
         n_stable = int(mc["stable"].sel(run=run, sample=samples).sum())
-        for name, metric in (("heave", "heave_reduction"), ("pitch", "pitch_reduction"), ("bow MSI", "msi_reduction")):
-            v = mc[metric].sel(run=run, sample=samples).values
-            v = v[np.isfinite(v)]
+        for name, base, metric in REDUCTIONS:
+            stats = spread_statistics(mc[metric].sel(run=run, sample=samples).values)
             nom = float("nan")
             if nominal is not None:
-                base = {"heave": "rms_heave", "pitch": "rms_pitch", "bow MSI": "msi_bow"}[name]
                 nom = reduction(float(nominal[base].sel(run=run)), float(nominal[base].sel(run="none")))
-            lo = float(v.min()) if v.size else float("nan")
-            rows.append([run, name, f"{n_stable}/{len(samples)}", nom, lo, float(np.percentile(v, 5)),
-                         float(np.median(v)), float(np.percentile(v, 95)), float(v.max()),
-                         lo / nom if nom else float("nan")]
+            rows.append([run, name, f"{n_stable}/{len(samples)}", nom, *stats, stats[0] / nom if nom else float("nan")]
                         + [float(mc[metric].sel(run=run, sample=e)) for e in extras])
     return headers, rows

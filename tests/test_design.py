@@ -13,10 +13,10 @@ from click.testing import CliRunner
 from ridecontrol.baseline import pid_controller
 from ridecontrol.errors import InputError
 from ridecontrol.model.dofs import CONTROL_INPUTS, MOTIONS
-from ridecontrol.robust.design import (DELTA_INPUTS, DELTA_OUTPUTS, DesignCase, closed_loop_rms, design_mu_controller,
-                                       generalised_plant, mu_analysis, mu_peaks, vertex_check)
+from ridecontrol.robust.design import (DELTA_INPUTS, DELTA_OUTPUTS, DesignCase, design_mu_controller,
+                                       generalised_plant, mu_analysis, mu_peaks)
 from ridecontrol.robust.freqresp import freqresp
-from ridecontrol.robust.interconnect import closed_loop
+from ridecontrol.robust.interconnect import closed_loop, closed_loop_rms, vertex_check
 from ridecontrol.robust.weights import (DisturbanceBand, actuator_authority, band_pass, design_weights,
                                         disturbance_band, helmbold_lift_slope, inscribed_force_moment_box)
 from ridecontrol.uncertainty import parameter_box, uncertain_plant

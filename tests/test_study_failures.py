@@ -80,11 +80,28 @@ def test_a_failing_case_is_reported_with_its_message_the_others_finish_and_a_rer
     assert list(grid["case"].values) == [c.case_id for c in CASES]
 
 
+class _EventLog(logging.Handler):
+    """Collects the runner's error records ("case X failed: …") in arrival order beside the results."""
+
+    def __init__(self, events):
+        super().__init__(level=logging.ERROR)
+        self.events = events
+
+    def emit(self, record):
+        self.events.append(("say", record.getMessage()))
+
+
 def _events_of(n_jobs, scheduler=None):
     events = []
     units = [WorkUnit("slow", finish_later, "slow"), WorkUnit("bad", fail_at_once, "bad")]
-    failures = run_units(units, lambda label, result: events.append(("result", label)), n_jobs=n_jobs,
-                         scheduler=scheduler, show_progress=False, say=lambda m: events.append(("say", m)))
+    runner_log = logging.getLogger("ridecontrol.study.parallel")
+    handler = _EventLog(events)
+    runner_log.addHandler(handler)
+    try:
+        failures = run_units(units, lambda label, result: events.append(("result", label)), n_jobs=n_jobs,
+                             scheduler=scheduler)
+    finally:
+        runner_log.removeHandler(handler)
     return events, failures
 
 
@@ -115,15 +132,14 @@ def test_unreachable_scheduler_is_one_input_error(monkeypatch):
 
     monkeypatch.setattr(parallel, "CONNECT_TIMEOUT_S", 2.0)
     with pytest.raises(InputError, match="scheduler: cannot connect to the Dask scheduler at 'tcp://127.0.0.1:9'"):
-        run_units([WorkUnit("a", finish_later, "a")], lambda *a: None, scheduler="tcp://127.0.0.1:9",
-                  show_progress=False)
+        run_units([WorkUnit("a", finish_later, "a")], lambda *a: None, scheduler="tcp://127.0.0.1:9")
 
 
 def test_duplicate_units_and_zero_jobs_are_rejected():
     with pytest.raises(InputError, match="duplicate"):
-        run_units([WorkUnit("a", finish_later, "a")] * 2, lambda *a: None, show_progress=False)
+        run_units([WorkUnit("a", finish_later, "a")] * 2, lambda *a: None)
     with pytest.raises(InputError, match="jobs"):
-        run_units([WorkUnit("a", finish_later, "a")], lambda *a: None, n_jobs=0, show_progress=False)
+        run_units([WorkUnit("a", finish_later, "a")], lambda *a: None, n_jobs=0)
 
 
 def worker_pid(label: str) -> int:
@@ -151,7 +167,7 @@ def test_no_worker_process_is_left_after_an_interrupt():
 
     units = [WorkUnit(f"u{i}", worker_pid, f"u{i}") for i in range(6)]
     with pytest.raises(KeyboardInterrupt):
-        run_units(units, interrupt, n_jobs=2, show_progress=False)
+        run_units(units, interrupt, n_jobs=2)
     assert pids and pids[0] != os.getpid()
     deadline = time.monotonic() + 10.0
     while _alive(pids[0]) and time.monotonic() < deadline:

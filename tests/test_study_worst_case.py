@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ridecontrol.robust.lft import freqresp
+from ridecontrol.robust.freqresp import freqresp
 from ridecontrol.study.controllers import DesignPoint
 from ridecontrol.study.worst_case import robust_stability_loop, worst_case_delta
 from ridecontrol.uncertainty.lft import N_DELTA

@@ -45,22 +45,17 @@ from ..vessel.vessel import Vessel
 from ..waves import SeaState, encounter_frequency, encounter_jacobian, encounter_peak_frequency, make_spectrum
 from .freqresp import freqresp
 from .hinf import hinf_synthesis
-from .interconnect import (VertexCheck, closed_loop, closed_loop_matrix, closed_loop_rms, reduce_controller,
+from .interconnect import (VertexCheck, closed_loop, closed_loop_rms, reduce_controller,
                            spectral_abscissa, vertex_check)
 from .mussv import mussv
 from .musyn import MusynIteration, MusynResult, musyn
 from .weights import (ActuatorAuthority, DesignWeights, DisturbanceBand, actuator_authority, design_weights,
                       disturbance_band, objective_weight)
 
-# closed_loop_matrix, closed_loop_rms, reduce_controller, VertexCheck and vertex_check live in
-# ridecontrol.robust.interconnect; they are re-exported here for the callers that still import them from here.
 __all__ = [
     "DesignCase",
     "GeneralisedPlant",
     "MuDesign",
-    "VertexCheck",
-    "closed_loop_matrix",
-    "closed_loop_rms",
     "design_case",
     "design_frequency_grid",
     "default_rolloff",
@@ -68,10 +63,8 @@ __all__ = [
     "generalised_plant",
     "mu_analysis",
     "mu_peaks",
-    "reduce_controller",
     "static_gain_check",
     "static_rolloff",
-    "vertex_check",
     "weighted_generalised_plant",
 ]
 

@@ -70,7 +70,26 @@ def closed_loop(P: control.StateSpace, K: control.StateSpace, nmeas: int, ncon: 
     dk = np.asarray(K.D, dtype=float).reshape(ncon, nmeas)
     if np.linalg.cond(np.eye(nmeas) - d22 @ dk) > _ILL_POSED_CONDITION:
         raise UnstableSystemError("closed loop is ill-posed: I - D22 Dk is singular")
-    return P.lft(K, ncon, nmeas)
+    try:
+        return P.lft(K, ncon, nmeas)
+    except ValueError:
+        # python-control's well-posedness test is a rank test relative to the largest entry, which a
+        # controller in physical units (a PD with D ~ 1e8 N/m) trips although the loop is well posed
+        # (checked above). Rescaling u by S leaves F_l unchanged: F_l(P·diag(I, S), S⁻¹K) = F_l(P, K).
+        P_scaled, K_scaled = _rescale_control(P, K, ncon)
+        return P_scaled.lft(K_scaled, ncon, nmeas)
+
+
+def _rescale_control(P: control.StateSpace, K: control.StateSpace,
+                     ncon: int) -> tuple[control.StateSpace, control.StateSpace]:
+    """``P·diag(I, S)`` and ``S⁻¹K`` with ``S`` the size of each row of K's feed-through (≥ 1)."""
+    s = np.maximum(np.abs(np.asarray(K.D, dtype=float)).max(axis=1, initial=0.0), 1.0)
+    right = np.ones(P.ninputs)
+    right[P.ninputs - ncon:] = s
+    P_scaled = control.ss(P.A, P.B * right, P.C, P.D * right, inputs=P.input_labels, outputs=P.output_labels)
+    K_scaled = control.ss(K.A, K.B, K.C / s[:, None], K.D / s[:, None],
+                          inputs=K.input_labels, outputs=K.output_labels)
+    return P_scaled, K_scaled
 
 
 def spectral_abscissa(a: np.ndarray) -> float:

@@ -17,10 +17,11 @@ import numpy as np
 
 from ..controller import load_controller
 from ..model.dofs import CONTROL_INPUTS
-from ..robust.hinf import lower_lft
-from ..robust.lft import freqresp
+from ..robust.design import DELTA_INPUTS
+from ..robust.freqresp import freqresp
+from ..robust.interconnect import closed_loop
 from ..robust.mussv import mussv
-from ..uncertainty.lft import COEFFICIENT_NAMES, N_DELTA, parameter_box, uncertain_plant
+from ..uncertainty.lft import N_DELTA, parameter_box, uncertain_plant
 from ..vessel.vessel import Vessel
 from .controllers import DesignPoint, design_point_case
 
@@ -44,9 +45,9 @@ def robust_stability_loop(vessel: Vessel, point: DesignPoint, controller_file: s
     """
     nominal = design_point_case(vessel, point).coefficients  # the model the controller was designed on
     plant = uncertain_plant(parameter_box(nominal, point.uncertainty)).statespace()
-    p = plant[:, [f"w_{n}" for n in COEFFICIENT_NAMES] + list(CONTROL_INPUTS)]  # w and u: the wave force is dropped
+    p = plant[:, list(DELTA_INPUTS + CONTROL_INPUTS)]  # w and u: the wave force is dropped
     k = load_controller(controller_file).system
-    return lower_lft(p, k, 2, 2)
+    return closed_loop(p, k, 2, 2)
 
 
 def worst_case_delta(vessel: Vessel, point: DesignPoint, controller_file: str | Path,

@@ -24,7 +24,7 @@ import ridecontrol
 PACKAGE_DIR = Path(ridecontrol.__file__).resolve().parent
 ARCHITECTURE = Path(__file__).resolve().parents[1] / "docs" / "architecture.md"
 #: Heavy, optional dependencies that may be imported inside a function (with a comment why).
-LAZY_ALLOWED = frozenset({"capytaine", "dask", "distributed", "matplotlib", "clarabel", "osqp", "PIL"})
+LAZY_ALLOWED = frozenset({"capytaine", "dask", "distributed", "joblib", "matplotlib", "clarabel", "osqp", "PIL"})
 TOP = "ridecontrol"
 
 _LAYER_ROW = re.compile(r"^\|\s*(L\d+[a-z]?|top)\s*\|(.+)\|\s*$")

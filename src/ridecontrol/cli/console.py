@@ -102,11 +102,15 @@ class ProgressBars(logging.Handler):
         if progress.done >= progress.total:
             self._bars.pop(progress.task).close()
 
-    def close(self) -> None:
-        """Close every open bar, then the handler."""
+    def end_bars(self) -> None:
+        """Close every open bar where it stands (so the next line starts on a line of its own)."""
         for bar in self._bars.values():
             bar.close()
         self._bars.clear()
+
+    def close(self) -> None:
+        """Close every open bar, then the handler."""
+        self.end_bars()
         super().close()
 
 
@@ -147,6 +151,13 @@ def remove_handlers(logger: logging.Logger, kinds: tuple[type, ...] = (MessageLi
     for handler in [h for h in logger.handlers if isinstance(h, kinds)]:
         logger.removeHandler(handler)
         handler.close()
+
+
+def close_progress_bars() -> None:
+    """End the bars still open (a command stopped by an error or a signal); later tasks get new bars."""
+    for handler in logging.getLogger(ROOT_LOGGER).handlers:
+        if isinstance(handler, ProgressBars):
+            handler.end_bars()
 
 
 def hide_progress_bars() -> None:

@@ -61,7 +61,7 @@ def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window, pla
         scenario = Scenario(sea, speed, duration=duration, seed=seed, dt=0.01)
         settings = LoopSettings()
         case = run_paper_case(vessel, scenario, design_cache, ga=ga, settings=settings, plant=plant_kind)
-        click.echo(design_summary(case.controllers["mu"].metadata))
+        click.echo(design_summary(case.controllers["mu"].metadata, point.uncertainty))
         result = case.comparison
         headers, rows = comparison_rows(result.summary, runs=TABLE_RUNS)
         _write_demo_files(outputs, out, vessel, scenario, result, plant_kind, tuple(plot_window))
@@ -154,13 +154,15 @@ def _check_demo_options(duration: float, seed: int, plot_window: tuple[float, fl
         raise InputError("plot_window", f"needs start < end <= duration ({duration:g} s), got {start:g} {end:g}")
 
 
-def design_summary(metadata: dict) -> str:
+def design_summary(metadata: dict, uncertainty: float) -> str:
     """Margins of the μ design from the controller's metadata.
 
     Parameters
     ----------
     metadata : dict
-        The μ controller's metadata (``mu_peaks``, ``vertex_check``, ``uncertainty``).
+        The μ controller's metadata (``mu_peaks``, ``vertex_check``).
+    uncertainty : float
+        Half-width of the coefficient box the design point asked for (0.2: ±20 %).
 
     Returns
     -------
@@ -169,7 +171,7 @@ def design_summary(metadata: dict) -> str:
     """
     peaks = metadata.get("mu_peaks", {})
     vertices = metadata.get("vertex_check", {})
-    box = f"±{100 * metadata['uncertainty']:.0f} %"
+    box = f"±{100 * uncertainty:.0f} %"
     lines = ["μ design (D–K, best iterate): peak μ upper / lower"]
     for key, label in (("rs", f"robust stability ({N_DELTA} real δ, {box})"), ("np", "nominal performance"),
                        ("rp", "robust performance")):

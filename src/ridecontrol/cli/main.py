@@ -25,7 +25,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import click
 
 from ..errors import InputError, RideControlError
-from .console import NORMAL, QUIET, VERBOSE, configure_logging
+from .console import NORMAL, QUIET, VERBOSE, close_progress_bars, configure_logging
 from .demo import demo
 from .design import design
 from .hydro import hydro
@@ -70,22 +70,24 @@ class _Group(click.Group):
         try:
             return super().invoke(ctx)
         except RideControlError as exc:
-            click.echo(f"error: {exc}", err=True)
-            sys.exit(EXIT_REFUSED)
+            _exit_with(f"error: {exc}", EXIT_REFUSED)
         except click.BadParameter as exc:  # click's own checks (types, choices): one line too
             name = exc.param.name if exc.param is not None else "option"
-            click.echo(f"error: {name}: {exc.format_message()}", err=True)
-            sys.exit(EXIT_REFUSED)
+            _exit_with(f"error: {name}: {exc.format_message()}", EXIT_REFUSED)
         except OSError as exc:
             where = f": {exc.filename}" if exc.filename else ""
-            click.echo(f"error: output: {exc.strerror or exc}{where}", err=True)
-            sys.exit(EXIT_REFUSED)
+            _exit_with(f"error: output: {exc.strerror or exc}{where}", EXIT_REFUSED)
         except KeyboardInterrupt:
-            click.echo("interrupted (SIGINT); the run's output set was not written", err=True)
-            sys.exit(EXIT_SIGINT)
+            _exit_with("interrupted (SIGINT); the run's output set was not written", EXIT_SIGINT)
         except Terminated:
-            click.echo("terminated (SIGTERM); the run's output set was not written", err=True)
-            sys.exit(EXIT_SIGTERM)
+            _exit_with("terminated (SIGTERM); the run's output set was not written", EXIT_SIGTERM)
+
+
+def _exit_with(line: str, status: int) -> None:
+    """End any progress bar, print ``line`` on stderr on a line of its own and exit with ``status``."""
+    close_progress_bars()
+    click.echo(line, err=True)
+    sys.exit(status)
 
 
 def verbosity_of(verbose: bool, quiet: bool) -> str:

@@ -15,7 +15,7 @@ def pyplot():
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # pyplot only after the non-interactive backend is chosen
 
     return plt
 

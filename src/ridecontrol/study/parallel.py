@@ -282,7 +282,7 @@ def _distributed():
     """Dask's ``distributed`` module, or one InputError naming the extra that installs it."""
     # distributed is the optional ``cluster`` extra and slow to import: only a --scheduler run needs it.
     try:
-        import distributed
+        import distributed  # optional (cluster extra), slow to import
     except ImportError:
         raise InputError("scheduler", "running on a Dask cluster needs Dask's distributed package: "
                                       "pip install 'ridecontrol[cluster]'") from None

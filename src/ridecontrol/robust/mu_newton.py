@@ -21,13 +21,296 @@ BFGS needs hundreds (the smoothed λ_max is badly conditioned at high sharpness)
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
-from .mu_upper import _ScalarIndex
+from .mu_scaling import ScalarIndex, reject_non_finite, safe_eigh, softmax_of_eigenvalues
+
+#: ``evaluate(rows, x, hessian) -> (f, grad, lam_max, hess)`` of :func:`newton_stage`
+NewtonEvaluator = Callable[[np.ndarray, np.ndarray, bool],
+                           tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]]
+Recorder = Callable[[np.ndarray, np.ndarray, np.ndarray], None]
 
 
-def softmax_newton_terms(M: np.ndarray, x: np.ndarray, si: _ScalarIndex, sharpness: np.ndarray,
+def _scaled_matrices(M: np.ndarray, x: np.ndarray, si: ScalarIndex, g_scale: np.ndarray
+                     ) -> tuple[np.ndarray, np.ndarray]:
+    """``M̃ = diag(e^{x_l}) M diag(e^{−x_r})`` and the real-block ``ĝ = s·sinh(y)``.
+
+    Parameters
+    ----------
+    M : ndarray (F, n, m)
+        Matrices.
+    x : ndarray (F, p)
+        ``nb − 1`` log-d values then one y per real block.
+    si : ScalarIndex
+        Index vectors of the structure.
+    g_scale : ndarray (F,)
+        Units s of the g parameters.
+
+    Returns
+    -------
+    Mt, g
+        Scaled matrices (F, n, m) (non-finite where a trial step overflowed) and
+        ĝ (F, n_real).
+    """
+    F = x.shape[0]
+    nd = si.n_blocks - 1
+    logd = np.zeros((F, si.n_blocks))
+    logd[:, :nd] = x[:, :nd]
+    with np.errstate(over="ignore", invalid="ignore"):
+        d = np.exp(logd)
+        Mt = M * (d[:, si.left_block][:, :, None] / d[:, si.right_block][:, None, :])
+    # g = s·sinh(y): the optimal G of a weakly coupled real block can be huge, and
+    # sinh reaches it in a few steps while keeping unit curvature near 0
+    g = np.sinh(x[:, nd:]) * g_scale[:, None]
+    return Mt, g
+
+
+def _scalar_hermitian(Mt: np.ndarray, g: np.ndarray, si: ScalarIndex) -> np.ndarray:
+    """``H = M̃^H M̃ + j(Ĝ^H M̃ − M̃^H Ĝ)`` with Ĝ non-zero only at the real 1×1 blocks.
+
+    Parameters
+    ----------
+    Mt : ndarray (F, n, m)
+        Scaled matrices.
+    g : ndarray (F, n_real)
+        ĝ of each real block.
+    si : ScalarIndex
+        Index vectors of the structure.
+
+    Returns
+    -------
+    ndarray (F, m, m)
+        Hermitian H.
+    """
+    H = np.conj(np.swapaxes(Mt, 1, 2)) @ Mt
+    if g.shape[1]:
+        X = np.zeros_like(H)
+        X[:, si.g_cols, :] = g[:, :, None] * Mt[:, si.g_rows, :]
+        H = H + 1j * (X - np.conj(np.swapaxes(X, 1, 2)))
+    return H
+
+
+@dataclass(frozen=True)
+class _NewtonPoint:
+    """H's eigen-decomposition at one parameter point and the first derivatives of H.
+
+    Parameters
+    ----------
+    Mt : ndarray (F, n, m)
+        Scaled matrices ``M̃``.
+    V : ndarray (F, m, m)
+        Eigenvectors of H.
+    lam : ndarray (F, m)
+        Eigenvalues of H, ascending.
+    pw : ndarray (F, m)
+        Soft-max weights of the eigenvalues.
+    sharpness : ndarray (F,)
+        Absolute soft-max sharpness t.
+    g_scale : ndarray (F,)
+        Units s of the g parameters.
+    E : ndarray (F, p, m, m)
+        ``Ẽ_k = V^H ∂_k H V`` over log-d then g parameters.
+    Z : ndarray (F, n, m)
+        ``z_i = (M̃ − jĜ) v_i`` as columns.
+    C : ndarray (nd, n, m)
+        ``C_b[a, k] = l_ab − r_kb``, so that ``∂M̃/∂x_b = C_b ∘ M̃``.
+    dU : ndarray (F, nd, n, m)
+        ``∂_b u_i`` with ``u_i = M̃ v_i``.
+    Vq : ndarray (F, n_real, m)
+        ``v_i[q_r]``: the eigenvector entries at the real blocks' columns.
+    """
+
+    Mt: np.ndarray
+    V: np.ndarray
+    lam: np.ndarray
+    pw: np.ndarray
+    sharpness: np.ndarray
+    g_scale: np.ndarray
+    E: np.ndarray
+    Z: np.ndarray
+    C: np.ndarray
+    dU: np.ndarray
+    Vq: np.ndarray
+
+
+def _eigen_derivatives(Mt: np.ndarray, V: np.ndarray, g: np.ndarray, si: ScalarIndex,
+                       g_scale: np.ndarray) -> tuple[np.ndarray, ...]:
+    """``Ẽ_k = V^H ∂_k H V`` for every parameter k (log-d first, then g).
+
+    Parameters
+    ----------
+    Mt : ndarray (F, n, m)
+        Scaled matrices.
+    V : ndarray (F, m, m)
+        Eigenvectors of H.
+    g : ndarray (F, n_real)
+        ĝ of each real block.
+    si : ScalarIndex
+        Index vectors of the structure.
+    g_scale : ndarray (F,)
+        Units of the g parameters.
+
+    Returns
+    -------
+    E, Z, C, dU, Vq
+        As the fields of :class:`_NewtonPoint`.
+    """
+    nd = si.n_blocks - 1
+    U = Mt @ V                                   # u_i = M̃ v_i (columns)
+    Z = U.copy()
+    Vq = V[:, si.g_cols, :]                      # (F, nr, m): v_i[q_r]
+    if g.shape[1]:
+        Z[:, si.g_rows, :] -= 1j * g[:, :, None] * Vq   # z = (M̃ − jĜ) v
+    C = (si.left_onehot[:, :nd].T[:, :, None] - si.right_onehot[:, :nd].T[:, None, :])  # (nd,n,m)
+    dU = (C[None] * Mt[:, None]) @ V[:, None]    # (F, nd, n, m): ∂_b u_i
+    ZH = np.conj(np.swapaxes(Z, 1, 2))
+    Ed = ZH[:, None] @ dU
+    E = Ed + np.conj(np.swapaxes(Ed, 2, 3))
+    if g.shape[1]:
+        Up = U[:, si.g_rows, :]                  # (F, nr, m): u_i[p_r]
+        # (V^H ∂_g H V)_ij = s j (conj(v_i[q]) u_j[p] − conj(u_i[p]) v_j[q])
+        Eg = 1j * (np.conj(Vq)[:, :, :, None] * Up[:, :, None, :]
+                   - np.conj(Up)[:, :, :, None] * Vq[:, :, None, :]) * g_scale[:, None, None, None]
+        E = np.concatenate([E, Eg], axis=1)
+    return E, Z, C, dU, Vq
+
+
+def _spectral_hessian(pt: _NewtonPoint, grad: np.ndarray) -> np.ndarray:
+    """``Σ_ij Γ_ij Re(Ẽ_k,ij conj(Ẽ_l,ij)) − t g_k g_l``: the part at fixed ∂²H = 0.
+
+    Parameters
+    ----------
+    pt : _NewtonPoint
+        The evaluation point.
+    grad : ndarray (F, p)
+        Gradient (before the sinh chain rule).
+
+    Returns
+    -------
+    ndarray (F, p, p)
+        The spectral-function part of the Hessian.
+    """
+    F, p, m, _ = pt.E.shape
+    t = pt.sharpness[:, None]
+    dl = pt.lam[:, :, None] - pt.lam[:, None, :]
+    dp = pt.pw[:, :, None] - pt.pw[:, None, :]
+    small = np.abs(t[:, :, None] * dl) < 1e-6
+    with np.errstate(divide="ignore", invalid="ignore"):
+        Gam = np.where(small, t[:, :, None] * 0.5 * (pt.pw[:, :, None] + pt.pw[:, None, :]),
+                       dp / np.where(small, 1.0, dl))
+    Ef = pt.E.reshape(F, p, m ** 2)
+    hess = ((Ef * Gam.reshape(F, 1, -1)) @ np.conj(np.swapaxes(Ef, 1, 2))).real
+    hess -= pt.sharpness[:, None, None] * grad[:, :, None] * grad[:, None, :]
+    return hess
+
+
+def _log_d_curvature(pt: _NewtonPoint) -> np.ndarray:
+    """``tr(P ∂²H)`` over log-d × log-d.
+
+    Parameters
+    ----------
+    pt : _NewtonPoint
+        The evaluation point.
+
+    Returns
+    -------
+    ndarray (F, nd, nd)
+        The second-derivative term of the log-d block.
+    """
+    F = pt.Mt.shape[0]
+    nd = pt.C.shape[0]
+    Omega = (np.conj(pt.Z) * pt.pw[:, None, :]) @ np.swapaxes(pt.V, 1, 2)
+    K = (pt.Mt * Omega).reshape(F, 1, -1)
+    Cf = pt.C.reshape(nd, -1)
+    dd = 2.0 * ((Cf[None] * K) @ Cf.T).real
+    dUf = (pt.dU * np.sqrt(pt.pw)[:, None, None, :]).reshape(F, nd, -1)
+    dd += 2.0 * (np.conj(dUf) @ np.swapaxes(dUf, 1, 2)).real
+    return dd
+
+
+def _log_d_g_curvature(pt: _NewtonPoint, si: ScalarIndex) -> np.ndarray:
+    """``tr(P ∂²H)`` over log-d × g: ``−2 s Σ_i p_i Im(conj(v_i[q_r]) ∂_b u_i[p_r])``.
+
+    Parameters
+    ----------
+    pt : _NewtonPoint
+        The evaluation point.
+    si : ScalarIndex
+        Index vectors of the structure (where the real blocks sit).
+
+    Returns
+    -------
+    ndarray (F, nd, n_real)
+        The mixed second-derivative term.
+    """
+    dUp = pt.dU[:, :, si.g_rows, :]              # (F, nd, nr, m)
+    return -2.0 * np.einsum("fri,fbri,fi->fbr", np.conj(pt.Vq), dUp, pt.pw).imag \
+        * pt.g_scale[:, None, None]
+
+
+def _hessian(pt: _NewtonPoint, grad: np.ndarray, si: ScalarIndex) -> np.ndarray:
+    """Exact Hessian of the soft-max in the (log-d, g) parameters (module formula).
+
+    Parameters
+    ----------
+    pt : _NewtonPoint
+        The evaluation point.
+    grad : ndarray (F, p)
+        Gradient in (log-d, g).
+    si : ScalarIndex
+        The structure's index vectors.
+
+    Returns
+    -------
+    ndarray (F, p, p)
+        Symmetric Hessian.
+    """
+    nd = si.n_blocks - 1
+    nr = grad.shape[1] - nd
+    hess = _spectral_hessian(pt, grad)
+    if nd:
+        hess[:, :nd, :nd] += _log_d_curvature(pt)
+    if nr and nd:
+        dg = _log_d_g_curvature(pt, si)
+        hess[:, :nd, nd:] += dg
+        hess[:, nd:, :nd] += np.swapaxes(dg, 1, 2)
+    return 0.5 * (hess + np.swapaxes(hess, 1, 2))
+
+
+def _sinh_chain_rule(y: np.ndarray, grad: np.ndarray, hess: np.ndarray | None, nd: int
+                     ) -> tuple[np.ndarray, np.ndarray | None]:
+    """Gradient and Hessian in ``y`` from those in ``g = s sinh(y)`` (log-d unchanged).
+
+    Parameters
+    ----------
+    y : ndarray (F, p)
+        Parameters (log-d then y).
+    grad : ndarray (F, p)
+        Gradient in (log-d, g/s).
+    hess : ndarray (F, p, p) or None
+        Hessian in (log-d, g/s).
+    nd : int
+        Number of log-d parameters.
+
+    Returns
+    -------
+    grad, hess
+        In (log-d, y).
+    """
+    ch = np.cosh(y[:, nd:])
+    if hess is not None:
+        J = np.concatenate([np.ones((y.shape[0], nd)), ch], axis=1)
+        hess = hess * J[:, :, None] * J[:, None, :]
+        idx = np.arange(nd, y.shape[1])
+        hess[:, idx, idx] += grad[:, nd:] * np.tanh(y[:, nd:]) * ch
+    grad = grad.copy()
+    grad[:, nd:] *= ch
+    return grad, hess
+
+
+def softmax_newton_terms(M: np.ndarray, x: np.ndarray, si: ScalarIndex, sharpness: np.ndarray,
                          g_scale: np.ndarray, hessian: bool = True
                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
     """Soft-max value, gradient, exact λ_max and (optionally) Hessian, batched on axis 0.
@@ -38,7 +321,7 @@ def softmax_newton_terms(M: np.ndarray, x: np.ndarray, si: _ScalarIndex, sharpne
         Matrices.
     x : ndarray (F, p)
         ``nb − 1`` log-d values then one y per real block, ``ĝ = g_scale · sinh(y)``.
-    si : _ScalarIndex
+    si : ScalarIndex
         Index vectors of the structure.
     sharpness : ndarray (F,)
         Absolute soft-max sharpness t.
@@ -53,103 +336,22 @@ def softmax_newton_terms(M: np.ndarray, x: np.ndarray, si: _ScalarIndex, sharpne
         Shapes (F,), (F, p), (F,), (F, p, p) or None. Non-finite trial points give
         ``f = lam_max = inf``.
     """
-    F, p = x.shape
-    nb = si.n_blocks
-    nd = nb - 1
-    nr = p - nd
-    logd = np.zeros((F, nb))
-    logd[:, :nd] = x[:, :nd]
-    with np.errstate(over="ignore", invalid="ignore"):
-        d = np.exp(logd)
-        Mt = M * (d[:, si.left_block][:, :, None] / d[:, si.right_block][:, None, :])
-    # g = s·sinh(y): the optimal G of a weakly coupled real block can be huge, and
-    # sinh reaches it in a few steps while keeping unit curvature near 0
-    g = np.sinh(x[:, nd:]) * g_scale[:, None]
-    MtH = np.conj(np.swapaxes(Mt, 1, 2))
-    H = MtH @ Mt
-    if nr:
-        X = np.zeros_like(H)
-        X[:, si.g_cols, :] = g[:, :, None] * Mt[:, si.g_rows, :]
-        H = H + 1j * (X - np.conj(np.swapaxes(X, 1, 2)))
-    bad = ~np.all(np.isfinite(H), axis=(1, 2))
-    if bad.any():
-        H = np.where(bad[:, None, None], np.eye(H.shape[1]), H)
-    lam, V = np.linalg.eigh(H)
-    lam_max = lam[:, -1]
-    t = sharpness[:, None]
-    w = np.exp(t * (lam - lam_max[:, None]))
-    wsum = w.sum(axis=1)
-    f = lam_max + np.log(wsum) / sharpness
-    pw = w / wsum[:, None]
-
-    U = Mt @ V                                   # u_i = M̃ v_i (columns)
-    Z = U.copy()
-    if nr:
-        Z[:, si.g_rows, :] -= 1j * g[:, :, None] * V[:, si.g_cols, :]   # z = (M̃ − jĜ) v
-    # C_b[a, k] = l_ab − r_kb: ∂M̃/∂x_b = C_b ∘ M̃
-    C = (si.left_onehot[:, :nd].T[:, :, None] - si.right_onehot[:, :nd].T[:, None, :])  # (nd,n,m)
-    dU = (C[None] * Mt[:, None]) @ V[:, None]    # (F, nd, n, m): ∂_b u_i
-    # Ẽ_k = V^H ∂_k H V, k over log-d then g
-    ZH = np.conj(np.swapaxes(Z, 1, 2))
-    Ed = ZH[:, None] @ dU
-    Ed = Ed + np.conj(np.swapaxes(Ed, 2, 3))
-    if nr:
-        Vq = V[:, si.g_cols, :]                  # (F, nr, m): v_i[q_r]
-        Up = U[:, si.g_rows, :]                  # (F, nr, m): u_i[p_r]
-        # (V^H ∂_g H V)_ij = s j (conj(v_i[q]) u_j[p] − conj(u_i[p]) v_j[q])
-        Eg = 1j * (np.conj(Vq)[:, :, :, None] * Up[:, :, None, :]
-                   - np.conj(Up)[:, :, :, None] * Vq[:, :, None, :]) * g_scale[:, None, None, None]
-        E = np.concatenate([Ed, Eg], axis=1)
-    else:
-        E = Ed
-    grad = np.einsum("fkii,fi->fk", E, pw).real
-    hess = None
-    if hessian:
-        dl = lam[:, :, None] - lam[:, None, :]
-        dp = pw[:, :, None] - pw[:, None, :]
-        small = np.abs(t[:, :, None] * dl) < 1e-6
-        with np.errstate(divide="ignore", invalid="ignore"):
-            Gam = np.where(small, t[:, :, None] * 0.5 * (pw[:, :, None] + pw[:, None, :]),
-                           dp / np.where(small, 1.0, dl))
-        Ef = E.reshape(F, p, H.shape[1] ** 2)
-        hess = ((Ef * Gam.reshape(F, 1, -1)) @ np.conj(np.swapaxes(Ef, 1, 2))).real
-        hess -= sharpness[:, None, None] * grad[:, :, None] * grad[:, None, :]
-        # tr(P ∂²H): log-d × log-d
-        if nd:
-            Omega = (np.conj(Z) * pw[:, None, :]) @ np.swapaxes(V, 1, 2)
-            K = (Mt * Omega).reshape(F, 1, -1)
-            Cf = C.reshape(nd, -1)
-            dd = 2.0 * ((Cf[None] * K) @ Cf.T).real
-            dUf = (dU * np.sqrt(pw)[:, None, None, :]).reshape(F, nd, -1)
-            dd += 2.0 * (np.conj(dUf) @ np.swapaxes(dUf, 1, 2)).real
-            hess[:, :nd, :nd] += dd
-        if nr and nd:
-            # log-d × g: −2 s Σ_i p_i Im(conj(v_i[q_r]) ∂_b u_i[p_r])
-            dUp = dU[:, :, si.g_rows, :]         # (F, nd, nr, m)
-            dg = -2.0 * np.einsum("fri,fbri,fi->fbr", np.conj(Vq), dUp, pw).imag \
-                * g_scale[:, None, None]
-            hess[:, :nd, nd:] += dg
-            hess[:, nd:, :nd] += np.swapaxes(dg, 1, 2)
-        hess = 0.5 * (hess + np.swapaxes(hess, 1, 2))
-    if nr:  # chain rule for g = s sinh(y)
-        ch = np.cosh(x[:, nd:])
-        if hess is not None:
-            J = np.concatenate([np.ones((F, nd)), ch], axis=1)
-            hess = hess * J[:, :, None] * J[:, None, :]
-            idx = np.arange(nd, p)
-            hess[:, idx, idx] += grad[:, nd:] * np.tanh(x[:, nd:]) * ch
-        grad = grad.copy()
-        grad[:, nd:] *= ch
-    if bad.any():
-        f = np.where(bad, np.inf, f)
-        lam_max = np.where(bad, np.inf, lam_max)
-        grad = np.where(bad[:, None], 0.0, grad)
-        if hess is not None:
-            hess = np.where(bad[:, None, None], np.eye(p), hess)
+    nd = si.n_blocks - 1
+    Mt, g = _scaled_matrices(M, x, si, g_scale)
+    lam, V, bad = safe_eigh(_scalar_hermitian(Mt, g, si))
+    f, pw, lam_max = softmax_of_eigenvalues(lam, sharpness)
+    pt = _NewtonPoint(Mt, V, lam, pw, sharpness, g_scale, *_eigen_derivatives(Mt, V, g, si, g_scale))
+    grad = np.einsum("fkii,fi->fk", pt.E, pw).real
+    hess = _hessian(pt, grad, si) if hessian else None
+    if g.shape[1]:
+        grad, hess = _sinh_chain_rule(x, grad, hess, nd)
+    f, grad, lam_max = reject_non_finite(bad, f, grad, lam_max)
+    if hess is not None and bad.any():
+        hess = np.where(bad[:, None, None], np.eye(x.shape[1]), hess)
     return f, grad, lam_max, hess
 
 
-def newton_stage(evaluate: Callable, x0: np.ndarray, record: Callable, max_iter: int,
+def newton_stage(evaluate: NewtonEvaluator, x0: np.ndarray, record: Recorder, max_iter: int,
                  rtol: float) -> np.ndarray:
     """Batched Levenberg–Marquardt Newton on the soft-max (|eigenvalues| of the Hessian).
 
@@ -169,7 +371,7 @@ def newton_stage(evaluate: Callable, x0: np.ndarray, record: Callable, max_iter:
     Returns
     -------
     ndarray (F, p)
-        Final iterates.
+        The parameters after the last accepted Newton step.
     """
     F, p = x0.shape
     x = x0.copy()

@@ -29,211 +29,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .blocks import Block, BlockStructure
+from .blocks import BlockStructure
+from .mu_newton import newton_stage, softmax_newton_terms
+from .mu_scaling import (ScalarIndex, Scalings, ScalingLayout, build_scalings, hermitian_matrix,
+                         reject_non_finite, safe_eigh, scalar_index, scaled_bound_squared,
+                         scaling_layout, softmax_of_eigenvalues)
 
 #: soft-max sharpness relative to the current λ_max, one BFGS run per entry.
 SHARPNESS = (1e2, 3e3, 1e5, 3e6, 1e8, 1e10)
 #: Newton iterations of the last (polishing) stage, which only trims the last ~1e-8
 POLISH_ITER = 4
-
-
-@dataclass(frozen=True)
-class ScalingLayout:
-    """Where each block's scaling parameters sit in the parameter vector.
-
-    Attributes
-    ----------
-    structure : BlockStructure
-        The block structure.
-    d_slices : tuple of slice
-        Per block, the D parameters (log-scale, or log-diagonal and off-diagonal of
-        the triangular factor of a repeated block). The last block's first D
-        parameter is fixed to zero to remove the scale invariance ``T → cT``.
-    g_slices : tuple of slice or None
-        Per block, the G parameters (real blocks only).
-    size : int
-        Total number of parameters.
-    """
-
-    structure: BlockStructure
-    d_slices: tuple[slice, ...]
-    g_slices: tuple[slice | None, ...]
-    size: int
-
-
-def scaling_layout(structure: BlockStructure) -> ScalingLayout:
-    """Lay out the D and G parameters of ``structure``.
-
-    Parameters
-    ----------
-    structure : BlockStructure
-        The block structure.
-
-    Returns
-    -------
-    ScalingLayout
-        The parameter layout.
-    """
-    pos = 0
-    d_slices: list[slice] = []
-    last = len(structure.blocks) - 1
-    for i, b in enumerate(structure.blocks):
-        k = b.rows
-        count = 1 if b.has_scalar_d else k * k  # k log-diagonals + k(k-1) off-diagonal reals
-        if i == last:
-            count -= 1
-        d_slices.append(slice(pos, pos + count))
-        pos += count
-    g_slices: list[slice | None] = []
-    for b in structure.blocks:
-        if b.is_real:
-            g_slices.append(slice(pos, pos + b.rows * b.rows))
-            pos += b.rows * b.rows
-        else:
-            g_slices.append(None)
-    return ScalingLayout(structure, tuple(d_slices), tuple(g_slices), pos)
-
-
-def _block_factor(params: np.ndarray, b: Block, is_last: bool) -> np.ndarray:
-    """Upper-triangular factor ``T_b`` (..., k, k) of a repeated block's D = T_b^H T_b."""
-    k = b.rows
-    if is_last:  # first log-diagonal fixed at 0
-        params = np.concatenate([np.zeros(params.shape[:-1] + (1,)), params], axis=-1)
-    T = np.zeros(params.shape[:-1] + (k, k), dtype=complex)
-    diag = np.arange(k)
-    T[..., diag, diag] = np.exp(params[..., :k])
-    iu = np.triu_indices(k, 1)
-    n_off = len(iu[0])
-    T[..., iu[0], iu[1]] = params[..., k:k + n_off] + 1j * params[..., k + n_off:k + 2 * n_off]
-    return T
-
-
-def _hermitian_block(params: np.ndarray, k: int) -> np.ndarray:
-    """Hermitian ``k × k`` matrix from k real diagonal and k(k−1) off-diagonal reals."""
-    G = np.zeros(params.shape[:-1] + (k, k), dtype=complex)
-    diag = np.arange(k)
-    G[..., diag, diag] = params[..., :k]
-    iu = np.triu_indices(k, 1)
-    n_off = len(iu[0])
-    upper = params[..., k:k + n_off] + 1j * params[..., k + n_off:k + 2 * n_off]
-    G[..., iu[0], iu[1]] = upper
-    G[..., iu[1], iu[0]] = np.conj(upper)
-    return G
-
-
-@dataclass(frozen=True)
-class Scalings:
-    """Scaling matrices built from a parameter vector.
-
-    Attributes
-    ----------
-    Tl : ndarray (..., n, n)
-        Left factor, ``D_l = Tl^H Tl``.
-    Tr : ndarray (..., m, m)
-        Right factor, ``D_r = Tr^H Tr``.
-    Tr_inv : ndarray (..., m, m)
-        Inverse of ``Tr``.
-    G : ndarray (..., n, m)
-        Scaled G (Ĝ), zero except on real blocks.
-    """
-
-    Tl: np.ndarray
-    Tr: np.ndarray
-    Tr_inv: np.ndarray
-    G: np.ndarray
-
-
-def build_scalings(x: np.ndarray, layout: ScalingLayout) -> Scalings:
-    """Build the scaling matrices from parameters ``x`` (..., size).
-
-    Parameters
-    ----------
-    x : ndarray
-        Parameters, shape ``(..., layout.size)``.
-    layout : ScalingLayout
-        Parameter layout.
-
-    Returns
-    -------
-    Scalings
-        ``Tl, Tr, Tr_inv, G``.
-    """
-    s = layout.structure
-    lead = x.shape[:-1]
-    Tl = np.zeros(lead + (s.n, s.n), dtype=complex)
-    Tr = np.zeros(lead + (s.m, s.m), dtype=complex)
-    Tr_inv = np.zeros(lead + (s.m, s.m), dtype=complex)
-    G = np.zeros(lead + (s.n, s.m), dtype=complex)
-    last = len(s.blocks) - 1
-    for i, b in enumerate(s.blocks):
-        p = x[..., layout.d_slices[i]]
-        if b.has_scalar_d:
-            logd = p[..., 0] if i != last else np.zeros(lead)
-            d = np.exp(logd)[..., None]
-            li = np.arange(b.col_start, b.col_start + b.cols)
-            ri = np.arange(b.row_start, b.row_start + b.rows)
-            Tl[..., li, li] = d
-            Tr[..., ri, ri] = d
-            Tr_inv[..., ri, ri] = 1.0 / d
-        else:
-            Tb = _block_factor(p, b, i == last)
-            Tl[..., b.col_slice, b.col_slice] = Tb
-            Tr[..., b.row_slice, b.row_slice] = Tb
-            Tr_inv[..., b.row_slice, b.row_slice] = np.linalg.inv(Tb)
-        gs = layout.g_slices[i]
-        if gs is not None:
-            G[..., b.col_slice, b.row_slice] = _hermitian_block(x[..., gs], b.rows)
-    return Scalings(Tl, Tr, Tr_inv, G)
-
-
-def _hermitian_matrix(Mt: np.ndarray, G: np.ndarray) -> np.ndarray:
-    """``H = M̃^H M̃ + j(Ĝ^H M̃ − M̃^H Ĝ)``, Hermitian (..., m, m)."""
-    MtH = np.conj(np.swapaxes(Mt, -1, -2))
-    GH = np.conj(np.swapaxes(G, -1, -2))
-    X = GH @ Mt
-    H = MtH @ Mt + 1j * (X - np.conj(np.swapaxes(X, -1, -2)))
-    return 0.5 * (H + np.conj(np.swapaxes(H, -1, -2)))
-
-
-def scaled_bound_squared(M: np.ndarray, x: np.ndarray, layout: ScalingLayout) -> np.ndarray:
-    """``λ_max(H)`` for parameters ``x``: the squared upper bound they certify.
-
-    Parameters
-    ----------
-    M : ndarray (..., n, m)
-        The matrices.
-    x : ndarray (..., size)
-        Scaling parameters.
-    layout : ScalingLayout
-        Parameter layout.
-
-    Returns
-    -------
-    ndarray (...,)
-        ``λ_max`` (may be negative when μ = 0 is certified).
-    """
-    sc = build_scalings(x, layout)
-    Mt = sc.Tl @ M @ sc.Tr_inv
-    return np.linalg.eigvalsh(_hermitian_matrix(Mt, sc.G))[..., -1]
-
-
-def _safe_eigh(H: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``eigh`` of a stack, with non-finite matrices (overflowed trial steps) flagged."""
-    bad = ~np.all(np.isfinite(H), axis=(1, 2))
-    if bad.any():
-        H = np.where(bad[:, None, None], np.eye(H.shape[1]), H)
-    lam, V = np.linalg.eigh(H)
-    return lam, V, bad
-
-
-def _reject(bad: np.ndarray, f: np.ndarray, grad: np.ndarray, lam: np.ndarray
-            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Mark flagged evaluations as infinitely bad so the line search backtracks."""
-    if bad.any():
-        f = np.where(bad, np.inf, f)
-        lam = np.where(bad, np.inf, lam)
-        grad = np.where(bad[:, None], 0.0, grad)
-    return f, grad, lam
 
 
 def _softmax_value_and_gradient(M: np.ndarray, x: np.ndarray, layout: ScalingLayout,
@@ -247,26 +52,61 @@ def _softmax_value_and_gradient(M: np.ndarray, x: np.ndarray, layout: ScalingLay
     ``z = (M̃ − jĜ) v`` (first-order eigenvalue perturbation of H).
     The G parameters enter as ``x_G · g_scale`` so that they are O(1).
 
+    Parameters
+    ----------
+    M : ndarray (F, n, m)
+        Matrices.
+    x : ndarray (F, size)
+        Scaling parameters, G entries in units of ``g_scale``.
+    layout : ScalingLayout
+        Parameter layout.
+    sharpness : ndarray (F,)
+        Absolute soft-max sharpness t.
+    g_scale : ndarray (F,)
+        Units of the G parameters.
+
     Returns
     -------
     f, grad, lam_max
         Soft-max value (F,), gradient (F, size), exact λ_max (F,).
     """
-    s = layout.structure
     xs = x.copy()
     for gs in layout.g_slices:
         if gs is not None:
             xs[:, gs] *= g_scale[:, None]
     sc = build_scalings(xs, layout)
     Mt = sc.Tl @ M @ sc.Tr_inv
-    lam, V, bad = _safe_eigh(_hermitian_matrix(Mt, sc.G))
-    lam_max = lam[:, -1]
-    t = sharpness[:, None]
-    w = np.exp(t * (lam - lam_max[:, None]))
-    wsum = w.sum(axis=1)
-    f = lam_max + np.log(wsum) / sharpness
-    p = w / wsum[:, None]
+    lam, V, bad = safe_eigh(hermitian_matrix(Mt, sc.G))
+    f, p, lam_max = softmax_of_eigenvalues(lam, sharpness)
+    grad = _matrix_d_gradient(Mt, V, p, sc, layout, g_scale)
+    return reject_non_finite(bad, f, grad, lam_max)
 
+
+def _matrix_d_gradient(Mt: np.ndarray, V: np.ndarray, p: np.ndarray, sc: Scalings,
+                       layout: ScalingLayout, g_scale: np.ndarray) -> np.ndarray:
+    """Gradient of the soft-max over the layout's parameters, from the eigenvectors of H.
+
+    Parameters
+    ----------
+    Mt : ndarray (F, n, m)
+        ``M̃ = T_l M T_r^{-1}``.
+    V : ndarray (F, m, m)
+        The eigenvectors of H as columns.
+    p : ndarray (F, m)
+        The weights ``∂f/∂λ_i``.
+    sc : Scalings
+        The scalings at the evaluation point (G in absolute units).
+    layout : ScalingLayout
+        Parameter layout.
+    g_scale : ndarray (F,)
+        Units of the G parameters.
+
+    Returns
+    -------
+    ndarray (F, layout.size)
+        ``Σ p_i ∇λ_i``.
+    """
+    s = layout.structure
     U = Mt @ V
     Z = U - 1j * (sc.G @ V)
     Y = np.conj(np.swapaxes(Mt, -1, -2)) @ Z
@@ -275,7 +115,7 @@ def _softmax_value_and_gradient(M: np.ndarray, x: np.ndarray, layout: ScalingLay
     Ar = Vp @ np.conj(np.swapaxes(Y, -1, -2))                    # m × m: Σ p v y^H
     Q = Vp @ np.conj(np.swapaxes(U, -1, -2))                     # m × n: Σ p v u^H
 
-    grad = np.zeros_like(x)
+    grad = np.zeros((Mt.shape[0], layout.size))
     last = len(s.blocks) - 1
     for i, b in enumerate(s.blocks):
         ds = layout.d_slices[i]
@@ -306,120 +146,49 @@ def _softmax_value_and_gradient(M: np.ndarray, x: np.ndarray, layout: ScalingLay
             g_sym = 2.0 * (Qb[:, iu[1], iu[0]] + Qb[:, iu[0], iu[1]]).imag
             g_asym = 2.0 * (Qb[:, iu[1], iu[0]] - Qb[:, iu[0], iu[1]]).real
             grad[:, gs] = np.concatenate([g_diag, g_sym, g_asym], axis=1) * g_scale[:, None]
-    return _reject(bad, f, grad, lam_max)
+    return grad
 
 
-@dataclass(frozen=True)
-class _ScalarIndex:
-    """Index vectors for structures whose D scalings are all scalars (fast path)."""
 
-    left_block: np.ndarray    # (n,) block of each row of M
-    right_block: np.ndarray   # (m,) block of each column of M
-    left_onehot: np.ndarray   # (n, nb)
-    right_onehot: np.ndarray  # (m, nb)
-    g_rows: np.ndarray        # (n_real,) n-space index of each real 1×1 block
-    g_cols: np.ndarray        # (n_real,) m-space index of each real 1×1 block
-    n_blocks: int
-
-
-def scalar_index(layout: ScalingLayout) -> _ScalarIndex | None:
-    """Fast-path index vectors, or None if some block needs a matrix D or G.
-
-    Parameters
-    ----------
-    layout : ScalingLayout
-        Parameter layout.
-
-    Returns
-    -------
-    _ScalarIndex or None
-        Index vectors when every block has a scalar D and every real block is 1×1.
-    """
-    s = layout.structure
-    if not all(b.has_scalar_d for b in s.blocks):
-        return None
-    nb = len(s.blocks)
-    left = np.empty(s.n, dtype=int)
-    right = np.empty(s.m, dtype=int)
-    for i, b in enumerate(s.blocks):
-        left[b.col_slice] = i
-        right[b.row_slice] = i
-    real = [b for b in s.blocks if b.is_real]
-    return _ScalarIndex(left, right, np.eye(nb)[left], np.eye(nb)[right],
-                        np.array([b.col_start for b in real], dtype=int),
-                        np.array([b.row_start for b in real], dtype=int), nb)
-
-
-def _softmax_scalar(M: np.ndarray, x: np.ndarray, si: _ScalarIndex, sharpness: np.ndarray,
-                    g_scale: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Same as :func:`_softmax_value_and_gradient` for scalar-D structures, loop-free.
-
-    Parameter order (see :func:`scaling_layout`): ``nb − 1`` log-d values, then one g
-    per real block.
-    """
-    F = x.shape[0]
-    nb = si.n_blocks
-    logd = np.zeros((F, nb))
-    logd[:, :nb - 1] = x[:, :nb - 1]
-    d = np.exp(logd)
-    tl = d[:, si.left_block]
-    tr = d[:, si.right_block]
-    Mt = M * (tl[:, :, None] / tr[:, None, :])
-    MtH = np.conj(np.swapaxes(Mt, 1, 2))
-    H = MtH @ Mt
-    g = x[:, nb - 1:] * g_scale[:, None]
-    if g.shape[1]:
-        X = np.zeros_like(H)
-        X[:, si.g_cols, :] = g[:, :, None] * Mt[:, si.g_rows, :]   # Ĝ^H M̃
-        H = H + 1j * (X - np.conj(np.swapaxes(X, 1, 2)))
-    lam, V, bad = _safe_eigh(H)
-    lam_max = lam[:, -1]
-    w = np.exp(sharpness[:, None] * (lam - lam_max[:, None]))
-    wsum = w.sum(axis=1)
-    f = lam_max + np.log(wsum) / sharpness
-    p = w / wsum[:, None]
-    U = Mt @ V
-    Z = U.copy()
-    if g.shape[1]:
-        Z[:, si.g_rows, :] -= 1j * g[:, :, None] * V[:, si.g_cols, :]   # z = (M̃ − jĜ) v
-    Y = MtH @ Z
-    diag_l = np.einsum("fik,fk->fi", (U * np.conj(Z)).real, p)
-    diag_r = np.einsum("fik,fk->fi", (V * np.conj(Y)).real, p)
-    grad = np.empty_like(x)
-    grad[:, :nb - 1] = 2.0 * (diag_l @ si.left_onehot - diag_r @ si.right_onehot)[:, :nb - 1]
-    if g.shape[1]:
-        q = np.einsum("fik,fk->fi", (V[:, si.g_cols, :] * np.conj(U[:, si.g_rows, :])).imag, p)
-        grad[:, nb - 1:] = 2.0 * q * g_scale[:, None]
-    return _reject(bad, f, grad, lam_max)
-
-
-def osborne_start(M: np.ndarray, layout: ScalingLayout, sweeps: int = 8) -> np.ndarray:
-    """Initial log-D scalings balancing the block norms of ``M`` (Osborne 1960).
-
-    Minimises ``Σ_ij (d_i/d_j)² ‖M_ij‖_F²`` over the block scalars by Gauss–Seidel
-    sweeps, a cheap proxy for ``min σ̄(D M D^{-1})``. G starts at zero.
+def _block_energies(M: np.ndarray, structure: BlockStructure) -> np.ndarray:
+    """``‖M_ij‖_F²`` of every block pair (i: output blocks, j: input blocks).
 
     Parameters
     ----------
     M : ndarray (F, n, m)
-        The matrices.
-    layout : ScalingLayout
-        Parameter layout.
+        The stack of matrices.
+    structure : BlockStructure
+        Whose blocks partition the rows and columns of ``M``.
+
+    Returns
+    -------
+    ndarray (F, n_blocks, n_blocks)
+        Squared Frobenius norms of the blocks of ``M``.
+    """
+    nb = len(structure.blocks)
+    N2 = np.empty((M.shape[0], nb, nb))
+    for i, bi in enumerate(structure.blocks):
+        for j, bj in enumerate(structure.blocks):
+            N2[:, i, j] = np.sum(np.abs(M[:, bi.col_slice, bj.row_slice]) ** 2, axis=(1, 2))
+    return N2
+
+
+def _osborne_log_d(N2: np.ndarray, sweeps: int) -> np.ndarray:
+    """Gauss–Seidel sweeps of Osborne balancing on the block energies ``N2``.
+
+    Parameters
+    ----------
+    N2 : ndarray (F, nb, nb)
+        Block energies (:func:`_block_energies`).
     sweeps : int
         Number of sweeps.
 
     Returns
     -------
-    ndarray (F, size)
-        Initial parameters.
+    ndarray (F, nb)
+        Log-scalings, the last block's fixed at 0, clipped to ±30.
     """
-    s = layout.structure
-    nb = len(s.blocks)
-    F = M.shape[0]
-    N2 = np.empty((F, nb, nb))
-    for i, bi in enumerate(s.blocks):
-        for j, bj in enumerate(s.blocks):
-            N2[:, i, j] = np.sum(np.abs(M[:, bi.col_slice, bj.row_slice]) ** 2, axis=(1, 2))
+    F, nb, _ = N2.shape
     tiny = 1e-300 + 1e-30 * N2.max(axis=(1, 2), initial=0.0)[:, None]
     logd = np.zeros((F, nb))
     off = ~np.eye(nb, dtype=bool)
@@ -431,13 +200,36 @@ def osborne_start(M: np.ndarray, layout: ScalingLayout, sweeps: int = 8) -> np.n
             logd[:, i] = 0.25 * (np.log(num + tiny[:, 0]) - np.log(den + tiny[:, 0]))
         logd -= logd[:, -1:]
         np.clip(logd, -30.0, 30.0, out=logd)
-    x = np.zeros((F, layout.size))
-    for i, b in enumerate(s.blocks):
+    return logd
+
+
+def osborne_start(M: np.ndarray, layout: ScalingLayout, sweeps: int = 8) -> np.ndarray:
+    """Initial log-D scalings balancing the block norms of ``M`` (Osborne 1960).
+
+    Minimises ``Σ_ij (d_i/d_j)² ‖M_ij‖_F²`` over the block scalars by Gauss–Seidel
+    sweeps, a cheap proxy for ``min σ̄(D M D^{-1})``. G starts at zero, and so do the
+    off-diagonal entries of the triangular factors of repeated blocks.
+
+    Parameters
+    ----------
+    M : ndarray (F, n, m)
+        The matrices to balance.
+    layout : ScalingLayout
+        Where the D parameters sit.
+    sweeps : int
+        Number of sweeps.
+
+    Returns
+    -------
+    ndarray (F, size)
+        Initial parameters.
+    """
+    s = layout.structure
+    logd = _osborne_log_d(_block_energies(M, s), sweeps)
+    x = np.zeros((M.shape[0], layout.size))
+    # the last block's d is the fixed reference 1 (its free log-diagonals stay 0)
+    for i, b in enumerate(s.blocks[:-1]):
         ds = layout.d_slices[i]
-        if i == nb - 1:
-            if not b.has_scalar_d:  # remaining log-diagonals of the last block follow its d (0)
-                x[:, ds.start:ds.start + b.rows - 1] = 0.0
-            continue
         if b.has_scalar_d:
             x[:, ds.start] = logd[:, i]
         else:
@@ -446,9 +238,112 @@ def osborne_start(M: np.ndarray, layout: ScalingLayout, sweeps: int = 8) -> np.n
 
 
 Evaluator = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
+Recorder = Callable[[np.ndarray, np.ndarray, np.ndarray], None]
 
 
-def _bfgs_stage(evaluate: Evaluator, x0: np.ndarray, Hinv: np.ndarray, record: Callable,
+def _quasi_newton_direction(Hinv: np.ndarray, g: np.ndarray, ia: np.ndarray
+                            ) -> tuple[np.ndarray, np.ndarray]:
+    """BFGS direction ``−H⁻¹ g`` of the rows ``ia``, steepest descent where it is not downhill.
+
+    Parameters
+    ----------
+    Hinv : ndarray (F, p, p)
+        Inverse-Hessian approximations; rows that fall back to steepest descent are
+        reset to the identity in place.
+    g : ndarray (F, p)
+        Gradients.
+    ia : ndarray of int
+        Rows still iterating.
+
+    Returns
+    -------
+    d, slope
+        Directions (len(ia), p) and directional derivatives ``d·g`` (len(ia),).
+    """
+    p = g.shape[1]
+    d = -np.einsum("fij,fj->fi", Hinv[ia], g[ia])
+    slope = np.einsum("fi,fi->f", d, g[ia])
+    bad = slope >= 0.0
+    if bad.any():
+        Hinv[ia[bad]] = np.eye(p)
+        d[bad] = -g[ia[bad]]
+        slope[bad] = -np.einsum("fi,fi->f", g[ia[bad]], g[ia[bad]])
+    return d, slope
+
+
+def _armijo_backtrack(evaluate: Evaluator, record: Recorder, x: np.ndarray, f: np.ndarray,
+                      g: np.ndarray, ia: np.ndarray, d: np.ndarray, slope: np.ndarray
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Batched Armijo backtracking (factor 0.3, at most 30 trials) along ``d``.
+
+    Parameters
+    ----------
+    evaluate : callable
+        ``evaluate(rows, x) -> (f, grad, lam_max)``.
+    record : callable
+        ``record(rows, lam_max, x)`` on every evaluation.
+    x, f, g : ndarray
+        Current iterates (F, p), values (F,) and gradients (F, p).
+    ia : ndarray of int
+        Rows searched.
+    d, slope : ndarray
+        Directions (len(ia), p) and their slopes (len(ia),).
+
+    Returns
+    -------
+    step, f_new, g_new, accepted
+        Final step lengths, the values and gradients there, and which rows found a
+        sufficient decrease.
+    """
+    # cap trial steps at e^5 in any scaling so the first trial cannot overflow
+    step = np.minimum(1.0, 5.0 / np.maximum(np.abs(d).max(axis=1), 1e-300))
+    accepted = np.zeros(ia.size, dtype=bool)
+    f_new = f[ia].copy()
+    g_new = g[ia].copy()
+    for _ls in range(30):
+        todo = np.flatnonzero(~accepted)
+        if todo.size == 0:
+            break
+        it = ia[todo]
+        xt = x[it] + step[todo, None] * d[todo]
+        ft, gt, lt = evaluate(it, xt)
+        record(it, lt, xt)
+        ok = np.isfinite(ft) & (ft <= f[it] + 1e-4 * step[todo] * slope[todo])
+        accepted[todo[ok]] = True
+        f_new[todo[ok]] = ft[ok]
+        g_new[todo[ok]] = gt[ok]
+        step[todo[~ok]] *= 0.3
+    return step, f_new, g_new, accepted
+
+
+def _bfgs_update(Hinv: np.ndarray, rows: np.ndarray, s_vec: np.ndarray, y_vec: np.ndarray
+                 ) -> None:
+    """BFGS update of the inverse Hessians of ``rows`` in place (skipped where s·y ≤ 0).
+
+    Parameters
+    ----------
+    Hinv : ndarray (F, p, p)
+        Inverse-Hessian approximations.
+    rows : ndarray of int
+        Rows that took a step.
+    s_vec, y_vec : ndarray (len(rows), p)
+        Steps and gradient changes.
+    """
+    sy = np.einsum("fi,fi->f", s_vec, y_vec)
+    upd = sy > 1e-12 * np.sqrt(np.einsum("fi,fi->f", s_vec, s_vec) *
+                               np.einsum("fi,fi->f", y_vec, y_vec))
+    if upd.any():
+        Hu = Hinv[rows[upd]]
+        su, yu, rho = s_vec[upd], y_vec[upd], 1.0 / sy[upd]
+        Hy = np.einsum("fij,fj->fi", Hu, yu)
+        yHy = np.einsum("fi,fi->f", yu, Hy)
+        Hu = (Hu - rho[:, None, None] * (np.einsum("fi,fj->fij", Hy, su) +
+                                         np.einsum("fi,fj->fij", su, Hy))
+              + ((rho ** 2 * yHy + rho)[:, None, None]) * np.einsum("fi,fj->fij", su, su))
+        Hinv[rows[upd]] = Hu
+
+
+def _bfgs_stage(evaluate: Evaluator, x0: np.ndarray, Hinv: np.ndarray, record: Recorder,
                 max_iter: int, rtol: float) -> np.ndarray:
     """One batched BFGS minimisation of the soft-max at fixed sharpness.
 
@@ -467,15 +362,17 @@ def _bfgs_stage(evaluate: Evaluator, x0: np.ndarray, Hinv: np.ndarray, record: C
         Inverse-Hessian approximations, updated in place.
     record : callable
         ``record(rows, lam_max, x)``: called on every evaluation (keeps the best).
-    max_iter, rtol
-        Iteration cap and stopping tolerance.
+    max_iter : int
+        Iteration cap.
+    rtol : float
+        A matrix stops after two successive steps with a relative gain below it.
 
     Returns
     -------
     ndarray (F, p)
-        Final iterates.
+        The last BFGS iterates.
     """
-    F, p = x0.shape
+    F = x0.shape[0]
     x = x0.copy()
     rows_all = np.arange(F)
     f, g, lam = evaluate(rows_all, x)
@@ -486,48 +383,13 @@ def _bfgs_stage(evaluate: Evaluator, x0: np.ndarray, Hinv: np.ndarray, record: C
         ia = np.flatnonzero(active)
         if ia.size == 0:
             break
-        d = -np.einsum("fij,fj->fi", Hinv[ia], g[ia])
-        slope = np.einsum("fi,fi->f", d, g[ia])
-        bad = slope >= 0.0
-        if bad.any():  # not a descent direction: restart from steepest descent
-            Hinv[ia[bad]] = np.eye(p)
-            d[bad] = -g[ia[bad]]
-            slope[bad] = -np.einsum("fi,fi->f", g[ia[bad]], g[ia[bad]])
-        # cap trial steps at e^5 in any scaling so the first trial cannot overflow
-        step = np.minimum(1.0, 5.0 / np.maximum(np.abs(d).max(axis=1), 1e-300))
-        accepted = np.zeros(ia.size, dtype=bool)
-        f_new = f[ia].copy()
-        g_new = g[ia].copy()
-        for _ls in range(30):
-            todo = np.flatnonzero(~accepted)
-            if todo.size == 0:
-                break
-            it = ia[todo]
-            xt = x[it] + step[todo, None] * d[todo]
-            ft, gt, lt = evaluate(it, xt)
-            record(it, lt, xt)
-            ok = np.isfinite(ft) & (ft <= f[it] + 1e-4 * step[todo] * slope[todo])
-            accepted[todo[ok]] = True
-            f_new[todo[ok]] = ft[ok]
-            g_new[todo[ok]] = gt[ok]
-            step[todo[~ok]] *= 0.3
+        d, slope = _quasi_newton_direction(Hinv, g, ia)
+        step, f_new, g_new, accepted = _armijo_backtrack(evaluate, record, x, f, g, ia, d, slope)
         # a line search that cannot decrease the smoothed value means convergence
         active[ia[~accepted]] = False
         io = ia[accepted]
         s_vec = step[accepted, None] * d[accepted]
-        y_vec = g_new[accepted] - g[io]
-        sy = np.einsum("fi,fi->f", s_vec, y_vec)
-        upd = sy > 1e-12 * np.sqrt(np.einsum("fi,fi->f", s_vec, s_vec) *
-                                   np.einsum("fi,fi->f", y_vec, y_vec))
-        if upd.any():
-            Hu = Hinv[io[upd]]
-            su, yu, rho = s_vec[upd], y_vec[upd], 1.0 / sy[upd]
-            Hy = np.einsum("fij,fj->fi", Hu, yu)
-            yHy = np.einsum("fi,fi->f", yu, Hy)
-            Hu = (Hu - rho[:, None, None] * (np.einsum("fi,fj->fij", Hy, su) +
-                                             np.einsum("fi,fj->fij", su, Hy))
-                  + ((rho ** 2 * yHy + rho)[:, None, None]) * np.einsum("fi,fj->fij", su, su))
-            Hinv[io[upd]] = Hu
+        _bfgs_update(Hinv, io, s_vec, g_new[accepted] - g[io])
         gain = (f[io] - f_new[accepted]) / np.maximum(np.abs(f[io]), 1e-300)
         x[io] = x[io] + s_vec
         f[io] = f_new[accepted]
@@ -541,7 +403,7 @@ def _bfgs_stage(evaluate: Evaluator, x0: np.ndarray, Hinv: np.ndarray, record: C
 class UpperBound:
     """Upper bound of μ with its certificate.
 
-    Attributes
+    Parameters
     ----------
     value : ndarray (F,)
         The bound β = sqrt(max(λ_max(H), 0)).
@@ -554,6 +416,194 @@ class UpperBound:
     value: np.ndarray
     x: np.ndarray
     scalings: Scalings
+
+
+@dataclass(frozen=True)
+class _Incumbent:
+    """The best certified ``λ_max`` met so far per matrix and its parameters.
+
+    The arrays are updated in place by :meth:`offer` (every iterate is a valid bound).
+    """
+
+    lam: np.ndarray
+    x: np.ndarray
+
+    def offer(self, rows: np.ndarray, lam: np.ndarray, x_abs: np.ndarray) -> None:
+        """Keep ``(lam, x_abs)`` of the matrices ``rows`` where ``lam`` is better.
+
+        Parameters
+        ----------
+        rows : ndarray of int
+            Matrix indices.
+        lam : ndarray
+            Their ``λ_max``.
+        x_abs : ndarray
+            Their parameters, G entries in absolute units.
+        """
+        better = lam < self.lam[rows]
+        self.lam[rows[better]] = lam[better]
+        self.x[rows[better]] = x_abs[better]
+
+
+@dataclass(frozen=True)
+class _Stage:
+    """One continuation stage: its live matrices, sharpness and units of G.
+
+    Parameters
+    ----------
+    M : ndarray (L, n, m)
+        The live matrices (those whose bound is not yet 0).
+    live : ndarray of int (L,)
+        Their indices in the whole stack.
+    sharpness : ndarray (L,)
+        Absolute soft-max sharpness.
+    g_scale : ndarray (L,)
+        Units of the G parameters (G is optimised in units of sqrt(λ), so that all
+        parameters are O(1)).
+    g_mask : ndarray of bool (size,)
+        Which parameters are G entries.
+    best : _Incumbent
+        Where every evaluated bound is offered.
+    """
+
+    M: np.ndarray
+    live: np.ndarray
+    sharpness: np.ndarray
+    g_scale: np.ndarray
+    g_mask: np.ndarray
+    best: _Incumbent
+
+    def start(self) -> np.ndarray:
+        """The incumbent parameters of the live matrices, G in stage units.
+
+        Returns
+        -------
+        ndarray (L, size)
+            Starting point of the stage.
+        """
+        xs = self.best.x[self.live].copy()
+        xs[:, self.g_mask] /= self.g_scale[:, None]
+        return xs
+
+    def record(self, rows: np.ndarray, lam: np.ndarray, xs: np.ndarray) -> None:
+        """Offer evaluated bounds (parameters in stage units) to the incumbent.
+
+        Parameters
+        ----------
+        rows : ndarray of int
+            Indices among the live matrices.
+        lam : ndarray
+            Their ``λ_max``.
+        xs : ndarray
+            Their parameters, G in stage units.
+        """
+        x_abs = xs.copy()
+        x_abs[:, self.g_mask] *= self.g_scale[rows, None]
+        self.best.offer(self.live[rows], lam, x_abs)
+
+
+def _start_point(M: np.ndarray, layout: ScalingLayout, x0: np.ndarray | None
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """The Osborne start, or the warm start ``x0`` per matrix where it certifies less.
+
+    Parameters
+    ----------
+    M : ndarray (F, n, m)
+        The stack the bound is computed for.
+    layout : ScalingLayout
+        Where the D and G parameters sit.
+    x0 : ndarray (F, size) or None
+        Warm start.
+
+    Returns
+    -------
+    x, lam
+        Starting parameters and the squared bounds they certify.
+    """
+    x = osborne_start(M, layout)
+    lam0 = scaled_bound_squared(M, x, layout)
+    if x0 is not None:
+        lam_w = scaled_bound_squared(M, x0, layout)
+        use = lam_w < lam0
+        x[use] = x0[use]
+        lam0 = np.where(use, lam_w, lam0)
+    return x, lam0
+
+
+def _g_mask(layout: ScalingLayout) -> np.ndarray:
+    """Boolean mask of the G parameters in the layout.
+
+    Parameters
+    ----------
+    layout : ScalingLayout
+        Where the D and G parameters sit.
+
+    Returns
+    -------
+    ndarray of bool (size,)
+        True at G entries.
+    """
+    g_mask = np.zeros(layout.size, dtype=bool)
+    for gs in layout.g_slices:
+        if gs is not None:
+            g_mask[gs] = True
+    return g_mask
+
+
+def _newton_run(stage: _Stage, si: ScalarIndex, iterations: int, rtol: float) -> None:
+    """One Newton stage on a scalar-D structure (G parameters as ``arcsinh``).
+
+    Parameters
+    ----------
+    stage : _Stage
+        The stage.
+    si : ScalarIndex
+        Index vectors of the structure.
+    iterations : int
+        Newton iteration cap.
+    rtol : float
+        Stopping tolerance (relative decrease).
+    """
+    def evaluate(rows: np.ndarray, ys: np.ndarray, hessian: bool
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
+        return softmax_newton_terms(stage.M[rows], ys, si, stage.sharpness[rows],
+                                    stage.g_scale[rows], hessian)
+
+    def record(rows: np.ndarray, lam: np.ndarray, ys: np.ndarray) -> None:
+        xs = ys.copy()
+        xs[:, stage.g_mask] = np.sinh(xs[:, stage.g_mask])
+        stage.record(rows, lam, xs)
+
+    ys = stage.start()
+    ys[:, stage.g_mask] = np.arcsinh(ys[:, stage.g_mask])   # Newton works on g = s·sinh(y)
+    newton_stage(evaluate, ys, record, iterations, rtol=rtol)
+
+
+def _bfgs_run(stage: _Stage, layout: ScalingLayout, Hinv: np.ndarray, max_iter: int,
+              rtol: float) -> None:
+    """One BFGS stage on a structure with matrix D scalings.
+
+    Parameters
+    ----------
+    stage : _Stage
+        The stage.
+    layout : ScalingLayout
+        Parameter layout.
+    Hinv : ndarray (F, size, size)
+        Inverse-Hessian approximations of the whole stack, carried between stages
+        (the live rows are updated in place).
+    max_iter : int
+        Iteration cap.
+    rtol : float
+        Stopping tolerance (relative decrease).
+    """
+    def evaluate(rows: np.ndarray, xs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return _softmax_value_and_gradient(stage.M[rows], xs, layout, stage.sharpness[rows],
+                                           stage.g_scale[rows])
+
+    H_live = Hinv[stage.live]
+    _bfgs_stage(evaluate, stage.start(), H_live, stage.record, max_iter, rtol=rtol)
+    Hinv[stage.live] = H_live
 
 
 def mu_upper_bound(M: np.ndarray, structure: BlockStructure, *, x0: np.ndarray | None = None,
@@ -587,66 +637,22 @@ def mu_upper_bound(M: np.ndarray, structure: BlockStructure, *, x0: np.ndarray |
     """
     layout = scaling_layout(structure)
     si = scalar_index(layout)
-    x = osborne_start(M, layout)
-    lam0 = scaled_bound_squared(M, x, layout)
-    if x0 is not None:
-        lam_w = scaled_bound_squared(M, x0, layout)
-        use = lam_w < lam0
-        x[use] = x0[use]
-        lam0 = np.where(use, lam_w, lam0)
-    best_lam = lam0.copy()
-    best_x = x.copy()
+    x, lam0 = _start_point(M, layout, x0)
+    best = _Incumbent(lam0.copy(), x.copy())
     scale_ref = np.maximum(np.abs(lam0), 1e-300)
-    g_mask = np.zeros(layout.size, dtype=bool)
-    for gs in layout.g_slices:
-        if gs is not None:
-            g_mask[gs] = True
+    g_mask = _g_mask(layout)
     Hinv = np.broadcast_to(np.eye(layout.size), (M.shape[0], layout.size, layout.size)).copy()
     g_ref = np.sqrt(np.maximum(lam0, 1e-14 * scale_ref))
     for t_rel in sharpness if layout.size > 0 else ():
-        live = np.flatnonzero(best_lam > 1e-14 * scale_ref)  # λ ≤ 0 already certifies μ = 0
+        live = np.flatnonzero(best.lam > 1e-14 * scale_ref)  # λ ≤ 0 already certifies μ = 0
         if live.size == 0:
             break
-        c = best_lam[live]
-        g_scale = g_ref[live]   # G optimised in units of sqrt(λ) so all parameters are O(1)
-        sharp = t_rel / c
-        Ml = M[live]
-
-        def evaluate(rows: np.ndarray, xs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-            if si is not None:
-                return _softmax_scalar(Ml[rows], xs, si, sharp[rows], g_scale[rows])
-            return _softmax_value_and_gradient(Ml[rows], xs, layout, sharp[rows], g_scale[rows])
-
-        def record(rows: np.ndarray, lam: np.ndarray, xs: np.ndarray) -> None:
-            glob = live[rows]
-            better = lam < best_lam[glob]
-            xa = xs[better].copy()
-            xa[:, g_mask] *= g_scale[rows[better], None]
-            best_lam[glob[better]] = lam[better]
-            best_x[glob[better]] = xa
-
-        xs = best_x[live].copy()
-        xs[:, g_mask] /= g_scale[:, None]
+        stage = _Stage(M[live], live, t_rel / best.lam[live], g_ref[live], g_mask, best)
         if si is not None:
-            from .mu_newton import newton_stage, softmax_newton_terms
-
-            def evaluate_newton(rows: np.ndarray, xs: np.ndarray, hessian: bool
-                                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
-                return softmax_newton_terms(Ml[rows], xs, si, sharp[rows], g_scale[rows], hessian)
-
-            def record_newton(rows: np.ndarray, lam: np.ndarray, xs: np.ndarray) -> None:
-                xl = xs.copy()
-                xl[:, g_mask] = np.sinh(xl[:, g_mask])
-                record(rows, lam, xl)
-
-            xs[:, g_mask] = np.arcsinh(xs[:, g_mask])
             last_stage = t_rel == sharpness[-1] and len(sharpness) > 1
-            newton_stage(evaluate_newton, xs, record_newton,
-                         POLISH_ITER if last_stage else newton_iter, rtol=1e-3 / t_rel)
+            _newton_run(stage, si, POLISH_ITER if last_stage else newton_iter, 1e-3 / t_rel)
         else:
-            H_live = Hinv[live]
-            _bfgs_stage(evaluate, xs, H_live, record, max_iter, rtol=0.03 / t_rel)
-            Hinv[live] = H_live
-    lam = scaled_bound_squared(M, best_x, layout)
+            _bfgs_run(stage, layout, Hinv, max_iter, 0.03 / t_rel)
+    lam = scaled_bound_squared(M, best.x, layout)
     value = np.sqrt(np.maximum(lam, 0.0))
-    return UpperBound(value=value, x=best_x, scalings=build_scalings(best_x, layout))
+    return UpperBound(value=value, x=best.x, scalings=build_scalings(best.x, layout))

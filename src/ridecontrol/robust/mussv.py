@@ -20,6 +20,7 @@
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -29,9 +30,12 @@ from ..errors import InputError
 from .blocks import BlockStructure, check_matrix, parse_blocks
 from .mu_lower import (LowerBound, complex_power_lower, mixed_lower, real_lower, structured_norm,
                        svd_start)
-from .mu_upper import Scalings, mu_upper_bound
+from .mu_scaling import Scalings
+from .mu_upper import mu_upper_bound
 
 __all__ = ["MuResult", "mussv"]
+
+logger = logging.getLogger(__name__)
 
 #: continuation of the ``fast`` upper bound: sharpness stages and Newton iterations per stage
 FAST_SHARPNESS: tuple[float, ...] = (1e2, 1e4, 1e6, 1e8)
@@ -45,7 +49,7 @@ _DET_TOL = 1e-7
 class MuResult:
     """Bounds of μ over a stack of matrices, with their certificates.
 
-    Attributes
+    Parameters
     ----------
     upper : ndarray (...,)
         Upper bound β.
@@ -143,6 +147,12 @@ def _verify_lower(M: np.ndarray, lb: LowerBound, structure: BlockStructure) -> L
 
 def _lower_bound(M: np.ndarray, structure: BlockStructure, upper: np.ndarray,
                  sc: Scalings) -> LowerBound:
+    """Lower bound by the search that suits the structure (complex, mixed or real).
+
+    The complex power iteration starts from the top singular vectors of ``M`` and of
+    the D-scaled ``M̃`` of the upper bound's certificate; for real blocks its result
+    seeds the real directions of the mixed or real search.
+    """
     Mt = sc.Tl @ M @ sc.Tr_inv
     starts = [svd_start(M, structure), svd_start(Mt, structure)]
     cplx = complex_power_lower(M, structure, starts=starts)
@@ -212,10 +222,7 @@ def mussv(M: np.ndarray, blocks: Sequence[Sequence[int]] | np.ndarray, *,
     # μ(cM) = |c| μ(M): solve for M/c with c a power of two near max|M| (exact scaling, so the
     # bounds hold from 1e-300 to 1e300), then scale the bounds back.
     Af, scale = _normalised(A.reshape((-1, structure.n, structure.m)))
-    x0 = None
-    if warm_start is not None and warm_start.scaling_params.shape[:-1] == lead \
-            and warm_start.structure == structure:
-        x0 = warm_start.scaling_params.reshape((Af.shape[0], -1))
+    x0 = _warm_params(warm_start, structure, lead)
     ub = (mu_upper_bound(Af, structure, x0=x0, newton_iter=FAST_NEWTON_ITER, sharpness=FAST_SHARPNESS) if fast
           else mu_upper_bound(Af, structure, x0=x0))
     D, Dr, G = _ynd_certificate(ub.scalings, ub.value, structure)
@@ -225,6 +232,11 @@ def mussv(M: np.ndarray, blocks: Sequence[Sequence[int]] | np.ndarray, *,
         lb = LowerBound(np.zeros(Af.shape[0]), np.zeros((Af.shape[0], structure.m, structure.n),
                                                         dtype=complex))
 
+    logger.debug("mussv: %d matrices %dx%d, %d blocks: peak upper %.6g, peak lower %.6g",
+                 Af.shape[0], structure.n, structure.m, len(structure.blocks),
+                 float(np.max(ub.value * scale, initial=0.0)),
+                 float(np.max(lb.value * scale, initial=0.0)))
+
     def shaped(a: np.ndarray) -> np.ndarray:
         return a.reshape(lead + a.shape[1:])
 
@@ -232,6 +244,30 @@ def mussv(M: np.ndarray, blocks: Sequence[Sequence[int]] | np.ndarray, *,
     return MuResult(upper=shaped(ub.value * scale), lower=shaped(lb.value * scale), D=shaped(D), Dr=shaped(Dr),
                     G=shaped(G), delta=shaped(lb.delta / scale[:, None, None]), structure=structure,
                     scaling_params=shaped(ub.x))
+
+
+def _warm_params(warm_start: MuResult | None, structure: BlockStructure,
+                 lead: tuple[int, ...]) -> np.ndarray | None:
+    """The scaling parameters of ``warm_start``, flattened, if it fits the new call.
+
+    Parameters
+    ----------
+    warm_start : MuResult or None
+        A previous result.
+    structure : BlockStructure
+        The structure of the new call.
+    lead : tuple of int
+        The leading shape of the new ``M``.
+
+    Returns
+    -------
+    ndarray (F, p) or None
+        The parameters, or None when the shape or the structure differs.
+    """
+    if warm_start is None or warm_start.scaling_params.shape[:-1] != lead \
+            or warm_start.structure != structure:
+        return None
+    return warm_start.scaling_params.reshape((int(np.prod(lead, dtype=int)), -1))
 
 
 def _normalised(M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -45,7 +45,7 @@ _BISECT_STEPS = 34         # bisection steps (bracket ratio 1.16 → 1e-11 relat
 class LowerBound:
     """A lower bound and the perturbation attaining it.
 
-    Attributes
+    Parameters
     ----------
     value : ndarray (F,)
         The bound (0 where none was found).
@@ -271,13 +271,37 @@ def partition_channels(structure: BlockStructure, pivot: int | None = None) -> _
 
 @dataclass(frozen=True)
 class _SchurParts:
+    """The blocks of ``M`` between the real (r) and the solved (c) channels.
+
+    Parameters
+    ----------
+    Mrr, Mrc, Mcr, Mcc : ndarray (F, ·, ·)
+        ``M[r, r]``, ``M[r, c]``, ``M[c, r]``, ``M[c, c]``.
+    """
+
     Mrr: np.ndarray
     Mrc: np.ndarray
     Mcr: np.ndarray
     Mcc: np.ndarray
 
+    def take(self, rows: np.ndarray) -> _SchurParts:
+        """The parts of the matrices ``rows`` of the stack.
+
+        Parameters
+        ----------
+        rows : ndarray of int
+            Matrix indices (repeats allowed).
+
+        Returns
+        -------
+        _SchurParts
+            The selected parts.
+        """
+        return _SchurParts(self.Mrr[rows], self.Mrc[rows], self.Mcr[rows], self.Mcc[rows])
+
 
 def _schur_parts(M: np.ndarray, part: _Partition) -> _SchurParts:
+    """Split the stack ``M`` along the channels of ``part``."""
     return _SchurParts(M[:, part.rn][:, :, part.rm], M[:, part.rn][:, :, part.cm],
                        M[:, part.cn][:, :, part.rm], M[:, part.cn][:, :, part.cm])
 
@@ -318,6 +342,57 @@ def _expand(q: np.ndarray, part: _Partition) -> np.ndarray:
     return q[:, part.real_of_channel]
 
 
+def _first_hit(grid: np.ndarray, hit: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The first grid point of each row where ``hit`` holds, and the bracket before it.
+
+    Parameters
+    ----------
+    grid : ndarray (F, S)
+        Increasing α grid per matrix.
+    hit : ndarray of bool (F, S)
+        Where the crossing condition holds.
+
+    Returns
+    -------
+    alpha, need, lo, hi
+        ``alpha`` (F,): the grid start where it already holds, NaN elsewhere; ``need``:
+        the rows whose first hit is later, with their bracket ``[lo, hi]`` to bisect.
+    """
+    first = np.where(hit.any(axis=1), np.argmax(hit, axis=1), -1)
+    alpha = np.full(grid.shape[0], np.nan)
+    at_start = first == 0
+    alpha[at_start] = grid[at_start, 0]
+    need = np.flatnonzero(first > 0)
+    return alpha, need, grid[need, first[need] - 1], grid[need, first[need]]
+
+
+def _bisect(past: Callable[[np.ndarray], np.ndarray], lo: np.ndarray, hi: np.ndarray,
+            steps: int) -> tuple[np.ndarray, np.ndarray]:
+    """Shrink brackets ``[lo, hi]`` with ``past(hi)`` true and ``past(lo)`` false.
+
+    Parameters
+    ----------
+    past : callable
+        ``past(alpha) -> bool array``: whether α is at or beyond the crossing.
+    lo, hi : ndarray
+        Brackets.
+    steps : int
+        Halvings.
+
+    Returns
+    -------
+    lo, hi
+        The final brackets.
+    """
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        pos = past(mid)
+        hi = np.where(pos, mid, hi)
+        lo = np.where(pos, lo, mid)
+    return lo, hi
+
+
 def _first_crossing(phi: Callable[[np.ndarray, np.ndarray], np.ndarray], F: int,
                     alpha_lo: np.ndarray, alpha_hi: np.ndarray | None = None,
                     points: int = _SCAN_POINTS, steps: int = _BISECT_STEPS) -> np.ndarray:
@@ -332,20 +407,9 @@ def _first_crossing(phi: Callable[[np.ndarray, np.ndarray], np.ndarray], F: int,
     grid = alpha_lo[:, None] * (alpha_hi / alpha_lo)[:, None] ** ratios[None, :]   # (F, S)
     rows = np.repeat(np.arange(F), points)
     vals = phi(rows, grid.ravel()).reshape(F, points)
-    hit = vals >= 0
-    first = np.where(hit.any(axis=1), np.argmax(hit, axis=1), -1)
-    out = np.full(F, np.nan)
-    at_start = first == 0
-    out[at_start] = grid[at_start, 0]
-    need = np.flatnonzero(first > 0)
+    out, need, lo, hi = _first_hit(grid, vals >= 0)
     if need.size:
-        lo = grid[need, first[need] - 1]
-        hi = grid[need, first[need]]
-        for _ in range(steps):
-            mid = 0.5 * (lo + hi)
-            pos = phi(need, mid) >= 0
-            hi = np.where(pos, mid, hi)
-            lo = np.where(pos, lo, mid)
+        _, hi = _bisect(lambda mid: phi(need, mid) >= 0, lo, hi, steps)
         out[need] = hi   # φ(hi) ≥ 0: the bound built at hi is achieved
     return out
 
@@ -387,6 +451,157 @@ def _q_gradient(sp: _SchurParts, part: _Partition, alpha: np.ndarray, q: np.ndar
     return grad
 
 
+def _mixed_crossing(sp: _SchurParts, part: _Partition, alpha_lo: np.ndarray, q: np.ndarray,
+                    alpha_hi: np.ndarray | None = None) -> np.ndarray:
+    """Smallest α ≥ α_lo with ``α μ_c(F(α, q)) ≥ 1`` (NaN where none is found).
+
+    Parameters
+    ----------
+    sp : _SchurParts
+        Parts of the matrices, one per row of ``q``.
+    part : _Partition
+        Channel partition (the solved part is the complex blocks).
+    alpha_lo : ndarray (F,)
+        Start of the search.
+    q : ndarray (F, n_real)
+        Real directions.
+    alpha_hi : ndarray (F,), optional
+        End of the search: given when only improvements on a known crossing matter
+        (then with a coarser scan).
+
+    Returns
+    -------
+    ndarray (F,)
+        The crossing α.
+    """
+    qe_all = _expand(q, part)
+
+    def phi(r: np.ndarray, alpha: np.ndarray) -> np.ndarray:
+        with np.errstate(all="ignore"):
+            Fm = _reduced_matrix(sp.take(r), alpha, qe_all[r])
+            mu_c, _ = _complex_solve(Fm, part.sub)
+        val = alpha * mu_c - 1.0
+        return np.where(np.isfinite(val), val, 1.0)   # a pole of F: det(I−αM_rrQ)=0 nearby
+
+    if alpha_hi is None:
+        return _first_crossing(phi, q.shape[0], alpha_lo)
+    return _first_crossing(phi, q.shape[0], alpha_lo, alpha_hi, points=12, steps=26)
+
+
+def _best_start(sp: _SchurParts, part: _Partition, alpha_lo: np.ndarray,
+                q_starts: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """The start direction with the smallest crossing α, per matrix.
+
+    Parameters
+    ----------
+    sp : _SchurParts
+        Parts of the matrices.
+    part : _Partition
+        Channel partition.
+    alpha_lo : ndarray (F,)
+        Start of the α search.
+    q_starts : list of ndarray (F, n_real)
+        Candidate directions.
+
+    Returns
+    -------
+    alpha, q
+        Best crossing (∞ where none) and its direction.
+    """
+    F = alpha_lo.size
+    best_alpha = np.full(F, np.inf)
+    best_q = np.zeros((F, part.n_real))
+    for q0 in q_starts:
+        a = _mixed_crossing(sp, part, alpha_lo, q0)
+        better = np.isfinite(a) & (a < best_alpha)
+        best_alpha[better] = a[better]
+        best_q[better] = q0[better]
+    return best_alpha, best_q
+
+
+def _ascent_round(sp_all: _SchurParts, part: _Partition, structure: BlockStructure,
+                  alpha_lo: np.ndarray, best_alpha: np.ndarray, best_q: np.ndarray) -> bool:
+    """One projected-gradient step on q (all trial lengths at once), in place.
+
+    Parameters
+    ----------
+    sp_all : _SchurParts
+        Parts of all matrices.
+    part : _Partition
+        Channel partition.
+    structure : BlockStructure
+        Block structure.
+    alpha_lo : ndarray (F,)
+        Start of the α search.
+    best_alpha, best_q : ndarray
+        Current crossings (F,) and directions (F, n_real), updated where a step
+        lowers the crossing.
+
+    Returns
+    -------
+    bool
+        Whether any matrix improved.
+    """
+    ok = np.flatnonzero(np.isfinite(best_alpha))
+    if ok.size == 0:
+        return False
+    sp = sp_all.take(ok)
+    _, _, dh = _mixed_delta(sp, part, structure, best_alpha[ok], best_q[ok])
+    with np.errstate(all="ignore"):
+        g = _q_gradient(sp, part, best_alpha[ok], best_q[ok], dh)
+    gmax = np.max(np.abs(g), axis=1)
+    gn = g / np.where(gmax > 0, gmax, 1.0)[:, None]
+    # all step lengths at once: one batched crossing search over (step, matrix)
+    cand = np.clip(best_q[ok][None] + _Q_STEPS[:, None, None] * gn[None], -1.0, 1.0)
+    rows = np.tile(ok, _Q_STEPS.size)
+    a = _mixed_crossing(sp_all.take(rows), part, alpha_lo[rows], cand.reshape(-1, part.n_real),
+                        np.tile(best_alpha[ok], _Q_STEPS.size))
+    a = np.where(np.isfinite(a), a, np.inf).reshape(_Q_STEPS.size, ok.size)
+    k = np.argmin(a, axis=0)
+    a_best = a[k, np.arange(ok.size)]
+    better = a_best < best_alpha[ok] * (1 - 1e-12)
+    best_alpha[ok[better]] = a_best[better]
+    best_q[ok[better]] = cand[k[better], np.flatnonzero(better)]
+    return bool(better.any())
+
+
+def _achieved_mixed(sp_all: _SchurParts, part: _Partition, structure: BlockStructure,
+                    best_alpha: np.ndarray, best_q: np.ndarray) -> LowerBound:
+    """The lower bound and Δ at the crossings found (0 where none).
+
+    Parameters
+    ----------
+    sp_all : _SchurParts
+        The split of every matrix of the stack.
+    part : _Partition
+        Which channels are real and which complex.
+    structure : BlockStructure
+        The structure Δ is assembled in.
+    best_alpha, best_q : ndarray
+        Crossings (F,) (∞ where none) and directions (F, n_real).
+
+    Returns
+    -------
+    LowerBound
+        ``1/σ̄(Δ)`` and Δ.
+    """
+    F = best_alpha.size
+    value = np.zeros(F)
+    delta = np.zeros((F, structure.m, structure.n), dtype=complex)
+    ok = np.flatnonzero(np.isfinite(best_alpha))
+    if ok.size:
+        d, _, _ = _mixed_delta(sp_all.take(ok), part, structure, best_alpha[ok], best_q[ok])
+        delta[ok] = d
+        norm = structured_norm(d, structure)
+        value[ok] = np.where(norm > 0, 1.0 / norm, 0.0)
+    return LowerBound(value, delta)
+
+
+def _alpha_start(upper: np.ndarray) -> np.ndarray:
+    """Where the α scans start: just below ``1/upper`` (no crossing can lie below it)."""
+    return 1.0 / np.maximum(upper, 1e-300) / (1.0 + 1e-9)
+
+
 def mixed_lower(M: np.ndarray, structure: BlockStructure, upper: np.ndarray,
                 q_starts: list[np.ndarray], *, rounds: int = 25) -> LowerBound:
     """Lower bound for structures with real and complex blocks (see module notes).
@@ -411,70 +626,270 @@ def mixed_lower(M: np.ndarray, structure: BlockStructure, upper: np.ndarray,
     """
     part = partition_channels(structure)
     sp_all = _schur_parts(M, part)
-    F = M.shape[0]
-    alpha_lo = 1.0 / np.maximum(upper, 1e-300) / (1.0 + 1e-9)
-
-    def solve_alpha(q: np.ndarray, rows: np.ndarray, alpha_hi: np.ndarray | None = None
-                    ) -> np.ndarray:
-        sp = _SchurParts(*(a[rows] for a in (sp_all.Mrr, sp_all.Mrc, sp_all.Mcr, sp_all.Mcc)))
-        qe_all = _expand(q, part)
-
-        def phi(r: np.ndarray, alpha: np.ndarray) -> np.ndarray:
-            spr = _SchurParts(sp.Mrr[r], sp.Mrc[r], sp.Mcr[r], sp.Mcc[r])
-            with np.errstate(all="ignore"):
-                Fm = _reduced_matrix(spr, alpha, qe_all[r])
-                mu_c, _ = _complex_solve(Fm, part.sub)
-            val = alpha * mu_c - 1.0
-            return np.where(np.isfinite(val), val, 1.0)   # a pole of F: det(I−αM_rrQ)=0 nearby
-
-        if alpha_hi is None:
-            return _first_crossing(phi, rows.size, alpha_lo[rows])
-        # improvement search: only crossings below the current best α matter
-        return _first_crossing(phi, rows.size, alpha_lo[rows], alpha_hi, points=12, steps=26)
-
-    rows_all = np.arange(F)
-    best_alpha = np.full(F, np.inf)
-    best_q = np.zeros((F, part.n_real))
-    for q0 in q_starts:
-        a = solve_alpha(q0, rows_all)
-        better = np.isfinite(a) & (a < best_alpha)
-        best_alpha[better] = a[better]
-        best_q[better] = q0[better]
+    alpha_lo = _alpha_start(upper)
+    best_alpha, best_q = _best_start(sp_all, part, alpha_lo, q_starts)
     for _ in range(rounds):
-        ok = np.flatnonzero(np.isfinite(best_alpha))
-        if ok.size == 0:
+        if not _ascent_round(sp_all, part, structure, alpha_lo, best_alpha, best_q):
             break
-        sp = _SchurParts(*(a[ok] for a in (sp_all.Mrr, sp_all.Mrc, sp_all.Mcr, sp_all.Mcc)))
-        _, _, dh = _mixed_delta(sp, part, structure, best_alpha[ok], best_q[ok])
-        with np.errstate(all="ignore"):
-            g = _q_gradient(sp, part, best_alpha[ok], best_q[ok], dh)
-        gmax = np.max(np.abs(g), axis=1)
-        gn = g / np.where(gmax > 0, gmax, 1.0)[:, None]
-        # all step lengths at once: one batched crossing search over (step, matrix)
-        cand = np.clip(best_q[ok][None] + _Q_STEPS[:, None, None] * gn[None], -1.0, 1.0)
-        a = solve_alpha(cand.reshape(-1, part.n_real), np.tile(ok, _Q_STEPS.size),
-                        np.tile(best_alpha[ok], _Q_STEPS.size))
-        a = np.where(np.isfinite(a), a, np.inf).reshape(_Q_STEPS.size, ok.size)
-        k = np.argmin(a, axis=0)
-        a_best = a[k, np.arange(ok.size)]
-        better = a_best < best_alpha[ok] * (1 - 1e-12)
-        if not better.any():
-            break
-        best_alpha[ok[better]] = a_best[better]
-        best_q[ok[better]] = cand[k[better], np.flatnonzero(better)]
-    value = np.zeros(F)
-    delta = np.zeros((F, structure.m, structure.n), dtype=complex)
-    ok = np.flatnonzero(np.isfinite(best_alpha))
-    if ok.size:
-        sp = _SchurParts(*(a[ok] for a in (sp_all.Mrr, sp_all.Mrc, sp_all.Mcr, sp_all.Mcc)))
-        d, _, _ = _mixed_delta(sp, part, structure, best_alpha[ok], best_q[ok])
-        delta[ok] = d
-        norm = structured_norm(d, structure)
-        value[ok] = np.where(norm > 0, 1.0 / norm, 0.0)
-    return LowerBound(value, delta)
+    return _achieved_mixed(sp_all, part, structure, best_alpha, best_q)
 
 
 # ------------------------------------------------------------------------------ real
+
+
+@dataclass(frozen=True)
+class _RealCandidates:
+    """The best achieved bound per matrix over the real search and its Δ (in place).
+
+    Parameters
+    ----------
+    structure : BlockStructure
+        Block structure.
+    value : ndarray (F,)
+        Best ``1/σ̄(Δ)`` so far.
+    delta : ndarray (F, m, n)
+        Its Δ.
+    """
+
+    structure: BlockStructure
+    value: np.ndarray
+    delta: np.ndarray
+
+    def consider(self, delta: np.ndarray, rows: np.ndarray) -> None:
+        """Keep the Δ of the matrices ``rows`` that give a larger bound.
+
+        Parameters
+        ----------
+        delta : ndarray (len(rows), m, n)
+            Perturbations with ``det(I − MΔ) = 0``.
+        rows : ndarray of int
+            Their matrices.
+        """
+        norm = structured_norm(delta, self.structure)
+        with np.errstate(divide="ignore"):
+            val = np.where(norm > 0, 1.0 / norm, 0.0)
+        ok = np.isfinite(val) & (val > self.value[rows])
+        self.value[rows[ok]] = val[ok]
+        self.delta[rows[ok]] = delta[ok]
+
+
+@dataclass(frozen=True)
+class _RealProblem:
+    """The fixed data of the real edge search.
+
+    Parameters
+    ----------
+    M : ndarray (F, n, m)
+        The matrices searched.
+    structure : BlockStructure
+        Their structure, real blocks only.
+    alpha_lo : ndarray (F,)
+        Start of the α scans.
+    pivots : tuple of int
+        The 1×1 blocks that can be solved for.
+    is_real_data : bool
+        Whether every matrix is real (then ``h(α)`` is real for every α).
+    """
+
+    M: np.ndarray
+    structure: BlockStructure
+    alpha_lo: np.ndarray
+    pivots: tuple[int, ...]
+    is_real_data: bool
+
+
+def _vertex_candidate(M: np.ndarray, structure: BlockStructure, q: np.ndarray
+                      ) -> tuple[np.ndarray, np.ndarray]:
+    """Real eigenvalues of ``M diag(q)``: ``Δ = diag(q)/λ`` attains ``det(I − MΔ) = 0``.
+
+    Parameters
+    ----------
+    M : ndarray (F, n, m)
+        The stack of matrices.
+    structure : BlockStructure
+        A structure of real blocks.
+    q : ndarray (F, n_blocks)
+        The vertex (or any point) of the box of real directions.
+
+    Returns
+    -------
+    delta, rows
+        Δ of the matrices ``rows`` whose ``M diag(q)`` has a non-zero real eigenvalue
+        (the largest one is used).
+    """
+    F = M.shape[0]
+    dq = structure.assemble([q[:, i] for i in range(len(structure.blocks))])
+    lam = np.linalg.eigvals(M @ dq)
+    realish = np.abs(lam.imag) <= 1e-13 * np.maximum(np.abs(lam), 1e-300)
+    mag = np.where(realish, np.abs(lam), 0.0)
+    k = np.argmax(mag, axis=1)
+    lk = lam[np.arange(F), k].real
+    rows = np.flatnonzero(mag[np.arange(F), k] > 0)
+    return dq[rows] / lk[rows, None, None], rows
+
+
+@dataclass(frozen=True)
+class _PivotScan:
+    """The pivot's reduced scalar ``h(α)`` and its values on the α scan.
+
+    Parameters
+    ----------
+    h_of : callable
+        ``h_of(rows, alpha)``: ``h`` of the matrices ``rows`` at ``alpha``.
+    grid : ndarray (F, S)
+        The increasing α scan per matrix.
+    h : ndarray (F, S)
+        ``h`` on the scan.
+    """
+
+    h_of: Callable[[np.ndarray, np.ndarray], np.ndarray]
+    grid: np.ndarray
+    h: np.ndarray
+
+
+def _pivot_alpha_real_data(scan: _PivotScan) -> np.ndarray:
+    """Smallest α on or after the scan start with ``|α h(α)| ≥ 1`` (h is real for real M).
+
+    Parameters
+    ----------
+    scan : _PivotScan
+        ``h`` and its scan.
+
+    Returns
+    -------
+    ndarray (F,)
+        The crossing α (NaN where none).
+    """
+    gain = scan.grid * np.abs(scan.h)
+    phi = np.where(np.isfinite(gain), gain - 1.0, 1.0)
+    alpha, need, lo, hi = _first_hit(scan.grid, phi >= 0)
+
+    def past(mid: np.ndarray) -> np.ndarray:
+        v = mid * np.abs(scan.h_of(need, mid)) - 1.0
+        return ~np.isfinite(v) | (v >= 0)
+
+    if need.size:
+        _, alpha[need] = _bisect(past, lo, hi, _BISECT_STEPS)
+    return alpha
+
+
+def _pivot_alpha_complex_data(scan: _PivotScan) -> np.ndarray:
+    """Smallest α where ``h(α)`` is real with ``|α h(α)| ≥ 1``, over all sign changes of Im h.
+
+    Parameters
+    ----------
+    scan : _PivotScan
+        ``h`` and its scan (complex M: h is real only at isolated α).
+
+    Returns
+    -------
+    ndarray (F,)
+        The smallest such α (NaN where there is none).
+    """
+    F = scan.grid.shape[0]
+    im = scan.h.imag
+    change = (np.sign(im[:, 1:]) * np.sign(im[:, :-1]) <= 0) & np.isfinite(im[:, 1:]) \
+        & np.isfinite(im[:, :-1])
+    bf, bs = np.nonzero(change)
+    if bf.size == 0:
+        return np.full(F, np.nan)
+    s_lo = np.sign(scan.h[bf, bs].imag)
+    lo, hi = _bisect(lambda mid: np.sign(scan.h_of(bf, mid).imag) != s_lo,
+                     scan.grid[bf, bs], scan.grid[bf, bs + 1], _BISECT_STEPS)
+    a = 0.5 * (lo + hi)
+    hv = scan.h_of(bf, a)
+    good = np.isfinite(hv) & (a * np.abs(hv) >= 1.0)
+    best_a = np.full(F, np.inf)
+    np.minimum.at(best_a, bf, np.where(good, a, np.inf))
+    return np.where(np.isfinite(best_a), best_a, np.nan)
+
+
+def _pivot_search(prob: _RealProblem, q: np.ndarray, j: int) -> tuple[np.ndarray, np.ndarray]:
+    """Smallest crossing α (NaN if none) and the solved ``q_j`` for pivot block j.
+
+    Parameters
+    ----------
+    prob : _RealProblem
+        The search data.
+    q : ndarray (F, n_blocks)
+        Directions (``q_j`` is ignored: it is solved for).
+    j : int
+        The pivot block.
+
+    Returns
+    -------
+    alpha, qj
+        Crossing α (F,) and the pivot's direction ``1/(α h)`` there (0 where none).
+    """
+    F = prob.M.shape[0]
+    part = partition_channels(prob.structure, pivot=j)
+    others = [i for i in range(len(prob.structure.blocks)) if i != j]
+    sp = _schur_parts(prob.M, part)
+    qe = q[:, others][:, part.real_of_channel]
+
+    def h_of(rows: np.ndarray, alpha: np.ndarray) -> np.ndarray:
+        with np.errstate(all="ignore"):
+            return _reduced_matrix(sp.take(rows), alpha, qe[rows])[:, 0, 0]
+
+    ratios = np.geomspace(1.0, _SCAN_SPAN, _SCAN_POINTS)
+    grid = prob.alpha_lo[:, None] * ratios[None, :]
+    h = h_of(np.repeat(np.arange(F), _SCAN_POINTS), grid.ravel()).reshape(F, _SCAN_POINTS)
+    crossing = _pivot_alpha_real_data if prob.is_real_data else _pivot_alpha_complex_data
+    alpha = crossing(_PivotScan(h_of, grid, h))
+    rows = np.flatnonzero(np.isfinite(alpha))
+    qj = np.zeros(F)
+    if rows.size:
+        qj[rows] = (1.0 / (alpha[rows] * h_of(rows, alpha[rows]))).real
+    return alpha, qj
+
+
+def _search_direction(prob: _RealProblem, q: np.ndarray, found: _RealCandidates) -> None:
+    """Offer every Δ that direction q yields (its vertex, each pivot) to ``found``.
+
+    Parameters
+    ----------
+    prob : _RealProblem
+        The search data.
+    q : ndarray (F, n_blocks)
+        Direction.
+    found : _RealCandidates
+        Best bounds so far, updated in place.
+    """
+    nb = len(prob.structure.blocks)
+    delta, rows = _vertex_candidate(prob.M, prob.structure, q)
+    if rows.size:
+        found.consider(delta, rows)
+    for j in prob.pivots:
+        a, qj = _pivot_search(prob, q, j)
+        rows = np.flatnonzero(np.isfinite(a))
+        if rows.size:
+            qq = q[rows].copy()
+            qq[:, j] = qj[rows]
+            found.consider(prob.structure.assemble([a[rows] * qq[:, i] for i in range(nb)]), rows)
+
+
+def _greedy_flips(prob: _RealProblem, q: np.ndarray, found: _RealCandidates, rounds: int) -> None:
+    """Flip the sign of one block of q at a time, keeping flips that raise the bound.
+
+    Parameters
+    ----------
+    prob : _RealProblem
+        The search data.
+    q : ndarray (F, n_blocks)
+        Vertex direction (±1), updated in place.
+    found : _RealCandidates
+        Best bounds so far, updated in place.
+    rounds : int
+        Sweeps over the blocks.
+    """
+    for _ in range(rounds):
+        for i in range(len(prob.structure.blocks)):
+            qf = q.copy()
+            qf[:, i] = -qf[:, i]
+            before = found.value.copy()
+            _search_direction(prob, qf, found)
+            keep = found.value > before
+            q[keep] = qf[keep]
 
 
 def real_lower(M: np.ndarray, structure: BlockStructure, upper: np.ndarray,
@@ -507,118 +922,14 @@ def real_lower(M: np.ndarray, structure: BlockStructure, upper: np.ndarray,
         Achieved bound and Δ.
     """
     F = M.shape[0]
-    nb = len(structure.blocks)
-    alpha_lo = 1.0 / np.maximum(upper, 1e-300) / (1.0 + 1e-9)
-    pivots = [j for j, b in enumerate(structure.blocks) if b.rows == 1]
-    is_real_data = bool(np.all(M.imag == 0))
-    best_val = np.zeros(F)
-    best_delta = np.zeros((F, structure.m, structure.n), dtype=complex)
-
-    def consider(delta: np.ndarray, rows: np.ndarray) -> None:
-        norm = structured_norm(delta, structure)
-        with np.errstate(divide="ignore"):
-            val = np.where(norm > 0, 1.0 / norm, 0.0)
-        ok = np.isfinite(val) & (val > best_val[rows])
-        best_val[rows[ok]] = val[ok]
-        best_delta[rows[ok]] = delta[ok]
-
-    def vertex_eigen(q: np.ndarray) -> None:
-        """Real eigenvalues of M diag(q): Δ = diag(q)/λ attains det(I − MΔ) = 0."""
-        dq = structure.assemble([q[:, i] for i in range(nb)])
-        lam = np.linalg.eigvals(M @ dq)
-        realish = np.abs(lam.imag) <= 1e-13 * np.maximum(np.abs(lam), 1e-300)
-        mag = np.where(realish, np.abs(lam), 0.0)
-        k = np.argmax(mag, axis=1)
-        lk = lam[np.arange(F), k].real
-        okr = mag[np.arange(F), k] > 0
-        rows = np.flatnonzero(okr)
-        if rows.size:
-            consider(dq[rows] / lk[rows, None, None], rows)
-
-    def pivot_search(q: np.ndarray, j: int) -> tuple[np.ndarray, np.ndarray]:
-        """Best α (NaN if none) and the solved q_j for pivot j."""
-        part = partition_channels(structure, pivot=j)
-        others = [i for i in range(nb) if i != j]
-        sp = _schur_parts(M, part)
-        qo = q[:, others]
-        qe = qo[:, part.real_of_channel]
-
-        def h_of(rows: np.ndarray, alpha: np.ndarray) -> np.ndarray:
-            spr = _SchurParts(sp.Mrr[rows], sp.Mrc[rows], sp.Mcr[rows], sp.Mcc[rows])
-            with np.errstate(all="ignore"):
-                return _reduced_matrix(spr, alpha, qe[rows])[:, 0, 0]
-
-        ratios = np.geomspace(1.0, _SCAN_SPAN, _SCAN_POINTS)
-        grid = alpha_lo[:, None] * ratios[None, :]
-        rows = np.repeat(np.arange(F), _SCAN_POINTS)
-        h = h_of(rows, grid.ravel()).reshape(F, _SCAN_POINTS)
-        gain = grid * np.abs(h)
-        alpha = np.full(F, np.nan)
-        if is_real_data:
-            phi = np.where(np.isfinite(gain), gain - 1.0, 1.0)
-            hit = phi >= 0
-            first = np.where(hit.any(axis=1), np.argmax(hit, axis=1), -1)
-            alpha[first == 0] = grid[first == 0, 0]
-            need = np.flatnonzero(first > 0)
-            lo, hi = grid[need, first[need] - 1], grid[need, first[need]]
-            for _ in range(_BISECT_STEPS):
-                mid = 0.5 * (lo + hi)
-                v = mid * np.abs(h_of(need, mid)) - 1.0
-                pos = ~np.isfinite(v) | (v >= 0)
-                hi, lo = np.where(pos, mid, hi), np.where(pos, lo, mid)
-            alpha[need] = hi
-        else:
-            # complex data: h must be real — bisect every sign change of Im h at once
-            im = h.imag
-            change = (np.sign(im[:, 1:]) * np.sign(im[:, :-1]) <= 0) & np.isfinite(im[:, 1:]) \
-                & np.isfinite(im[:, :-1])
-            bf, bs = np.nonzero(change)
-            if bf.size:
-                lo, hi = grid[bf, bs], grid[bf, bs + 1]
-                s_lo = np.sign(h[bf, bs].imag)
-                for _ in range(_BISECT_STEPS):
-                    mid = 0.5 * (lo + hi)
-                    same = np.sign(h_of(bf, mid).imag) == s_lo
-                    lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
-                a = 0.5 * (lo + hi)
-                hv = h_of(bf, a)
-                good = np.isfinite(hv) & (a * np.abs(hv) >= 1.0)
-                cand = np.where(good, a, np.inf)
-                best_a = np.full(F, np.inf)
-                np.minimum.at(best_a, bf, cand)
-                alpha = np.where(np.isfinite(best_a), best_a, np.nan)
-        rows = np.flatnonzero(np.isfinite(alpha))
-        qj = np.zeros(F)
-        if rows.size:
-            hv = h_of(rows, alpha[rows])
-            qj[rows] = (1.0 / (alpha[rows] * hv)).real
-        return alpha, qj
-
-    def evaluate(q: np.ndarray) -> np.ndarray:
-        """Record all candidates from q; return the best α found (∞ if none)."""
-        vertex_eigen(q)
-        best_a = np.full(F, np.inf)
-        for j in pivots:
-            a, qj = pivot_search(q, j)
-            rows = np.flatnonzero(np.isfinite(a))
-            if rows.size:
-                qq = q[rows].copy()
-                qq[:, j] = qj[rows]
-                dq = structure.assemble([a[rows] * qq[:, i] for i in range(nb)])
-                consider(dq, rows)
-                best_a[rows] = np.minimum(best_a[rows], a[rows])
-        return best_a
-
+    prob = _RealProblem(M, structure, _alpha_start(upper),
+                        tuple(j for j, b in enumerate(structure.blocks) if b.rows == 1),
+                        bool(np.all(M.imag == 0)))
+    found = _RealCandidates(structure, np.zeros(F),
+                            np.zeros((F, structure.m, structure.n), dtype=complex))
     for q0 in q_starts:
-        evaluate(q0)
+        _search_direction(prob, q0, found)
         q = np.where(q0 >= 0, 1.0, -1.0)
-        evaluate(q)
-        for _ in range(flip_rounds):
-            for i in range(nb):
-                qf = q.copy()
-                qf[:, i] = -qf[:, i]
-                before = best_val.copy()
-                evaluate(qf)
-                keep = best_val > before
-                q[keep] = qf[keep]
-    return LowerBound(best_val, best_delta)
+        _search_direction(prob, q, found)
+        _greedy_flips(prob, q, found, flip_rounds)
+    return LowerBound(found.value, found.delta)

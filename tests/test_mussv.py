@@ -49,10 +49,9 @@ def _ynd_sigma(M: np.ndarray, r: MuResult) -> float:
     return float(np.linalg.svd(L @ A @ R, compute_uv=False)[0])
 
 
-def test_single_full_block_is_max_singular_value() -> None:
+def test_single_full_block_is_max_singular_value(rng: np.random.Generator) -> None:
     """One full complex block: μ = σ̄(M) (Zhou, Doyle & Glover 1996, Robust and Optimal
     Control, §11.1: Δ = C^{m×n} gives μ = σ̄). Square and rectangular; rel. tol 1e-9."""
-    rng = np.random.default_rng(1)
     for shape in [(4, 4), (3, 5)]:
         M = _crandn(rng, *shape)
         r = mussv(M, [[shape[1], shape[0]]])
@@ -62,10 +61,9 @@ def test_single_full_block_is_max_singular_value() -> None:
         _check_lower_certificate(M, r)
 
 
-def test_repeated_complex_scalar_is_spectral_radius() -> None:
+def test_repeated_complex_scalar_is_spectral_radius(rng: np.random.Generator) -> None:
     """One repeated complex scalar δI: μ = ρ(M) (ZDG 1996 §11.1). The lower bound is
     exact (1e-9); the upper bound inf σ̄(DMD^{-1}) = ρ(M) for diagonalisable M (1e-4)."""
-    rng = np.random.default_rng(2)
     M = _crandn(rng, 4, 4)
     r = mussv(M, [[4, 0]])
     rho = np.max(np.abs(np.linalg.eigvals(M)))
@@ -122,10 +120,9 @@ def _rank_one_mixed_mu(z_real: np.ndarray, z_complex: np.ndarray) -> float:
     return min(best, float(res.fun))
 
 
-def test_rank_one_bounds_meet_and_match_formula() -> None:
+def test_rank_one_bounds_meet_and_match_formula(rng: np.random.Generator) -> None:
     """Rank-one M = a b^H: complex μ = Σ|a_i||b_i| (full blocks) and the mixed formula
     above; upper and lower meet within 1e-4 relative and equal the formula (1e-4)."""
-    rng = np.random.default_rng(3)
     cases = [([[1, 1], [2, 2], [1, 1]], False), ([[-1, 0], [1, 1], [-1, 0], [1, 1]], True),
              ([[-1, 0], [-1, 0], [2, 2]], True)]
     for blocks, mixed in cases:
@@ -151,11 +148,10 @@ def test_rank_one_bounds_meet_and_match_formula() -> None:
 
 @pytest.mark.parametrize("blocks", [[[2, 2], [1, 1], [2, 2]], [[2, 1], [1, 3], [2, 2]],
                                     [[3, 3], [2, 2]]])
-def test_three_or_fewer_full_blocks_bounds_meet(blocks: list[list[int]]) -> None:
+def test_three_or_fewer_full_blocks_bounds_meet(rng: np.random.Generator, blocks: list[list[int]]) -> None:
     """With at most three complex full blocks the D-scaled σ̄ equals μ (Doyle 1982,
     Packard & Doyle 1993 Thm 9.1), so upper and lower meet: within 1e-4 relative on
     seeded random matrices (square and non-square blocks)."""
-    rng = np.random.default_rng(4)
     s = parse_blocks(blocks)
     M = _crandn(rng, 6, s.n, s.m)
     r = mussv(M, blocks)
@@ -173,11 +169,10 @@ STRUCTURES = [
 
 
 @pytest.mark.parametrize("blocks", STRUCTURES)
-def test_lower_below_upper_with_valid_certificates(blocks: list[list[int]]) -> None:
+def test_lower_below_upper_with_valid_certificates(rng: np.random.Generator, blocks: list[list[int]]) -> None:
     """For any M: lower ≤ upper (both are bounds of the same μ; rel. slack 1e-9), the
     lower bound's Δ is in the structure with σ̄(Δ) = 1/lower and det(I − MΔ) ≈ 0, and
     the upper bound's (D, G) satisfy the Young–Newlin–Doyle inequality σ̄(·) ≤ 1 + 1e-7."""
-    rng = np.random.default_rng(5)
     s = parse_blocks(blocks)
     M = _crandn(rng, 4, s.n, s.m)
     r = mussv(M, blocks)
@@ -189,10 +184,9 @@ def test_lower_below_upper_with_valid_certificates(blocks: list[list[int]]) -> N
         assert _ynd_sigma(M[f], sub) <= 1 + 1e-7
 
 
-def test_real_matrices_pure_real_structure() -> None:
+def test_real_matrices_pure_real_structure(rng: np.random.Generator) -> None:
     """Real M with real scalars: the lower bound is found by the edge search and is
     positive whenever M diag(q) has a real eigenvalue; bounds bracket μ (lower ≤ upper)."""
-    rng = np.random.default_rng(6)
     M = rng.standard_normal((3, 4, 4))
     r = mussv(M, [[-1, 0]] * 4)
     assert np.all(r.lower > 0)
@@ -202,11 +196,10 @@ def test_real_matrices_pure_real_structure() -> None:
 
 @pytest.mark.parametrize("blocks", [[[-1, 0]] * 3 + [[2, 2]], [[1, 1]] * 4 + [[2, 2]],
                                     [[-1, 0], [1, 1], [-1, 0], [3, 3]]])
-def test_agrees_with_slicot_ab13md(blocks: list[list[int]]) -> None:
+def test_agrees_with_slicot_ab13md(rng: np.random.Generator, blocks: list[list[int]]) -> None:
     """AB13MD (SLICOT, via slycot) computes the same Fan–Tits–Doyle bound for square
     blocks with 1×1 real ones. Ours is at least as tight (≤ AB13MD·(1+1e-6)) and not
     looser than AB13MD's own accuracy allows (≥ AB13MD·(1 − 1e-2))."""
-    rng = np.random.default_rng(7)
     s = parse_blocks(blocks)
     M = _crandn(rng, 4, s.n, s.m)
     r = mussv(M, blocks)
@@ -218,10 +211,9 @@ def test_agrees_with_slicot_ab13md(blocks: list[list[int]]) -> None:
         assert r.upper[f] >= ab * (1 - 1e-2)
 
 
-def test_leading_dimensions_and_block_scalings() -> None:
+def test_leading_dimensions_and_block_scalings(rng: np.random.Generator) -> None:
     """Shapes follow M's leading dimensions; block scalings are positive, the last is 1,
     and for full blocks they are the d_i of D = diag(d_i I)."""
-    rng = np.random.default_rng(8)
     blocks = [[-1, 0], [2, 2], [1, 1]]
     M = _crandn(rng, 2, 3, 4, 4)
     r = mussv(M, blocks)
@@ -236,10 +228,9 @@ def test_leading_dimensions_and_block_scalings() -> None:
     _check_lower_certificate(M, r)
 
 
-def test_warm_start_is_no_worse() -> None:
+def test_warm_start_is_no_worse(rng: np.random.Generator) -> None:
     """Warm-starting from a previous result on the same matrices cannot loosen the
     bound (the better start is kept and every iterate is a valid bound): ≤ 1e-9 rel."""
-    rng = np.random.default_rng(9)
     blocks = [[-1, 0]] * 3 + [[2, 2]]
     M = _crandn(rng, 3, 5, 5)
     r1 = mussv(M, blocks, lower=False)

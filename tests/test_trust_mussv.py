@@ -22,33 +22,25 @@ STRUCTURES = [
 ]
 
 
-def _matrix(n: int, seed: int) -> np.ndarray:
-    rng = np.random.default_rng(seed)
+def _matrix(n: int, rng: np.random.Generator) -> np.ndarray:
     return rng.standard_normal((n, n)) + 1j * rng.standard_normal((n, n))
-
-
-@pytest.fixture(scope="module")
-def reference():
-    """Bounds of each structure's matrix at scale 1."""
-    return {name: mussv(_matrix(n, i), blocks) for i, (name, blocks, n) in enumerate(STRUCTURES)}
 
 
 @pytest.mark.parametrize("scale", SCALES)
 @pytest.mark.parametrize("index", range(len(STRUCTURES)), ids=[s[0] for s in STRUCTURES])
-def test_bounds_scale_with_the_matrix(reference, index, scale):
+def test_bounds_scale_with_the_matrix(rng, index, scale):
     """At each scale: lower ≤ upper; upper ≥ σ̄(M) for a full block and ≥ ρ(M) for the complex
-    structures (they contain Δ = δI); the scaled bounds equal the unscaled ones times the scale
-    (relative 1e-9)."""
+    structures (they contain Δ = δI); the scaled bounds equal the bounds of the unscaled matrix
+    times the scale (relative 1e-9)."""
     name, blocks, n = STRUCTURES[index]
-    M = _matrix(n, index) * scale
-    r = mussv(M, blocks)
+    M_unit = _matrix(n, rng)
+    ref = mussv(M_unit, blocks)
+    r = mussv(M_unit * scale, blocks)
     upper, lower = float(r.upper), float(r.lower)
     assert np.isfinite(upper) and np.isfinite(lower)
     assert lower <= upper * (1 + 1e-9)
-    ref = reference[name]
     assert upper == pytest.approx(float(ref.upper) * scale, rel=1e-9)
     assert lower == pytest.approx(float(ref.lower) * scale, rel=1e-9)
-    M_unit = _matrix(n, index)
     if name == "full":
         assert upper >= np.linalg.norm(M_unit, 2) * scale * (1 - 1e-9)
     if name != "mixed":  # complex structures contain δI, so μ ≥ ρ(M)
@@ -57,9 +49,9 @@ def test_bounds_scale_with_the_matrix(reference, index, scale):
 
 
 @pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
-def test_non_finite_matrix_is_refused_naming_M(bad):
+def test_non_finite_matrix_is_refused_naming_M(rng, bad):
     """NaN or infinite entries raise InputError with field 'M' (not a LinAlgError or a silent NaN)."""
-    M = _matrix(3, 0)
+    M = _matrix(3, rng)
     M[1, 2] = bad
     with pytest.raises(InputError) as err:
         mussv(M, [[3, 3]])

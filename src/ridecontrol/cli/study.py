@@ -27,12 +27,11 @@ from ..metrics.tables import to_csv, to_markdown, to_text
 from ..simulation.plant import PLANT_KINDS
 from ..simulation.scenario import Scenario
 from ..study.cache import prepare_folder
-from ..study.controllers import DesignPoint, cached_controllers
+from ..study.controllers import DesignPoint
 from ..study.evaluation import ALLOCATORS, AllocatorChoice
-from ..study.grid import DEFAULT_GRID, GridCase, GridSettings, run_grid
-from ..study.robustness import RobustnessSettings, monte_carlo, spread_rows
+from ..study.grid import DEFAULT_GRID, GridCase, GridSettings, designs_per_speed, run_grid
+from ..study.robustness import RobustnessSettings, robustness_study, spread_rows
 from ..study.tables import grid_rows
-from ..study.worst_case import worst_case_delta
 from ..model.particulars import WPC86_DESIGN_SPEED_KN
 from ..vessel.vessel import load_vessel
 from ..scaling import FroudeScale
@@ -169,19 +168,11 @@ def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, sch
     out = Path(outdir)
     names = [out / f"table4.{ext}" for ext in ("nc", "csv", "md")]
 
-    designs: dict[float, dict[str, Path]] = {}  # one design (or cache look-up) per speed, not per case
-
-    def controllers_for(case: GridCase) -> dict[str, Path]:
-        if case.speed not in designs:
-            point = DesignPoint(speed=case.speed, sea_state=design_sea)
-            designs[case.speed] = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache)
-        return {k: designs[case.speed][k] for k in ("pd", "pd-rms", "mu")}
-
     settings = GridSettings(vessel=vessel_name, duration=duration, seed=seed,
                             allocator=AllocatorChoice(ALLOCATORS[allocator_name]), plant=plant_kind)
     _prepare_outdir(out, names, "cases")
     with interrupt_handling(out / "cases", "case"), output_set(out, planned=names) as outputs:
-        result = run_grid(grid_cases, controllers_for, settings, out, n_jobs=jobs, scheduler=scheduler,
+        result = run_grid(grid_cases, designs_per_speed(vessel, design_sea, design_cache), settings, out, n_jobs=jobs, scheduler=scheduler,
                           vessel=vessel)
         headers, rows = grid_rows(result)
         write_netcdf(result, outputs.path(names[0]))
@@ -222,16 +213,11 @@ def robustness(vessel_name, samples, seed, wave_seed, uncertainty, duration, spe
     point = DesignPoint(speed=speed, sea_state=sea, uncertainty=uncertainty)
     _prepare_outdir(out, names, "samples")
     with interrupt_handling(out / "samples", "sample"), output_set(out, planned=names) as outputs:
-        files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache)
-        delta, mu_peak, omega = worst_case_delta(vessel, point, files["mu"])
-        click.echo(f"μ-analysis worst case: robust-stability μ lower bound {mu_peak:.3f} at {omega:.3f} rad/s; "
-                   f"δ on the box boundary = [{', '.join(f'{d:+.2f}' for d in delta)}]")
         scenario = Scenario(sea, speed, duration=duration, seed=wave_seed, dt=0.01)
         settings = RobustnessSettings(vessel=vessel_name, scenario=scenario, uncertainty=uncertainty,
                                       allocator=AllocatorChoice(ALLOCATORS["exact"]), plant=plant_kind)
-        mc = monte_carlo({k: files[k] for k in ("pd", "pd-rms", "mu")}, settings, n_samples=samples, seed=seed,
-                         extra_points={"nominal": [0.0] * 8, "mu_worst": delta}, n_jobs=jobs, scheduler=scheduler,
-                         cache_dir=out / "samples", vessel=vessel)
+        mc, _ = robustness_study(vessel, point, settings, design_cache, samples, seed, n_jobs=jobs,
+                                 scheduler=scheduler, cache_dir=out / "samples")
         headers, rows = spread_rows(mc, mc.sel(sample="nominal"))
         write_netcdf(mc, outputs.path(names[0]))
         write_text(to_csv(headers, rows), outputs.path(names[1]))

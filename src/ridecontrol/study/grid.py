@@ -30,7 +30,8 @@ from ..model.particulars import WPC86_SPEEDS_MS
 from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario
 from ..vessel.vessel import Vessel, load_vessel
-from ..waves.spectra import nato_sea_state
+from ..waves.spectra import SeaState, nato_sea_state
+from .controllers import DesignPoint, cached_controllers
 from .cache import Entry, digest, find_entries, options_of, prepare_folder, strip_cache_attrs, timed, unit_inputs
 from .evaluation import AllocatorChoice, run_controller, summarise, summary_dataset
 from .parallel import ControllerData, WorkUnit, built_controllers, controller_data, run_units
@@ -274,6 +275,39 @@ def run_grid(cases: Sequence[GridCase], controllers_for: Callable[[GridCase], Ma
     if failures:
         raise IncompleteRunError(failures, total=len(plans), unit="case")
     return gather_cases([p.entry.path for p in plans])
+
+
+#: The controllers every study row compares with the uncontrolled vessel.
+STUDY_RUNS: tuple[str, ...] = ("pd", "pd-rms", "mu")
+
+
+def designs_per_speed(vessel: Vessel, design_sea: SeaState,
+                      cache_dir: str | Path) -> Callable[[GridCase], dict[str, Path]]:
+    """The ``controllers_for`` of a study over a grid: one design (or cache look-up) per speed, not per case.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    design_sea : SeaState
+        Sea state every speed's controllers are designed for (the paper designs at one sea state).
+    cache_dir : path-like
+        Design cache (:func:`ridecontrol.study.controllers.cached_controllers`).
+
+    Returns
+    -------
+    callable
+        Case → {run label: controller file} for the runs of :data:`STUDY_RUNS`.
+    """
+    designs: dict[float, dict[str, Path]] = {}
+
+    def controllers_for(case: GridCase) -> dict[str, Path]:
+        if case.speed not in designs:
+            point = DesignPoint(speed=case.speed, sea_state=design_sea)
+            designs[case.speed] = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), cache_dir)
+        return {k: designs[case.speed][k] for k in STUDY_RUNS}
+
+    return controllers_for
 
 
 def _missing(plans: Sequence[_CasePlan]) -> list[_CasePlan]:

@@ -28,12 +28,14 @@ import xarray as xr
 from ..errors import IncompleteRunError, UnstableSystemError
 from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario, design_coefficients, memory_plant
-from ..uncertainty.lft import COEFFICIENT_NAMES, parameter_box
+from ..uncertainty.lft import COEFFICIENT_NAMES, N_DELTA, parameter_box
 from ..vessel.vessel import Vessel, load_vessel
 from .cache import RESULT_FORMAT_VERSION, Entry, digest, find_entries, options_of, prepare_folder, timed, unit_inputs
 from .evaluation import AllocatorChoice, reduction, run_controller, summarise
-from .grid import ControllerSource, as_controller
+from .controllers import DesignPoint, cached_controllers
+from .grid import STUDY_RUNS, ControllerSource, as_controller
 from .parallel import ControllerData, WorkUnit, built_controllers, controller_data, run_units
+from .worst_case import worst_case_delta
 
 logger = logging.getLogger(__name__)
 
@@ -284,6 +286,68 @@ def monte_carlo(controllers: Mapping[str, ControllerSource], settings: Robustnes
     attrs = {"sample_seed": seed, "n_samples": n_samples, "vessel_sha256": digest(vessel),
              "options_json": json.dumps(options_of(settings), sort_keys=True)}
     return _pack([done[w.label] for w in works], ["none", *controllers], settings, attrs)
+
+
+@dataclass(frozen=True)
+class WorstCase:
+    """The μ-analysis worst case of the μ controller on the box boundary.
+
+    Parameters
+    ----------
+    delta : ndarray, shape (8,)
+        Relative coefficient perturbation, ``max |δ_i| = 1``.
+    mu_lower : float
+        Robust-stability μ lower bound it certifies.
+    omega : float
+        Frequency of that bound [rad/s].
+    """
+
+    delta: np.ndarray
+    mu_lower: float
+    omega: float
+
+
+def robustness_study(vessel: Vessel, point: DesignPoint, settings: RobustnessSettings, design_cache: str | Path,
+                     n_samples: int, seed: int, *, n_jobs: int = 2, scheduler: str | None = None,
+                     cache_dir: str | Path | None = None) -> tuple[xr.Dataset, WorstCase]:
+    """The robustness study: the design point's controllers over the box, its nominal and μ worst case.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    point : DesignPoint
+        Design point of the controllers (and the box size).
+    settings : RobustnessSettings
+        Sea, record and plant of every sample.
+    design_cache : path-like
+        Design cache (:func:`ridecontrol.study.controllers.cached_controllers`).
+    n_samples : int
+        Uniform random samples of the box.
+    seed : int
+        Seed of the samples.
+    n_jobs : int
+        Local worker processes (1: in this process).
+    scheduler : str, optional
+        Address of a Dask scheduler to run the samples on.
+    cache_dir : path-like, optional
+        Folder of the per-sample cache entries; None: nothing is stored.
+
+    Returns
+    -------
+    xarray.Dataset
+        :func:`monte_carlo`'s samples plus the points ``nominal`` (δ = 0) and ``mu_worst``.
+    WorstCase
+        The μ worst case run as ``mu_worst``.
+    """
+    files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache)
+    worst = WorstCase(*worst_case_delta(vessel, point, files["mu"]))
+    logger.info("μ-analysis worst case: robust-stability μ lower bound %.3f at %.3f rad/s; δ on the box boundary = "
+                "[%s]", worst.mu_lower, worst.omega, ", ".join(f"{d:+.2f}" for d in worst.delta))
+    mc = monte_carlo({k: files[k] for k in STUDY_RUNS}, settings, n_samples=n_samples, seed=seed,
+                     extra_points={"nominal": [0.0] * N_DELTA, "mu_worst": worst.delta}, n_jobs=n_jobs,
+                     scheduler=scheduler, cache_dir=cache_dir, vessel=vessel)
+    return mc, worst
 
 
 def _cached_samples(works: Sequence[SampleWork], cache_dir: str | Path | None) -> dict[str, xr.Dataset]:

@@ -46,29 +46,87 @@ def _unit_model(vessel, plant):
                            rest=loop.rest_angles, x_bow=vessel.x_bow)
 
 
-def test_unconstrained_long_horizon_mpc_is_the_lq_regulator(vessel, case):
-    """With one-step blocks, a 25 s horizon and no active constraint, the MPC's first command for a random
-    state equals −K s of the infinite-horizon LQ regulator with the same stage cost (DARE), to 1e-3 relative."""
+def _lq_problem(vessel, case, horizon):
+    """The test's model, objective, penalty and QP (one-step blocks, ``horizon`` [s])."""
     plant = LinearPlant.from_coefficients(case.coefficients)
     model = _unit_model(vessel, plant)
     dist = disturbance_model(case.band, 0.5, (0.01, np.radians(0.05)), model.control_dt)
     goal = motion_objective("blend", np.array([0.7, 0.026, 2.4, 0.1, 4.7]))
     penalty = 2.0
-    lengths = block_lengths(MpcSettings(horizon=25.0, block=1), model.control_dt)
+    lengths = block_lengths(MpcSettings(horizon=horizon, block=1), model.control_dt)
     problem = mpc_problem(prediction({1: model}, lengths, dist, vessel.x_bow), goal, model, np.ones(3), penalty)
-    s0 = np.random.default_rng(4).normal(size=model.n_states) * np.r_[0.3, 0.01, 0.3, 0.01, 0.02, 0.02, 0.02]
-    u_mpc = -np.linalg.solve(problem.p.toarray(), problem.q_state @ s0)[:3]  # no constraints: P U = −q
+    return model, goal, penalty, problem
+
+
+def _stage_cost(model, goal, penalty):
+    """``q, r, cross`` of the stage cost ``h yᵀWy + ρh |u − δ̃|²``, ``y = M_0 s`` (``sᵀq s + uᵀr u + 2 sᵀcross u``)."""
     h = model.control_dt
     out0 = model.m_out[0]
     sel = np.zeros((3, model.n_states))
     sel[:, model.n_plant:] = np.eye(3)
     q = h * out0.T @ np.diag(goal.weights) @ out0 + penalty * h * sel.T @ sel
-    r = penalty * h * np.eye(3)
-    cross = -penalty * h * sel.T
-    p = solve_discrete_are(model.f, model.e, q, r, s=cross)
-    gain = np.linalg.solve(r + model.e.T @ p @ model.e, model.e.T @ p @ model.f + cross.T)
-    u_lq = -gain @ s0
-    assert np.linalg.norm(u_mpc - u_lq) <= 1e-3 * np.linalg.norm(u_lq)
+    return q, penalty * h * np.eye(3), -penalty * h * sel.T
+
+
+def test_mpc_qp_is_the_summed_stage_cost(vessel, case):
+    """For one-step blocks over 4 control steps, ``½UᵀPU + (G_s s₀)ᵀU`` of the QP differs between two random
+    command sequences by exactly what the stage cost ``h yᵀWy + ρh|u − δ̃|²`` (``y = M_0 s``, sampled at the
+    start of each step) summed along the simulated trajectory does, to 1e-9 relative."""
+    model, goal, penalty, problem = _lq_problem(vessel, case, 4 * 0.05)
+    q, r, cross = _stage_cost(model, goal, penalty)
+    rng = np.random.default_rng(5)
+    s0 = rng.normal(size=model.n_states) * 0.02
+
+    def summed(u):
+        s, total = s0, 0.0
+        for c in u.reshape(-1, 3):
+            total += s @ q @ s + c @ r @ c + 2.0 * s @ cross @ c
+            s = model.f @ s + model.e @ c
+        return total
+
+    def qp(u):
+        return 0.5 * u @ problem.p.toarray() @ u + (problem.q_state @ s0) @ u
+
+    u1, u2 = rng.normal(size=(2, problem.p.shape[0])) * 0.05
+    assert qp(u1) - qp(u2) == pytest.approx(summed(u1) - summed(u2), rel=1e-9)
+
+
+def test_unconstrained_long_horizon_mpc_is_the_lq_regulator(vessel, case):
+    """With one-step blocks, a 25 s horizon and no active constraint, the MPC's first command for a random
+    state equals, to 1e-6 relative, the infinite-horizon LQ regulator of the QP's stage cost
+    ``h yᵀWy + ρh|u − δ̃|²``.
+
+    The fin and the flap lift at the same place, so the linearised lift ``G`` has a null direction ``n``
+    of the angles. Along it the motions see nothing and the optimum is ``u_n = δ̃_n`` (zero cost); that
+    leaves an undetectable mode on the unit circle, so the full DARE has no stabilising solution (scipy
+    returns a matrix that does not satisfy it). The problem separates exactly (the servo is isotropic,
+    the penalty is ``ρh I``): the regulator is the DARE solved on the plant and the angles in ``G``'s row
+    space, plus ``u_n = δ̃_n``. The test checks the separation (``δ̃_n`` drives nothing else, 1e-12) and
+    the reduced DARE's residual (1e-9) before comparing the commands.
+    """
+    model, goal, penalty, problem = _lq_problem(vessel, case, 25.0)
+    s0 = np.random.default_rng(4).normal(size=model.n_states) * np.r_[0.3, 0.01, 0.3, 0.01, 0.02, 0.02, 0.02]
+    u_mpc = -np.linalg.solve(problem.p.toarray(), problem.q_state @ s0)[:3]  # no constraints: P U = −q
+    q, r, cross = _stage_cost(model, goal, penalty)
+    _, singular, vt = np.linalg.svd(model.jacobian)
+    rank = int(np.sum(singular > 1e-12 * singular[0]))
+    basis = vt.T  # angle coordinates: row space of G (first `rank`), then its null space
+    np_, ns = model.n_plant, model.n_states
+    t = np.eye(ns)
+    t[np_:, np_:] = basis
+    f, e, q, cross = t.T @ model.f @ t, t.T @ model.e @ basis, t.T @ q @ t, t.T @ cross @ basis
+    r = basis.T @ r @ basis
+    keep = np_ + rank
+    assert np.abs(f[:keep, keep:]).max(initial=0.0) <= 1e-12 * np.max(np.abs(f))
+    assert np.abs(e[:keep, rank:]).max(initial=0.0) <= 1e-12 * np.max(np.abs(e))
+    fr, er, qr, rr, sr = f[:keep, :keep], e[:keep, :rank], q[:keep, :keep], r[:rank, :rank], cross[:keep, :rank]
+    p = solve_discrete_are(fr, er, qr, rr, s=sr)
+    gain = np.linalg.solve(rr + er.T @ p @ er, er.T @ p @ fr + sr.T)
+    residual = fr.T @ p @ fr - p - (fr.T @ p @ er + sr) @ gain + qr
+    assert np.linalg.norm(residual) <= 1e-9 * np.linalg.norm(p)
+    z0 = t.T @ s0
+    u_lq = basis @ np.concatenate([-gain @ z0[:keep], z0[keep:]])
+    assert np.linalg.norm(u_mpc - u_lq) <= 1e-6 * np.linalg.norm(u_lq)
 
 
 def test_disturbance_model_has_the_design_sea_variance(case):

@@ -24,6 +24,9 @@ import ridecontrol
 PACKAGE_DIR = Path(ridecontrol.__file__).resolve().parent
 ARCHITECTURE = Path(__file__).resolve().parents[1] / "docs" / "architecture.md"
 #: Heavy, optional dependencies that may be imported inside a function (with a comment why).
+#: The top package's PEP 562 ``__getattr__`` loads ``load_vessel`` (and so numpy) on first use only, because the
+#: CLI must set the BLAS thread count before numpy starts (docs/architecture.md); the one lazy import of our own.
+LAZY_OWN_ALLOWED = frozenset({("ridecontrol", "ridecontrol.vessel.vessel")})
 LAZY_ALLOWED = frozenset({"capytaine", "dask", "distributed", "joblib", "matplotlib", "clarabel", "osqp", "PIL"})
 TOP = "ridecontrol"
 
@@ -176,6 +179,8 @@ def lazy_import_violations(imports: list[Import]) -> list[str]:
     bad = []
     for imp in imports:
         if not imp.in_function:
+            continue
+        if (imp.importer, imp.target) in LAZY_OWN_ALLOWED and imp.commented:
             continue
         if imp.target.split(".")[0] not in LAZY_ALLOWED:
             bad.append(f"{_where(imp)}  (not an optional heavy dependency: import at the top)")

@@ -52,9 +52,9 @@ def response_amplitude_operators(ds: xr.Dataset, forward_speed: float) -> np.nda
     Parameters
     ----------
     ds : xarray.Dataset
-        Validated hydrodynamic dataset.
+        Validated hydrodynamic dataset; its matrices, added mass, damping and excitation are read.
     forward_speed : float
-        One of the stored speeds [m/s].
+        Speed of the RAOs, one of those stored [m/s].
 
     Returns
     -------
@@ -92,9 +92,9 @@ def uncoupled_natural_frequencies(ds: xr.Dataset, forward_speed: float) -> dict[
     Parameters
     ----------
     ds : xarray.Dataset
-        Validated hydrodynamic dataset.
+        Validated hydrodynamic dataset; only the matrices and the added mass are read.
     forward_speed : float
-        One of the stored speeds [m/s].
+        Stored speed whose encounter-frequency grid is searched for the crossings [m/s].
 
     Returns
     -------

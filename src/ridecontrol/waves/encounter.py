@@ -39,10 +39,8 @@ def wave_frequency(encounter_omega: np.ndarray | float, speed: float, g: float =
     ----------
     encounter_omega : array_like
         Encounter frequency [rad/s], ≥ 0.
-    speed : float
-        Forward speed U [m/s], ≥ 0.
-    g : float
-        Gravity [m/s²].
+    speed, g : float
+        Forward speed U [m/s], ≥ 0, and gravity [m/s²]; at U = 0 ω equals ω_e.
 
     Returns
     -------
@@ -62,16 +60,16 @@ def encounter_jacobian(omega: np.ndarray | float, speed: float, g: float = GRAVI
     Parameters
     ----------
     omega : array_like
-        Wave frequency [rad/s].
+        Wave frequency at which the slope is taken [rad/s].
     speed : float
-        Forward speed [m/s].
+        Forward speed U [m/s]; at U = 0 the slope is 1.
     g : float
         Gravity [m/s²].
 
     Returns
     -------
     ndarray
-        The Jacobian of the mapping.
+        dω_e/dω [-], ≥ 1 for U ≥ 0.
     """
     return 1.0 + 2.0 * np.asarray(omega, dtype=float) * speed / g
 
@@ -82,13 +80,11 @@ def encounter_spectrum(spectrum, encounter_omega: np.ndarray, speed: float, g: f
     Parameters
     ----------
     spectrum : callable
-        Wave spectrum S(ω) [m² s/rad].
+        Wave spectrum S(ω) [m² s/rad], called at the wave frequencies met.
     encounter_omega : ndarray
-        Encounter frequencies [rad/s].
-    speed : float
-        Forward speed [m/s].
-    g : float
-        Gravity [m/s²].
+        Encounter frequencies at which S_e is wanted [rad/s].
+    speed, g : float
+        Forward speed U [m/s] and gravity [m/s²], which map each ω_e back to its ω.
 
     Returns
     -------
@@ -108,9 +104,9 @@ def encounter_peak_frequency(spectrum, speed: float, peak_omega: float, g: float
     Parameters
     ----------
     spectrum : callable
-        Wave spectrum S(ω).
+        Wave spectrum S(ω), as for :func:`encounter_spectrum`.
     speed : float
-        Forward speed [m/s].
+        Forward speed U [m/s]; the search grid spans 0.3 to 2 times the image of ``peak_omega``.
     peak_omega : float
         Peak frequency of S [rad/s], used to place the search grid.
     g : float

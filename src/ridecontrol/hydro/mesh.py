@@ -113,17 +113,12 @@ class DemihullForm:
         return (np.asarray(x, dtype=float) - self.x_transom) / self.length
 
     def half_breadth(self, x: np.ndarray) -> np.ndarray:
-        """Waterline half-breadth b(x); zero outside the hull.
+        """Waterline half-breadth b(x) [m]; zero outside the hull.
 
         Parameters
         ----------
         x : array_like
-            Station positions [m]; outside the hull b = 0.
-
-        Returns
-        -------
-        ndarray
-            b [m].
+            Station positions [m]; b has their shape.
         """
         xi = np.clip(self.xi(x), 0.0, 1.0)
         xm = self.max_section_position
@@ -132,17 +127,12 @@ class DemihullForm:
         return 0.5 * self.beam * np.where(xi < xm, aft, fore)
 
     def section_draft(self, x: np.ndarray) -> np.ndarray:
-        """Draft T(x) of the section at x (keel rises aft to the transom and in the forefoot).
+        """Draft T(x) [m] of the section at x (keel rises aft to the transom and in the forefoot).
 
         Parameters
         ----------
         x : array_like
-            Station positions [m], clipped to the hull's length.
-
-        Returns
-        -------
-        ndarray
-            T [m].
+            Station positions, clipped to the hull's length: beyond its ends T is the end's draft.
         """
         xi = np.clip(self.xi(x), 0.0, 1.0)
         xf, xm = self.forefoot_start, self.max_section_position
@@ -157,17 +147,12 @@ class DemihullForm:
         return math.gamma(1.0 + 1.0 / n) ** 2 / math.gamma(1.0 + 2.0 / n)
 
     def section_area(self, x: np.ndarray) -> np.ndarray:
-        """Immersed section area S(x) = 2 b T·fullness.
+        """Immersed section area S(x) = 2 b T·fullness [m²] (zero outside the hull, where b is).
 
         Parameters
         ----------
         x : array_like
-            Station positions [m]; outside the hull S = 0.
-
-        Returns
-        -------
-        ndarray
-            S [m²].
+            Stations, as for :meth:`half_breadth`.
         """
         return 2.0 * self.half_breadth(x) * self.section_draft(x) * self.section_fullness
 
@@ -181,33 +166,23 @@ def _hull_integral(form: DemihullForm, integrand) -> float:
 
 
 def form_volume(form: DemihullForm) -> float:
-    """Displaced volume of one demihull (exact integral of the section areas).
+    """Displaced volume [m³] of one demihull (exact integral of the section areas).
 
     Parameters
     ----------
     form : DemihullForm
-        Hull shape.
-
-    Returns
-    -------
-    float
-        Volume [m³].
+        Hull shape whose :meth:`~DemihullForm.section_area` is integrated.
     """
     return _hull_integral(form, form.section_area)
 
 
 def form_lcb(form: DemihullForm) -> float:
-    """x of the centre of buoyancy of one demihull.
+    """x of the centre of buoyancy (LCB) of one demihull [m].
 
     Parameters
     ----------
     form : DemihullForm
-        Hull shape.
-
-    Returns
-    -------
-    float
-        LCB [m].
+        Hull shape; the first moment of its section areas over :func:`form_volume`.
     """
     return _hull_integral(form, lambda x: x * form.section_area(x)) / form_volume(form)
 
@@ -218,7 +193,7 @@ def form_waterplane_moments(form: DemihullForm) -> tuple[float, float, float]:
     Parameters
     ----------
     form : DemihullForm
-        Hull shape.
+        Hull shape whose :meth:`~DemihullForm.half_breadth` is integrated.
 
     Returns
     -------

@@ -123,7 +123,7 @@ def check_vessel_attributes(ds: xr.Dataset, source: str) -> dict[str, float]:
     Parameters
     ----------
     ds : xarray.Dataset
-        Hydrodynamic dataset.
+        Hydrodynamic dataset; its global attributes are checked.
     source : str
         File name used in messages.
 
@@ -175,7 +175,7 @@ def check_matrices(ds: xr.Dataset, source: str) -> tuple[np.ndarray, np.ndarray]
     Parameters
     ----------
     ds : xarray.Dataset
-        Hydrodynamic dataset.
+        Hydrodynamic dataset; its ``inertia_matrix`` and ``hydrostatic_stiffness`` are checked.
     source : str
         File name used in messages.
 
@@ -211,7 +211,7 @@ def check_damping(ds: xr.Dataset, source: str) -> None:
     Parameters
     ----------
     ds : xarray.Dataset
-        Hydrodynamic dataset.
+        Hydrodynamic dataset; its ``radiation_damping`` is checked.
     source : str
         File name used in messages.
     """
@@ -242,7 +242,7 @@ def check_total_inertia(ds: xr.Dataset, inertia: np.ndarray, source: str) -> Non
     Parameters
     ----------
     ds : xarray.Dataset
-        Hydrodynamic dataset.
+        Hydrodynamic dataset; its ``added_mass`` is added to ``inertia``.
     inertia : ndarray, shape (2, 2)
         Rigid-body inertia [k, j].
     source : str
@@ -296,7 +296,7 @@ def check_open_loop_stability(ds: xr.Dataset, inertia: np.ndarray, stiffness: np
     Parameters
     ----------
     ds : xarray.Dataset
-        Hydrodynamic dataset.
+        Hydrodynamic dataset; its added mass and damping at each stored speed form the model.
     inertia, stiffness : ndarray, shape (2, 2)
         Rigid-body inertia and restoring [k, j].
     foil_damping : dict

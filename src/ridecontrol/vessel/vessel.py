@@ -213,7 +213,7 @@ class Vessel:
         Parameters
         ----------
         speed : float
-            Forward speed [m/s].
+            Forward speed U [m/s]; the foils' damping b grows as U.
 
         Returns
         -------
@@ -230,7 +230,7 @@ class Vessel:
         Parameters
         ----------
         speed : float
-            Forward speed [m/s].
+            Forward speed U [m/s]; the lift from the pitch angle grows as b U, i.e. U².
 
         Returns
         -------
@@ -248,7 +248,7 @@ class Vessel:
         omega : array_like
             Wave frequencies [rad/s].
         speed : float
-            Forward speed [m/s].
+            Forward speed U [m/s]; the force grows as b ∝ U.
 
         Returns
         -------
@@ -273,7 +273,7 @@ class Vessel:
         Parameters
         ----------
         omega : array_like
-            Wave frequencies [rad/s].
+            Wave (absolute, not encounter) frequencies at which hull and foil forces are summed [rad/s].
         speed : float
             Forward speed [m/s].
         extrapolate : bool
@@ -294,7 +294,7 @@ class Vessel:
         Parameters
         ----------
         omega : array_like
-            Wave frequencies [rad/s].
+            Wave frequencies of the RAOs [rad/s].
         speed : float
             Forward speed [m/s].
         coefficients : HeavePitchCoefficients, optional

@@ -37,6 +37,11 @@ TAB_CHORD: float = 1.1
 """Chord of one trim tab [m] (paper Table 3 text)."""
 
 
+def _total_lift(count: int, area: float, cl: float, speed: float, rho: float) -> float:
+    """n ½ρU² A C_L [N]: the lift of ``count`` equal surfaces of area A at lift coefficient C_L."""
+    return count * 0.5 * rho * speed * speed * area * cl
+
+
 def _positive(name: str, value: float) -> None:
     if not (math.isfinite(value) and value > 0.0):
         raise InputError(name, f"must be a finite number > 0, got {value!r}")
@@ -109,38 +114,28 @@ class TFoil:
         return self.flap_chord_ratio * self.mean_chord
 
     def effective_angle(self, fin: float, flap: float) -> float:
-        """α_e = α_fin + τ·α_flap [rad].
+        """Effective angle of attack α_e = α_fin + τ·α_flap [rad].
 
         Parameters
         ----------
         fin, flap : float
             Fin and flap angles [rad].
-
-        Returns
-        -------
-        float
-            The effective angle of attack [rad].
         """
         return fin + self.flap_effectiveness * flap
 
     def lift_force(self, fin: float, flap: float, speed: float, rho: float) -> float:
-        """Total upward lift of all ``count`` foils [N] (paper eq. 3).
+        """Total upward lift of all ``count`` foils [N] (paper eq. 3) at the :meth:`effective_angle`.
 
         Parameters
         ----------
         fin, flap : float
             Fin and flap angles [rad].
         speed : float
-            Inflow speed [m/s].
+            Inflow speed at the foil [m/s].
         rho : float
             Water density [kg/m³].
-
-        Returns
-        -------
-        float
-            Lift of all the foils together [N].
         """
-        return self.count * 0.5 * rho * speed * speed * self.area * self.lift.value(self.effective_angle(fin, flap))
+        return _total_lift(self.count, self.area, self.lift.value(self.effective_angle(fin, flap)), speed, rho)
 
 
 @dataclass(frozen=True)
@@ -192,13 +187,8 @@ class TrimTab:
             Ship speed [m/s] (the tab lies in the flow leaving the transom).
         rho : float
             Water density [kg/m³].
-
-        Returns
-        -------
-        float
-            Lift of all the tabs together [N].
         """
-        return self.count * 0.5 * rho * speed * speed * self.area * self.lift.value(angle)
+        return _total_lift(self.count, self.area, self.lift.value(angle), speed, rho)
 
 
 def default_tfoil(x: float, *, scale: float = 1.0, count: int = 2) -> TFoil:

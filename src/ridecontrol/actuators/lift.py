@@ -289,17 +289,12 @@ class LiftCurve:
         return cls(tuple(ang), tuple(cl), name=label, monotone=monotone)
 
     def to_csv(self, path: str | os.PathLike[str]) -> Path:
-        """Write the table as CSV (``angle_deg,cl``), atomically.
+        """Write the table as CSV (``angle_deg,cl``), atomically; return ``path`` as a :class:`~pathlib.Path`.
 
         Parameters
         ----------
         path : path-like
             CSV file to write (read back with :meth:`from_csv`).
-
-        Returns
-        -------
-        pathlib.Path
-            ``path`` as a :class:`~pathlib.Path`.
         """
         lines = ["angle_deg,cl"]
         lines += [f"{math.degrees(x):.10g},{c:.10g}" for x, c in zip(self.angles, self.coefficients)]

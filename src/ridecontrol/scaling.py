@@ -39,11 +39,6 @@ class FroudeScale:
         ----------
         speed_model : float
             Model speed [m/s].
-
-        Returns
-        -------
-        float
-            Full-scale speed [m/s].
         """
         return speed_model * math.sqrt(self.ratio)
 
@@ -54,11 +49,6 @@ class FroudeScale:
         ----------
         speed_full : float
             Full-scale speed [m/s].
-
-        Returns
-        -------
-        float
-            Model speed [m/s].
         """
         return speed_full / math.sqrt(self.ratio)
 
@@ -69,11 +59,6 @@ class FroudeScale:
         ----------
         t_model : float
             Model time [s].
-
-        Returns
-        -------
-        float
-            Full-scale time [s].
         """
         return t_model * math.sqrt(self.ratio)
 
@@ -84,11 +69,6 @@ class FroudeScale:
         ----------
         t_full : float
             Full-scale time [s].
-
-        Returns
-        -------
-        float
-            Model time [s].
         """
         return t_full / math.sqrt(self.ratio)
 
@@ -99,11 +79,6 @@ class FroudeScale:
         ----------
         length_model : float
             Model length [m].
-
-        Returns
-        -------
-        float
-            Full-scale length [m].
         """
         return length_model * self.ratio
 
@@ -114,11 +89,6 @@ class FroudeScale:
         ----------
         length_full : float
             Full-scale length [m].
-
-        Returns
-        -------
-        float
-            Model length [m].
         """
         return length_full / self.ratio
 
@@ -129,10 +99,5 @@ class FroudeScale:
         ----------
         force_full : float
             Full-scale force [N].
-
-        Returns
-        -------
-        float
-            Model force [N] (same fluid density assumed).
         """
         return force_full / self.ratio**3

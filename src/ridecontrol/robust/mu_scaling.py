@@ -23,7 +23,7 @@ class ScalingLayout:
     Parameters
     ----------
     structure : BlockStructure
-        The block structure.
+        The blocks, in the order their slices follow.
     d_slices : tuple of slice
         Per block, the D parameters (log-scale, or log-diagonal and off-diagonal of
         the triangular factor of a repeated block). The last block's first D
@@ -41,17 +41,12 @@ class ScalingLayout:
 
 
 def scaling_layout(structure: BlockStructure) -> ScalingLayout:
-    """Lay out the D and G parameters of ``structure``.
+    """Lay out the D and G parameters of ``structure``: its :class:`ScalingLayout`.
 
     Parameters
     ----------
     structure : BlockStructure
-        The block structure.
-
-    Returns
-    -------
-    ScalingLayout
-        The parameter layout.
+        Blocks to lay out: a D slice each, a G slice for each real one.
     """
     pos = 0
     d_slices: list[slice] = []

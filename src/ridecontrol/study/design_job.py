@@ -72,7 +72,7 @@ class DesignJob:
     Parameters
     ----------
     case : DesignCase
-        The design case.
+        Coefficients, disturbance band and authority the controller was designed for.
     controller : LinearController or MpcDesign
         The design.
     mu : xarray.Dataset or None

@@ -51,14 +51,16 @@ def sea_options(func):
 class SeaInput:
     """Sea state and speed as resolved from the CLI, full scale.
 
+    What :func:`resolve_sea_input` returns from the options of :func:`sea_options`.
+
     Parameters
     ----------
     sea_state : SeaState
-        Full-scale sea state.
+        Full-scale sea state (a NATO state, or Hs and Tp given).
     speed : float
-        Full-scale speed [m/s].
+        Full-scale speed [m/s], inside the vessel data's speed range.
     scale : FroudeScale
-        The user's scale.
+        The user's scale, at which values are reported back.
     """
 
     sea_state: SeaState
@@ -134,19 +136,14 @@ MAX_JOBS: int = 256
 
 
 def check_seed(field: str, seed: int) -> int:
-    """Raise unless ``0 <= seed <= SEED_MAX``.
+    """Raise unless ``0 <= seed <= SEED_MAX``; return the seed as an int.
 
     Parameters
     ----------
     field : str
-        Option name for the message.
+        Option named in the message: ``"seed"``, or each seed option of ``ridecontrol study``.
     seed : int
-        The seed.
-
-    Returns
-    -------
-    int
-        The seed.
+        The seed given.
     """
     if not 0 <= int(seed) <= SEED_MAX:
         raise InputError(field, f"{seed} is outside the allowed range [0, {SEED_MAX}] (whole numbers)")
@@ -281,17 +278,12 @@ def check_control_rate(rate: float, dt: float, scale: FroudeScale) -> float:
 
 
 def check_jobs(jobs: int) -> int:
-    """Raise unless ``1 <= jobs <= MAX_JOBS``.
+    """Raise unless ``1 <= jobs <= MAX_JOBS``; return ``jobs``.
 
     Parameters
     ----------
     jobs : int
         Number of worker processes.
-
-    Returns
-    -------
-    int
-        The number.
     """
     if not 1 <= jobs <= MAX_JOBS:
         raise InputError("jobs", f"{jobs} is outside the allowed range [1, {MAX_JOBS}] worker processes")
@@ -304,14 +296,9 @@ def output_file_path(field: str, path: str) -> Path:
     Parameters
     ----------
     field : str
-        Option name for the message.
+        Option name for the message (``"output"`` from every command).
     path : str
-        The option's value.
-
-    Returns
-    -------
-    pathlib.Path
-        The path.
+        The option's value; returned as a :class:`~pathlib.Path`.
     """
     out = Path(path)
     if not str(path).strip() or out.name in ("", ".", ".."):

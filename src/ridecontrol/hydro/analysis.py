@@ -119,6 +119,8 @@ def uncoupled_natural_frequencies(ds: xr.Dataset, forward_speed: float) -> dict[
 class SpeedSummary:
     """Natural periods and RAO peaks at one speed.
 
+    What :func:`summarise_speed` returns.
+
     Parameters
     ----------
     forward_speed : float

@@ -28,7 +28,7 @@ class VesselParticulars:
     Parameters
     ----------
     name : str
-        Identifier.
+        Identifier (``"wpc86"`` for :data:`WPC86`).
     loa, lwl : float
         Length overall and on the waterline [m].
     beam_overall : float

@@ -53,7 +53,7 @@ class Vessel:
     Parameters
     ----------
     name : str
-        Identifier.
+        The built-in key, or the file's ``vessel_name`` (or ``name``) attribute, else its stem.
     hydro : xarray.Dataset
         Validated hydrodynamic dataset (see docs/conventions.md).
     include_foil_damping : bool

@@ -180,22 +180,17 @@ class Unreadable(Exception):
 
 
 def load_netcdf(path: Path) -> xr.Dataset:
-    """A NetCDF file loaded into memory.
+    """A NetCDF file loaded into memory as an :class:`xarray.Dataset` (complex variables decoded).
 
     Parameters
     ----------
     path : pathlib.Path
-        The file, opened with the netCDF4 engine and closed again.
-
-    Returns
-    -------
-    xarray.Dataset
-        Its data (complex variables decoded).
+        The file, opened with the netCDF4 engine and closed again once its data are in memory.
 
     Raises
     ------
     Unreadable
-        If any reader fails on it.
+        If opening or loading it fails, whatever the error (its type and message are kept).
     """
     try:
         with xr.open_dataset(path, engine="netcdf4", auto_complex=True) as ds:
@@ -236,17 +231,12 @@ def load_csv(path: Path) -> tuple[list[str], list[list[str]]]:
 
 
 def load_png(path: Path) -> bytes:
-    """A PNG file's bytes, after checking its signature and that it decodes.
+    """A PNG file's bytes, unchanged, after checking its signature and that it decodes.
 
     Parameters
     ----------
     path : pathlib.Path
         The file, decoded once with Pillow to find damaged data.
-
-    Returns
-    -------
-    bytes
-        Its content, unchanged.
 
     Raises
     ------

@@ -256,7 +256,7 @@ def time_history_section(data: StudyData) -> Section:
     Parameters
     ----------
     data : StudyData
-        The loaded study; its PNG figures are read.
+        The loaded study; the PNG figures whose names say motions or actuators are shown.
 
     Returns
     -------
@@ -283,7 +283,7 @@ def spread_section(data: StudyData) -> Section:
     Parameters
     ----------
     data : StudyData
-        The loaded study; its robustness file is read.
+        The loaded study; its Monte Carlo file (``robustness.nc``) is read.
 
     Returns
     -------

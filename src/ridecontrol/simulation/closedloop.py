@@ -185,7 +185,7 @@ def simulate_closed_loop(vessel: Vessel, scenario: Scenario, controller: LinearC
     Parameters
     ----------
     vessel : Vessel
-        The vessel.
+        The vessel whose actuators the controller moves.
     scenario : Scenario
         Sea, speed, duration, seed, integration step.
     controller : LinearController, angle-deciding controller or None

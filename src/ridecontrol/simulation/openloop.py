@@ -22,7 +22,7 @@ def simulate_open_loop(vessel: Vessel, scenario: Scenario,
     Parameters
     ----------
     vessel : Vessel
-        The vessel.
+        The vessel; its fixed foils (when included) are held at rest.
     scenario : Scenario
         Sea, speed, duration, seed, time step.
     coefficients : HeavePitchCoefficients, optional

@@ -43,6 +43,8 @@ logger = logging.getLogger(__name__)
 class DesignPoint:
     """Where a controller is designed.
 
+    With the vessel's name it gives the designed controller's file name (:meth:`key`).
+
     Parameters
     ----------
     speed : float

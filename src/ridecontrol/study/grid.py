@@ -78,7 +78,7 @@ class GridSettings:
     Parameters
     ----------
     vessel : str
-        Vessel name or file.
+        Vessel name or file, loaded (once by :func:`run_grid`) unless the vessel's data are given.
     duration, dt : float
         Record length and integration step [s].
     seed : int
@@ -164,12 +164,13 @@ def as_controller(source: ControllerSource) -> LinearController:
 class CaseWork:
     """The work unit of one case: everything it needs as data, nothing as a path.
 
-    :func:`run_case` runs it, in this process or on a worker; :meth:`inputs` keys its cache entry.
+    :func:`run_case` runs it (here, or on a worker of :func:`run_grid`); :meth:`inputs` keys its cache
+    entry, stored under the case's id.
 
     Parameters
     ----------
     case : GridCase
-        The case.
+        Sea state and speed of the cell.
     vessel : Vessel
         The vessel with its hydrodynamic data.
     controllers : tuple of (str, ControllerData)
@@ -194,7 +195,7 @@ def run_case(work: CaseWork) -> tuple[xr.Dataset, float]:
     Parameters
     ----------
     work : CaseWork
-        The case and its data.
+        The case's work unit; its controllers are rebuilt here from their matrices.
 
     Returns
     -------

@@ -34,7 +34,7 @@ class MotionObjective:
     Parameters
     ----------
     name : str
-        Key of :data:`OBJECTIVES`.
+        Key of :data:`OBJECTIVES`: the output(s) whose mean square is weighted.
     weights : ndarray, shape (len(OUTPUTS),)
         Weight of each output's mean square [1/unit²].
     """

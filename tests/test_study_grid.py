@@ -56,7 +56,8 @@ def test_interrupted_grid_only_runs_missing_cases(tmp_path, synthetic_hydro_file
 
 
 def test_grid_on_a_dask_cluster_matches_local(tmp_path, synthetic_hydro_file, controller_files):
-    # The same case through joblib's Dask backend on a LocalCluster gives identical numbers.
+    # The same case through a Dask LocalCluster gives the same numbers to rounding: 1e-12 relative, since
+    # the worker process may run BLAS with another thread count than this one (a last-bit difference).
     distributed = pytest.importorskip("distributed")
     local = run_grid(CASES[:1], lambda c: controller_files, settings(synthetic_hydro_file), tmp_path / "a",
                      n_jobs=1)
@@ -65,4 +66,4 @@ def test_grid_on_a_dask_cluster_matches_local(tmp_path, synthetic_hydro_file, co
         remote = run_grid(CASES[:1], lambda c: controller_files, settings(synthetic_hydro_file), tmp_path / "b",
                           scheduler=cl.scheduler_address)
     for name in local.data_vars:
-        np.testing.assert_array_equal(local[name].values, remote[name].values)
+        np.testing.assert_allclose(local[name].values, remote[name].values, rtol=1e-12, atol=0)

@@ -322,16 +322,10 @@ def robustness_study(vessel: Vessel, point: DesignPoint, settings: RobustnessSet
         Sea, record and plant of every sample.
     design_cache : path-like
         Design cache (:func:`ridecontrol.study.controllers.cached_controllers`).
-    n_samples : int
-        Uniform random samples of the box.
-    seed : int
-        Seed of the samples.
-    n_jobs : int
-        Local worker processes (1: in this process).
-    scheduler : str, optional
-        Address of a Dask scheduler to run the samples on.
-    cache_dir : path-like, optional
-        Folder of the per-sample cache entries; None: nothing is stored.
+    n_samples, seed : int
+        How many uniform samples of the box, drawn with which seed.
+    n_jobs, scheduler, cache_dir
+        Where the samples run and are kept, as for :func:`monte_carlo`.
 
     Returns
     -------

@@ -18,7 +18,8 @@ import numpy as np
 
 from ..constants import RHO_SEAWATER, knots_to_ms
 from ..errors import InputError, require_finite
-from ..model.particulars import WPC86_ACTUATORS, WPC86_DESIGN_SPEED_KN, ActuatorLayout
+from ..model.particulars import WPC86_ACTUATORS, WPC86_DESCRIPTION, WPC86_DESIGN_SPEED_KN, ActuatorLayout
+from ..model.vessel_file import VesselDescription
 from .energy import surface_energy
 from .foils import TFoil, TrimTab, default_tfoil, default_trim_tab
 
@@ -28,6 +29,14 @@ LIMIT_TOLERANCE: float = 1e-12
 """Slack [rad] allowed on angle and rate limits for floating-point round-off."""
 
 
+def _limits_of(description: VesselDescription) -> tuple[tuple[float, float, float], ...]:
+    """(lower, upper, rate) of (fin, flap, tab) [rad, rad/s] from a vessel file's degrees."""
+    tf, tb = description.tfoil, description.tab
+    lower = (tf.fin_angle_deg[0] * DEG, tf.flap_angle_deg[0] * DEG, tb.angle_deg[0] * DEG)
+    upper = (tf.fin_angle_deg[1] * DEG, tf.flap_angle_deg[1] * DEG, tb.angle_deg[1] * DEG)
+    return lower, upper, (tf.fin_rate_deg_s * DEG, tf.flap_rate_deg_s * DEG, tb.rate_deg_s * DEG)
+
+
 @dataclass(frozen=True)
 class ActuatorLimits:
     """Angle and rate limits of (fin, flap, tab).
@@ -35,14 +44,14 @@ class ActuatorLimits:
     Parameters
     ----------
     lower, upper : tuple of 3 float
-        Angle limits [rad]. Defaults: fin and flap ±15°, tab 0…15° (paper §3).
+        Angle limits [rad]. Defaults (``data/wpc86.toml``): fin and flap ±15°, tab 0…15° (paper §3).
     rate : tuple of 3 float
         Rate limits [rad/s]. Default 13.5 °/s each (paper §3), full scale.
     """
 
-    lower: tuple[float, float, float] = (-15.0 * DEG, -15.0 * DEG, 0.0)
-    upper: tuple[float, float, float] = (15.0 * DEG, 15.0 * DEG, 15.0 * DEG)
-    rate: tuple[float, float, float] = (13.5 * DEG, 13.5 * DEG, 13.5 * DEG)
+    lower: tuple[float, float, float] = field(default_factory=lambda: _limits_of(WPC86_DESCRIPTION)[0])
+    upper: tuple[float, float, float] = field(default_factory=lambda: _limits_of(WPC86_DESCRIPTION)[1])
+    rate: tuple[float, float, float] = field(default_factory=lambda: _limits_of(WPC86_DESCRIPTION)[2])
 
     def __post_init__(self) -> None:
         for name in ("lower", "upper", "rate"):
@@ -182,6 +191,34 @@ class ActuatorSet:
         return cls(tfoil=default_tfoil(layout.tfoil_x, scale=scale, count=layout.n_tfoils),
                    tab=default_trim_tab(layout.tab_x, scale=scale, count=layout.n_tabs),
                    speed=speed, limits=ActuatorLimits().scaled(scale), rho=rho, scale=scale)
+
+    @classmethod
+    def from_description(cls, description: VesselDescription, speed: float, *, scale: float = 1.0,
+                         rho: float = RHO_SEAWATER) -> "ActuatorSet":
+        """The actuators of a vessel file (geometry, positions, counts, limits) at a speed.
+
+        Parameters
+        ----------
+        description : VesselDescription
+            The vessel file (full scale).
+        speed : float
+            Ship speed [m/s] at the chosen scale.
+        scale : float
+            Froude scale ratio λ (1 = full scale).
+        rho : float
+            Water density [kg/m³].
+
+        Returns
+        -------
+        ActuatorSet
+            The set; ``ActuatorSet.from_description(WPC86_DESCRIPTION, u)`` equals
+            ``ActuatorSet.default(u)``.
+        """
+        tf, tb = description.tfoil, description.tab
+        lower, upper, rate = _limits_of(description)
+        return cls(tfoil=default_tfoil(tf.x, scale=scale, count=tf.count, geometry=tf),
+                   tab=default_trim_tab(tb.x, scale=scale, count=tb.count, geometry=tb),
+                   speed=speed, limits=ActuatorLimits(lower, upper, rate).scaled(scale), rho=rho, scale=scale)
 
     def at_speed(self, speed: float) -> "ActuatorSet":
         """The same actuators at another speed.

@@ -5,10 +5,10 @@ Lift of one T-foil ``F = ½ρU²·A_T·C_LT(α_fin + τ·α_flap)`` and of one t
 ``A_T + A_TF``). Both surfaces of a kind move together (symmetric heave/pitch), so
 the set's force is ``count`` times one surface's.
 
-Default data (SPEC §5, paper Tables 2–3): T-foil 8.8 m², span 4.690 m, chords
-2.345/1.407 m (mean 1.876 m), NACA 2412; trim tab 4.8 m × 1.1 m. Chosen here and
-documented in ``docs/actuators.md``: flap chord 25 % of the foil chord, and the
-drive constants of :class:`~ridecontrol.actuators.energy.HingeMomentModel`.
+Default geometry: ``[tfoil]`` and ``[trim_tab]`` of ``data/wpc86.toml`` (SPEC §5, paper
+Tables 2–3: T-foil 8.8 m², span 4.690 m, chords 2.345/1.407 m, NACA 2412; trim tab
+4.8 m × 1.1 m; chosen: flap chord 25 % of the foil chord). Chosen here and
+documented in ``docs/actuators.md``: the drive constants of :class:`~ridecontrol.actuators.energy.HingeMomentModel`.
 """
 
 from __future__ import annotations
@@ -17,25 +17,11 @@ import math
 from dataclasses import dataclass, field
 
 from ..errors import InputError
+from ..model.particulars import WPC86_DESCRIPTION
+from ..model.vessel_file import TFoilDescription, TrimTabDescription
 from .energy import HingeMomentModel
 from .lift import (LiftCurve, SAVITSKY_BROWN_PER_DEG, thin_aerofoil_flap_effectiveness, tfoil_lift_curve,
                    trim_tab_lift_curve, whicker_fehlner_slope, NACA2412_SLOPE_PER_DEG)
-
-TFOIL_AREA: float = 8.8
-"""Planform area of one T-foil, fin + flap [m²] (paper Table 2)."""
-TFOIL_SPAN: float = 4.690
-"""Span of one T-foil [m] (paper Table 2)."""
-TFOIL_ROOT_CHORD: float = 2.345
-"""Maximum chord [m] (paper Table 2)."""
-TFOIL_TIP_CHORD: float = 1.407
-"""Minimum chord [m] (paper Table 2)."""
-TFOIL_FLAP_CHORD_RATIO: float = 0.25
-"""Flap chord over foil chord (chosen; a common plain-flap proportion)."""
-TAB_SPAN: float = 4.8
-"""Span of one trim tab [m] (paper Table 3 text)."""
-TAB_CHORD: float = 1.1
-"""Chord of one trim tab [m] (paper Table 3 text)."""
-
 
 def _positive(name: str, value: float) -> None:
     if not (math.isfinite(value) and value > 0.0):
@@ -201,7 +187,8 @@ class TrimTab:
         return self.count * 0.5 * rho * speed * speed * self.area * self.lift.value(angle)
 
 
-def default_tfoil(x: float, *, scale: float = 1.0, count: int = 2) -> TFoil:
+def default_tfoil(x: float, *, scale: float = 1.0, count: int = 2,
+                  geometry: TFoilDescription = WPC86_DESCRIPTION.tfoil) -> TFoil:
     """The paper's T-foil with the documented default lift curve and drive constants.
 
     Drive constants (full scale, chosen; see docs/actuators.md): fin ∂C_M/∂α equal to
@@ -218,23 +205,26 @@ def default_tfoil(x: float, *, scale: float = 1.0, count: int = 2) -> TFoil:
         Froude scale ratio λ (1 = full scale): lengths ÷λ, areas ÷λ².
     count : int
         Number of foils.
+    geometry : TFoilDescription
+        Planform and flap chord ratio at full scale (default: ``wpc86``'s).
     """
     _positive("scale", scale)
-    area, span = TFOIL_AREA / scale**2, TFOIL_SPAN / scale
-    ar = TFOIL_SPAN**2 / TFOIL_AREA
+    area, span = geometry.area / scale**2, geometry.span / scale
+    ar = geometry.span**2 / geometry.area
     lift = tfoil_lift_curve(ar)
     fin_slope = whicker_fehlner_slope(math.degrees(NACA2412_SLOPE_PER_DEG), ar)
-    mean_chord = TFOIL_AREA / TFOIL_SPAN
+    mean_chord = geometry.area / geometry.span
     fin = HingeMomentModel(moment_slope=fin_slope, lever=0.05 * mean_chord, inertia=2000.0, recovery=1.0e4)
-    flap = HingeMomentModel(moment_slope=0.6, lever=TFOIL_FLAP_CHORD_RATIO * mean_chord, inertia=80.0,
+    flap = HingeMomentModel(moment_slope=0.6, lever=geometry.flap_chord_ratio * mean_chord, inertia=80.0,
                             recovery=2.0e3)
     if scale != 1.0:
         fin, flap = fin.scaled(scale), flap.scaled(scale)
-    return TFoil(area=area, span=span, flap_chord_ratio=TFOIL_FLAP_CHORD_RATIO, lift=lift, fin_drive=fin,
+    return TFoil(area=area, span=span, flap_chord_ratio=geometry.flap_chord_ratio, lift=lift, fin_drive=fin,
                  flap_drive=flap, x=x / scale, count=count)
 
 
-def default_trim_tab(x: float, *, scale: float = 1.0, count: int = 2) -> TrimTab:
+def default_trim_tab(x: float, *, scale: float = 1.0, count: int = 2,
+                     geometry: TrimTabDescription = WPC86_DESCRIPTION.tab) -> TrimTab:
     """The paper's trim tab with the Savitsky–Brown lift and documented drive constants.
 
     Drive constants (full scale, chosen): ∂C_M/∂α = the tab lift slope
@@ -248,11 +238,13 @@ def default_trim_tab(x: float, *, scale: float = 1.0, count: int = 2) -> TrimTab
         Froude scale ratio λ.
     count : int
         Number of tabs.
+    geometry : TrimTabDescription
+        Span and chord at full scale (default: ``wpc86``'s).
     """
     _positive("scale", scale)
-    drive = HingeMomentModel(moment_slope=math.degrees(SAVITSKY_BROWN_PER_DEG), lever=0.25 * TAB_CHORD,
+    drive = HingeMomentModel(moment_slope=math.degrees(SAVITSKY_BROWN_PER_DEG), lever=0.25 * geometry.chord,
                              inertia=1000.0, recovery=1.0e4)
     if scale != 1.0:
         drive = drive.scaled(scale)
-    return TrimTab(span=TAB_SPAN / scale, chord=TAB_CHORD / scale, lift=trim_tab_lift_curve(), drive=drive,
+    return TrimTab(span=geometry.span / scale, chord=geometry.chord / scale, lift=trim_tab_lift_curve(), drive=drive,
                    x=x / scale, count=count)

@@ -12,7 +12,7 @@ It imports only ``ridecontrol.constants`` and ``ridecontrol.errors``, so ``hydro
 
 from .coefficients import HeavePitchCoefficients, frequency_response, motion_impedance, state_space_matrices
 from .dofs import CONTROL_INPUTS, DOFS, MOTIONS, STATE_NAMES, WAVE_INPUTS
-from .particulars import ActuatorLayout, VesselParticulars
+from .vessel_types import ActuatorLayout, VesselParticulars
 
 __all__ = ["CONTROL_INPUTS", "DOFS", "MOTIONS", "STATE_NAMES", "WAVE_INPUTS", "ActuatorLayout",
            "VesselParticulars", "HeavePitchCoefficients", "frequency_response", "motion_impedance",

@@ -1,0 +1,394 @@
+"""The vessel description file (TOML): particulars, hull, speeds and actuators of any vessel.
+
+The file is read with the standard library's :mod:`tomllib` and checked field by
+field: the first bad field raises one :class:`~ridecontrol.errors.DataFileError`
+that names the file, the field (``tfoil.flap_chord_ratio``) and the allowed range.
+The reference of every field is ``docs/vessel-file.md``; the shipped
+``src/ridecontrol/data/wpc86.toml`` is an example.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import DataFileError, InputError, require_range
+from .vessel_types import ActuatorLayout, VesselParticulars
+
+HULL_KINDS: tuple[str, ...] = ("parametric", "mesh")
+"""Hull descriptions: ridecontrol's parametric demihull, or a mesh file Capytaine reads."""
+MESH_SUFFIXES: tuple[str, ...] = (".gdf", ".stl", ".msh", ".dat", ".mar", ".pnl", ".obj", ".vtk", ".vtp")
+"""Mesh file endings accepted for ``hull.file`` (Capytaine's readers, meshio for STL/MSH/OBJ/VTK)."""
+TRANSOM_TOLERANCE: float = 0.02
+"""|tab x − transom x| allowed, as a fraction of LWL: a trim tab sits at the transom."""
+AREA_TOLERANCE: float = 0.01
+"""Relative mismatch allowed between a T-foil's area and span × mean chord."""
+SHAPE_KEYS: tuple[str, ...] = ("transom_breadth_ratio", "transom_draft_ratio", "entry_exponent",
+                               "forefoot_start", "stem_draft_ratio")
+"""Optional shape parameters of the parametric demihull (``DemihullForm``; its ranges apply)."""
+
+
+@dataclass(frozen=True)
+class HullDescription:
+    """The hull of a vessel file: parametric demihull(s) or a mesh file.
+
+    Parameters
+    ----------
+    kind : str
+        ``"parametric"`` or ``"mesh"``.
+    hulls : int
+        1 (monohull) or 2 (catamaran).
+    demihull_beam : float
+        Waterline beam of one hull [m].
+    hull_spacing : float
+        Distance between hull centrelines [m] (0 for a monohull).
+    mesh_file : pathlib.Path or None
+        Mesh file of one hull below the waterline, body axes (``kind = "mesh"``).
+    shape : tuple of (str, float)
+        Optional shape parameters of the parametric demihull.
+    """
+
+    kind: str
+    hulls: int
+    demihull_beam: float
+    hull_spacing: float
+    mesh_file: Path | None = None
+    shape: tuple[tuple[str, float], ...] = ()
+
+
+@dataclass(frozen=True)
+class TFoilDescription:
+    """One group of T-foils moving together.
+
+    Parameters
+    ----------
+    count : int
+        Number of foils.
+    x, z : float
+        Centre of lift in body axes [m].
+    area, span, root_chord, tip_chord : float
+        Planform of one foil, fin + flap [m², m, m, m].
+    section : str
+        Section name (informational; the lift curve is NACA 2412-like).
+    flap_chord_ratio : float
+        Flap chord over foil chord, in (0, 1).
+    fin_angle_deg, flap_angle_deg : tuple of 2 float
+        Angle limits (lower, upper) [deg].
+    fin_rate_deg_s, flap_rate_deg_s : float
+        Rate limits [deg/s], > 0.
+    """
+
+    count: int
+    x: float
+    z: float
+    area: float
+    span: float
+    root_chord: float
+    tip_chord: float
+    section: str
+    flap_chord_ratio: float
+    fin_angle_deg: tuple[float, float]
+    flap_angle_deg: tuple[float, float]
+    fin_rate_deg_s: float
+    flap_rate_deg_s: float
+
+
+@dataclass(frozen=True)
+class TrimTabDescription:
+    """One group of trim tabs (or interceptors) moving together, at the transom.
+
+    Parameters
+    ----------
+    count : int
+        Number of tabs.
+    x, z : float
+        Centre of lift in body axes [m].
+    span, chord : float
+        Size of one tab [m].
+    angle_deg : tuple of 2 float
+        Angle limits (lower ≥ 0, upper) [deg].
+    rate_deg_s : float
+        Rate limit [deg/s], > 0.
+    """
+
+    count: int
+    x: float
+    z: float
+    span: float
+    chord: float
+    angle_deg: tuple[float, float]
+    rate_deg_s: float
+
+
+@dataclass(frozen=True)
+class VesselDescription:
+    """A parsed vessel file.
+
+    Parameters
+    ----------
+    particulars : VesselParticulars
+        Main particulars (the name is the file's ``name``).
+    hull : HullDescription
+        Parametric form or mesh file.
+    speeds_ms : tuple of float
+        Forward speeds to compute [m/s], strictly increasing, ≥ 0.
+    tfoil : TFoilDescription
+        The T-foils.
+    tab : TrimTabDescription
+        The trim tabs.
+    source : pathlib.Path or None
+        The file read (None for a description parsed from text).
+    """
+
+    particulars: VesselParticulars
+    hull: HullDescription
+    speeds_ms: tuple[float, ...]
+    tfoil: TFoilDescription
+    tab: TrimTabDescription
+    source: Path | None = field(default=None, compare=False)
+
+    @property
+    def layout(self) -> ActuatorLayout:
+        """Actuator positions and counts in body axes."""
+        return ActuatorLayout(tfoil_x=self.tfoil.x, tfoil_z=self.tfoil.z, tab_x=self.tab.x, tab_z=self.tab.z,
+                              n_tfoils=self.tfoil.count, n_tabs=self.tab.count)
+
+
+class _Table:
+    """One TOML table being read: typed getters that name ``prefix.key`` in every error."""
+
+    def __init__(self, data: Any, prefix: str, where: str) -> None:
+        self.where, self.prefix = where, prefix
+        if not isinstance(data, dict):
+            raise self.error("", "must be a table ([section] or {...})")
+        self.data, self.used = data, set()
+
+    def error(self, key: str, message: str) -> DataFileError:
+        name = ".".join(p for p in (self.prefix, key) if p)
+        return DataFileError(f"{self.where}:{name}", message)
+
+    def raw(self, key: str, rule: str, default: Any = ...) -> Any:
+        self.used.add(key)
+        if key not in self.data:
+            if default is ...:
+                raise self.error(key, f"missing (required: {rule})")
+            return default
+        return self.data[key]
+
+    def number(self, key: str, low: float | None, high: float | None, unit: str, *, default: Any = ...,
+               low_inclusive: bool = True, high_inclusive: bool = True) -> float:
+        lo = "-inf" if low is None else f"{low:g}"
+        hi = "inf" if high is None else f"{high:g}"
+        value = self.raw(key, f"a number in [{lo}, {hi}] {unit}".rstrip(), default)
+        if value is None:
+            return value
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise self.error(key, f"must be a number [{unit}], got {value!r}")
+        try:
+            return require_range("value", value, low, high, low_inclusive=low_inclusive,
+                                 high_inclusive=high_inclusive, unit=unit)
+        except InputError as err:
+            raise self.error(key, err.message.replace("value: ", "")) from None
+
+    def integer(self, key: str, allowed: tuple[int, ...]) -> int:
+        value = self.raw(key, f"one of {allowed}")
+        if isinstance(value, bool) or not isinstance(value, int) or value not in allowed:
+            raise self.error(key, f"must be an integer in {allowed}, got {value!r}")
+        return value
+
+    def count(self, key: str) -> int:
+        value = self.raw(key, "an integer >= 1")
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise self.error(key, f"must be an integer >= 1, got {value!r}")
+        return value
+
+    def text(self, key: str, allowed: tuple[str, ...] | None = None, default: Any = ...) -> str:
+        value = self.raw(key, "a string" if allowed is None else f"one of {allowed}", default)
+        if not isinstance(value, str) or not value.strip() or (allowed is not None and value not in allowed):
+            rule = "a non-empty string" if allowed is None else f"one of {', '.join(map(repr, allowed))}"
+            raise self.error(key, f"must be {rule}, got {value!r}")
+        return value
+
+    def interval(self, key: str, low: float, high: float, unit: str) -> tuple[float, float]:
+        value = self.raw(key, f"[lower, upper] within [{low:g}, {high:g}] {unit}")
+        if not isinstance(value, list) or len(value) != 2 or not all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+            raise self.error(key, f"must be two numbers [lower, upper] {unit}, got {value!r}")
+        a, b = (float(v) for v in value)
+        if not (math.isfinite(a) and math.isfinite(b) and low <= a < b <= high):
+            raise self.error(key, f"needs lower < upper, both within [{low:g}, {high:g}] {unit}, got {value!r}")
+        return a, b
+
+    def table(self, key: str) -> "_Table":
+        return _Table(self.raw(key, "a table"), ".".join(p for p in (self.prefix, key) if p), self.where)
+
+    def finish(self) -> None:
+        unknown = sorted(set(self.data) - self.used)
+        if unknown:
+            raise self.error(str(unknown[0]), f"unknown key; allowed here: {', '.join(sorted(self.used))}")
+
+
+def _particulars(top: _Table, hull: _Table, hulls: int) -> VesselParticulars:
+    """Main particulars from ``[particulars]`` and the beam/spacing of ``[hull]``."""
+    p = top.table("particulars")
+    loa = p.number("loa", 0.0, None, "m", low_inclusive=False)
+    lwl = p.number("lwl", 0.0, loa, "m", low_inclusive=False)
+    beam = p.number("beam_overall", 0.0, lwl, "m", low_inclusive=False)
+    draft = p.number("draft", 0.0, lwl / 4.0, "m", low_inclusive=False)
+    mass = p.number("mass", 0.0, None, "kg", low_inclusive=False)
+    lcg = p.number("lcg_from_transom", 0.0, lwl, "m", low_inclusive=False, high_inclusive=False)
+    depth = p.number("depth", draft, None, "m", default=None, low_inclusive=False)
+    kg = p.number("kg", 0.0, depth if depth is not None else lwl / 4.0, "m", low_inclusive=False,
+                  high_inclusive=depth is None)
+    gyradius = p.number("pitch_gyradius", 0.15 * lwl, 0.40 * lwl, "m")
+    p.finish()
+    demihull_beam = hull.number("demihull_beam", 0.0, beam if hulls == 2 else beam + 1e-9, "m",
+                                low_inclusive=False)
+    spacing = hull.number("hull_spacing", demihull_beam, beam, "m") if hulls == 2 else 0.0
+    return VesselParticulars(name=top.text("name"), loa=loa, lwl=lwl, beam_overall=beam, draft=draft, mass=mass,
+                             demihull_beam=demihull_beam, hull_spacing=spacing, lcg_from_transom=lcg, kg=kg,
+                             pitch_gyradius=gyradius)
+
+
+def _hull(hull: _Table, particulars: VesselParticulars, hulls: int, folder: Path) -> HullDescription:
+    """The ``[hull]`` table after the particulars (the mesh file is resolved against ``folder``)."""
+    kind = hull.text("kind", HULL_KINDS)
+    mesh_file, shape = None, ()
+    if kind == "mesh":
+        name = hull.text("file")
+        mesh_file = (folder / name).resolve()
+        if mesh_file.suffix.lower() not in MESH_SUFFIXES:
+            raise hull.error("file", f"{name!r}: unknown mesh format; allowed endings: {', '.join(MESH_SUFFIXES)}")
+        if not mesh_file.is_file():
+            raise hull.error("file", f"mesh file {mesh_file} does not exist")
+    else:
+        shape = tuple((k, hull.number(k, 0.0, 4.0, "")) for k in SHAPE_KEYS if k in hull.data)
+    hull.finish()
+    return HullDescription(kind=kind, hulls=hulls, demihull_beam=particulars.demihull_beam,
+                           hull_spacing=particulars.hull_spacing, mesh_file=mesh_file, shape=shape)
+
+
+def _speeds(top: _Table) -> tuple[float, ...]:
+    """``speeds_ms``: a non-empty, strictly increasing list of finite speeds ≥ 0 [m/s]."""
+    value = top.raw("speeds_ms", "a list of speeds >= 0 m/s, strictly increasing")
+    if not isinstance(value, list) or not value or not all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+        raise top.error("speeds_ms", f"must be a non-empty list of numbers [m/s], got {value!r}")
+    speeds = tuple(float(v) for v in value)
+    if not all(math.isfinite(v) and 0.0 <= v <= 60.0 for v in speeds):
+        raise top.error("speeds_ms", f"every speed must be finite and in [0, 60] m/s, got {value!r}")
+    for a, b in zip(speeds, speeds[1:]):
+        if b == a:
+            raise top.error("speeds_ms", f"duplicate speed {a:g} m/s (the list must be strictly increasing)")
+        if b < a:
+            raise top.error("speeds_ms", f"not sorted: {b:g} after {a:g} m/s (the list must be strictly increasing)")
+    return speeds
+
+
+def _tfoil(t: _Table, p: VesselParticulars) -> TFoilDescription:
+    """The ``[tfoil]`` table: inside the hull's length, submerged, a consistent planform."""
+    out = dict(
+        count=t.count("count"),
+        x=t.number("x", p.x_transom, p.x_bow, "m (between transom and bow)"),
+        z=t.number("z", -p.lwl / 4.0, 0.0, "m (below the waterline)", high_inclusive=False),
+        area=t.number("area", 0.0, None, "m^2", low_inclusive=False),
+        span=t.number("span", 0.0, p.beam_overall, "m", low_inclusive=False),
+        root_chord=t.number("root_chord", 0.0, p.lwl / 10.0, "m", low_inclusive=False),
+        tip_chord=t.number("tip_chord", 0.0, p.lwl / 10.0, "m", low_inclusive=False),
+        section=t.text("section", default="NACA 2412"),
+        flap_chord_ratio=t.number("flap_chord_ratio", 0.0, 1.0, "", low_inclusive=False, high_inclusive=False),
+        fin_angle_deg=t.interval("fin_angle_deg", -30.0, 30.0, "deg"),
+        flap_angle_deg=t.interval("flap_angle_deg", -30.0, 30.0, "deg"),
+        fin_rate_deg_s=t.number("fin_rate_deg_s", 0.0, 200.0, "deg/s", low_inclusive=False),
+        flap_rate_deg_s=t.number("flap_rate_deg_s", 0.0, 200.0, "deg/s", low_inclusive=False))
+    t.finish()
+    planform = out["span"] * 0.5 * (out["root_chord"] + out["tip_chord"])
+    if abs(out["area"] - planform) > AREA_TOLERANCE * planform:
+        raise t.error("area", f"{out['area']:g} m^2 differs from span × mean chord = {planform:.4g} m^2 by more "
+                              f"than {AREA_TOLERANCE:.0%}")
+    return TFoilDescription(**out)
+
+
+def _trim_tab(t: _Table, p: VesselParticulars) -> TrimTabDescription:
+    """The ``[trim_tab]`` table: at the transom, submerged, angles ≥ 0 (a tab only pushes up)."""
+    slack = TRANSOM_TOLERANCE * p.lwl
+    out = dict(
+        count=t.count("count"),
+        x=t.number("x", p.x_transom - slack, p.x_transom + slack,
+                   f"m (at the transom x = {p.x_transom:g} m, ± {TRANSOM_TOLERANCE:.0%} LWL)"),
+        z=t.number("z", -p.lwl / 4.0, 0.0, "m (at or below the waterline)"),
+        span=t.number("span", 0.0, p.beam_overall, "m", low_inclusive=False),
+        chord=t.number("chord", 0.0, p.lwl / 10.0, "m", low_inclusive=False),
+        angle_deg=t.interval("angle_deg", 0.0, 30.0, "deg"),
+        rate_deg_s=t.number("rate_deg_s", 0.0, 200.0, "deg/s", low_inclusive=False))
+    t.finish()
+    return TrimTabDescription(**out)
+
+
+def parse_vessel_description(data: dict, where: str = "<vessel file>", folder: Path | None = None
+                             ) -> VesselDescription:
+    """Check a vessel file's parsed TOML, field by field, and return its description.
+
+    Parameters
+    ----------
+    data : dict
+        The TOML document as :func:`tomllib.loads` returns it.
+    where : str
+        Name of the file, used in every error.
+    folder : pathlib.Path, optional
+        Folder that a relative ``hull.file`` is resolved against (default: the working directory).
+
+    Returns
+    -------
+    VesselDescription
+        The validated description.
+
+    Raises
+    ------
+    DataFileError
+        On the first bad field, naming it and its allowed range.
+    """
+    top = _Table(data, "", where)
+    hull = top.table("hull")
+    hulls = hull.integer("hulls", (1, 2))
+    particulars = _particulars(top, hull, hulls)
+    description = VesselDescription(particulars=particulars, hull=_hull(hull, particulars, hulls, folder or Path()),
+                                    speeds_ms=_speeds(top), tfoil=_tfoil(top.table("tfoil"), particulars),
+                                    tab=_trim_tab(top.table("trim_tab"), particulars))
+    top.finish()
+    return description
+
+
+def read_vessel_file(path: str | Path) -> VesselDescription:
+    """Read and validate a vessel description file (TOML).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The ``.toml`` file; a relative ``hull.file`` is resolved against its folder.
+
+    Returns
+    -------
+    VesselDescription
+        The validated description, with ``source`` set to the file.
+
+    Raises
+    ------
+    DataFileError
+        The file is missing, is not valid TOML, or a field is bad (named, with its range).
+    """
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as err:
+        raise DataFileError(str(p), f"cannot read the vessel file ({err.strerror or err})") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise DataFileError(str(p), f"not valid TOML: {err}") from None
+    description = parse_vessel_description(data, str(p), p.resolve().parent)
+    return VesselDescription(description.particulars, description.hull, description.speeds_ms,
+                             description.tfoil, description.tab, source=p.resolve())

@@ -15,14 +15,16 @@ from ..hydro.build import BuildSettings, build_hydro_dataset
 from ..hydro.dataset import save_hydro_dataset
 from ..vessel.checks import load_vessel_data
 from ..io import output_set
-from ..model.particulars import WPC86
+from ..errors import InputError
+from ..model.particulars import WPC86_DESCRIPTION
+from ..model.vessel_file import VesselDescription, read_vessel_file
 from .options import output_file_path, record_memory_limit
 
 REFERENCE_PANELS = (0.6, 4088)
 """(panel size [m], hull panels) of the shipped wpc86 mesh: the count scales as 1/size²."""
 
 
-def check_panel_size(panel_size: float) -> float:
+def check_panel_size(panel_size: float, description: VesselDescription = WPC86_DESCRIPTION) -> float:
     """Raise unless the hull panel size gives a mesh whose dense BEM matrices fit in memory.
 
     Capytaine's direct solver holds two dense complex N×N matrices (16 B per
@@ -32,6 +34,8 @@ def check_panel_size(panel_size: float) -> float:
     ----------
     panel_size : float
         Hull panel size [m].
+    description : VesselDescription
+        The vessel (its draft and LWL bound the size).
 
     Returns
     -------
@@ -40,7 +44,29 @@ def check_panel_size(panel_size: float) -> float:
     """
     size, panels = REFERENCE_PANELS
     smallest = size * (2 * 16 * panels**2 / record_memory_limit()) ** 0.25
-    return require_range("panel_size", panel_size, max(smallest, 0.05 * WPC86.draft), WPC86.lwl / 8.0, unit="m")
+    return require_range("panel_size", panel_size, max(smallest, 0.05 * description.particulars.draft),
+                         description.particulars.lwl / 8.0, unit="m")
+
+
+def build_description(vessel: str) -> VesselDescription:
+    """The vessel file to build: ``wpc86`` (the shipped file) or a path to a ``.toml`` file.
+
+    Parameters
+    ----------
+    vessel : str
+        ``wpc86`` or a vessel file.
+
+    Returns
+    -------
+    VesselDescription
+        The parsed, validated vessel file.
+    """
+    if vessel == "wpc86":
+        return WPC86_DESCRIPTION
+    if not vessel.lower().endswith(".toml"):
+        raise InputError("vessel", f"{vessel!r}: give wpc86 or a vessel file (.toml, docs/vessel-file.md); "
+                                   "s175 comes from VERES data and has no hull to build")
+    return read_vessel_file(vessel)
 
 
 @click.group()
@@ -49,6 +75,8 @@ def hydro() -> None:
 
 
 @hydro.command("build")
+@click.option("--vessel", default="wpc86", show_default=True,
+              help="wpc86 or a vessel file (.toml, docs/vessel-file.md) with a parametric hull or a mesh file.")
 @click.option("--output", "-o", "output", required=True, type=click.Path(dir_okay=False),
               help="NetCDF file to write (written atomically).")
 @click.option("--coarse", is_flag=True, help="Coarse mesh and grids (seconds; for tests, not for design).")
@@ -56,8 +84,9 @@ def hydro() -> None:
 @click.option("--hull-interaction", is_flag=True,
               help="Solve both hulls together (zero-speed interaction) instead of two isolated demihulls.")
 @click.option("--no-progress", is_flag=True, help="Hide the BEM progress bar.")
-def build(output: str, coarse: bool, panel_size: float | None, hull_interaction: bool, no_progress: bool) -> None:
-    """Compute the wpc86 heave/pitch coefficients (zero-speed BEM + STF) and write OUTPUT.
+def build(vessel: str, output: str, coarse: bool, panel_size: float | None, hull_interaction: bool,
+          no_progress: bool) -> None:
+    """Compute a vessel's heave/pitch coefficients (zero-speed BEM + STF) and write OUTPUT.
 
     The shipped file src/ridecontrol/data/wpc86.nc is the output of
     ``ridecontrol hydro build --output src/ridecontrol/data/wpc86.nc``.
@@ -66,17 +95,19 @@ def build(output: str, coarse: bool, panel_size: float | None, hull_interaction:
     # libgomp reads OMP_NUM_THREADS when Capytaine is first imported (inside the build), so set it before.
     if "capytaine" not in sys.modules:
         os.environ.setdefault("OMP_NUM_THREADS", "1")
-    settings = BuildSettings.coarse() if coarse else BuildSettings()
+    description = build_description(vessel)
+    settings = BuildSettings.for_vessel(description, coarse=coarse)
     if panel_size is not None:
-        check_panel_size(panel_size)
+        check_panel_size(panel_size, description)
         settings = replace(settings, panel_size=panel_size)
     settings = replace(settings, hull_interaction=hull_interaction)
-    command = "ridecontrol hydro build" + (" --coarse" if coarse else "") + (
-        f" --panel-size {panel_size:g}" if panel_size is not None else "") + (
-        " --hull-interaction" if hull_interaction else "")
+    command = " ".join(["ridecontrol hydro build", *([f"--vessel {vessel}"] if vessel != "wpc86" else []),
+                        *(["--coarse"] if coarse else []),
+                        *([f"--panel-size {panel_size:g}"] if panel_size is not None else []),
+                        *(["--hull-interaction"] if hull_interaction else [])])
     output_file_path("output", output)
     with output_set(Path(output).absolute().parent, [output]) as outputs:  # checked before the BEM solve
-        ds = build_hydro_dataset(settings, progress_bar=not no_progress, command=command)
+        ds = build_hydro_dataset(settings, description=description, progress_bar=not no_progress, command=command)
         save_hydro_dataset(ds, outputs.path(output))
     path = Path(output)
     click.echo(f"wrote {path} ({ds.attrs['build_seconds']:.0f} s, {ds.attrs['mesh_hull_panels']} hull panels, "

@@ -14,14 +14,17 @@ import numpy as np
 import xarray as xr
 
 from ..constants import GRAVITY, RHO_SEAWATER
-from ..errors import require_range
+from ..errors import InputError, require_range
 from ..model.dofs import DOFS
-from ..model.particulars import WPC86, WPC86_ACTUATORS, WPC86_SPEEDS_MS, ActuatorLayout, VesselParticulars
+from ..model.particulars import WPC86, WPC86_DESCRIPTION, WPC86_SPEEDS_MS
+from ..model.vessel_file import VesselDescription
+from ..model.vessel_types import ActuatorLayout, VesselParticulars
 from ..waves.encounter import encounter_frequency
 from .bem import HEAD_SEAS, solve_zero_speed
 from .dataset import make_hydro_dataset, validate_hydro_dataset
 from .forward_speed import stf_diffraction, stf_excitation, stf_radiation
-from .mesh import catamaran_body, isolated_demihull_body, mesh_valid_omega
+from .hull_file import check_mesh_displacement, load_hull_mesh, mesh_lid
+from .mesh import catamaran_body, heave_pitch_dofs, inertia_matrix, isolated_demihull_body, mesh_valid_omega
 from .optional import import_capytaine
 
 
@@ -91,6 +94,32 @@ class BuildSettings:
         return cls(panel_size=2.0, omega=tuple(wave_frequency_grid(0.2, 2.0, 8)),
                    speeds=(0.0, WPC86_SPEEDS_MS[-1]), n_high_frequency=2)
 
+    @classmethod
+    def for_vessel(cls, description: VesselDescription, *, coarse: bool = False) -> "BuildSettings":
+        """The settings of ``wpc86`` Froude-scaled to a vessel file's LWL, at its speeds.
+
+        Panel sizes scale with L and frequencies with 1/√L (relative to wpc86's LWL,
+        so wpc86 gets exactly the settings above); coarse keeps zero and the top speed.
+
+        Parameters
+        ----------
+        description : VesselDescription
+            The vessel file.
+        coarse : bool
+            Coarse mesh and grids (quick looks and tests).
+
+        Returns
+        -------
+        BuildSettings
+            The settings.
+        """
+        base = cls.coarse() if coarse else cls()
+        ratio = description.particulars.lwl / WPC86.lwl
+        speeds = description.speeds_ms
+        return cls(panel_size=base.panel_size * ratio, omega=tuple(w / ratio**0.5 for w in base.omega),
+                   speeds=tuple(sorted({0.0, speeds[-1]})) if coarse else speeds,
+                   n_high_frequency=base.n_high_frequency, lid=base.lid, hull_interaction=base.hull_interaction)
+
 
 def radiation_frequency_grid(wave_omega: np.ndarray, valid_omega: float, n_high: int) -> np.ndarray:
     """Zero-speed radiation frequencies: the wave grid up to the mesh limit, then n_high more up to it.
@@ -156,20 +185,86 @@ def _particulars_attrs(particulars: VesselParticulars, actuators: ActuatorLayout
     return attrs
 
 
+@dataclass(frozen=True)
+class _BemBodies:
+    """What the BEM solves and what the dataset stores for one hull description.
+
+    Parameters
+    ----------
+    solved : capytaine.FloatingBody
+        Body given to the BEM.
+    copies : float
+        Its radiation and wave forces are multiplied by this (identical isolated hulls).
+    inertia, stiffness : ndarray, shape (2, 2)
+        Rigid-body inertia and hydrostatic stiffness of the whole vessel [k, j].
+    attrs : dict
+        Mesh attributes of the dataset.
+    """
+
+    solved: object
+    copies: float
+    inertia: np.ndarray
+    stiffness: np.ndarray
+    attrs: dict
+
+
+def _parametric_bodies(description: VesselDescription, s: BuildSettings, rho: float, g: float) -> _BemBodies:
+    """The parametric catamaran: both hulls for the hydrostatics, one isolated demihull (×2) for the BEM."""
+    if description.hull.hulls != 2:
+        raise InputError(f"{description.source or '<vessel file>'}:hull.hulls",
+                         "the parametric hull is a catamaran demihull (hulls = 2); give a monohull as a mesh file")
+    model = catamaran_body(description.particulars, s.panel_size, lid=s.lid, rho=rho, g=g,
+                           **dict(description.hull.shape))
+    body = model.body
+    attrs = {f"form_{k}": v for k, v in asdict(model.form).items()}
+    attrs.update({"mesh_hull_panels": int(body.mesh.nb_faces),
+                  "mesh_lid_panels": int(body.lid_mesh.nb_faces) if body.lid_mesh is not None else 0,
+                  "mesh_displacement_kg": float(body.mass), "mesh_lcb_x": float(model.centre_of_buoyancy[0])})
+    solved = body if s.hull_interaction else isolated_demihull_body(model, lid=s.lid)
+    return _BemBodies(solved, 1.0 if s.hull_interaction else 2.0, _kj_matrix(body.inertia_matrix),
+                      _kj_matrix(body.hydrostatic_stiffness), attrs)
+
+
+def _mesh_bodies(description: VesselDescription, s: BuildSettings, rho: float, g: float) -> _BemBodies:
+    """A hull mesh file: one hull for the BEM and the hydrostatics, both ×``hulls``."""
+    if s.hull_interaction and description.hull.hulls == 2:
+        raise InputError("hull_interaction", "a hull mesh file is one hull, solved alone (no hull interaction)")
+    cpt = import_capytaine("building hydrodynamic data from a hull mesh")
+    p, n = description.particulars, description.hull.hulls
+    mesh = load_hull_mesh(description)
+    lid = mesh_lid(mesh, min(1.5 * s.panel_size, p.demihull_beam / 5.0)) if s.lid else None
+    cog = np.array([0.0, 0.0, p.z_cg])
+    body = cpt.FloatingBody(mesh=mesh, lid_mesh=lid, dofs=heave_pitch_dofs(p.z_cg), center_of_mass=cog,
+                            name=p.name)
+    mass = check_mesh_displacement(description, float(body.volume), rho)
+    body.mass = rho * float(body.volume)
+    stiffness = n * _kj_matrix(body.compute_hydrostatic_stiffness(rho=rho, g=g))
+    attrs = {"mesh_file": str(description.hull.mesh_file), "mesh_hull_panels": int(body.mesh.nb_faces) * n,
+             "mesh_lid_panels": int(lid.nb_faces) * n if lid is not None else 0, "mesh_displacement_kg": mass,
+             "mesh_lcb_x": float(body.center_of_buoyancy[0])}
+    return _BemBodies(body, float(n), _kj_matrix(inertia_matrix(mass, p.pitch_inertia)), stiffness, attrs)
+
+
+def _vessel_file_attrs(description: VesselDescription) -> dict:
+    """The vessel file's text and name, so a loaded dataset knows its actuators."""
+    if description.source is None:
+        return {}
+    return {"vessel_file": description.source.name,
+            "vessel_file_toml": description.source.read_text(encoding="utf-8")}
+
+
 def build_hydro_dataset(settings: BuildSettings | None = None, *,
-                        particulars: VesselParticulars = WPC86, actuators: ActuatorLayout = WPC86_ACTUATORS,
+                        description: VesselDescription = WPC86_DESCRIPTION,
                         rho: float = RHO_SEAWATER, g: float = GRAVITY, progress_bar: bool = True,
                         command: str = "ridecontrol hydro build") -> xr.Dataset:
-    """Compute the hydrodynamic dataset of a catamaran from its particulars.
+    """Compute the hydrodynamic dataset of a vessel file (parametric catamaran or hull mesh).
 
     Parameters
     ----------
     settings : BuildSettings, optional
         Mesh and grids (default: the full shipped build).
-    particulars : VesselParticulars
-        Vessel (default ``wpc86``).
-    actuators : ActuatorLayout
-        Actuator positions stored in the attributes.
+    description : VesselDescription
+        Vessel file (default ``wpc86``): particulars, hull and actuators.
     rho, g : float
         Water density [kg/m³] and gravity [m/s²].
     progress_bar : bool
@@ -184,31 +279,24 @@ def build_hydro_dataset(settings: BuildSettings | None = None, *,
     """
     s = settings or BuildSettings()
     start = time.perf_counter()
-    model = catamaran_body(particulars, s.panel_size, lid=s.lid, rho=rho, g=g)
-    body = model.body
+    make = _mesh_bodies if description.hull.kind == "mesh" else _parametric_bodies
+    bodies = make(description, s, rho, g)
     wave_omega = np.asarray(s.omega, dtype=float)
     speeds = np.asarray(s.speeds, dtype=float)
-    solved = body if s.hull_interaction else isolated_demihull_body(model, lid=s.lid)
-    valid = mesh_valid_omega(solved)
+    valid = mesh_valid_omega(bodies.solved)
     rad_omega = radiation_frequency_grid(wave_omega, valid, s.n_high_frequency)
-    radiation, waves = solve_zero_speed(solved, rad_omega, wave_omega, rho=rho, g=g, progress_bar=progress_bar)
-    if not s.hull_interaction:
-        radiation, waves = radiation.scaled(2.0), waves.scaled(2.0)  # two isolated demihulls
+    radiation, waves = solve_zero_speed(bodies.solved, rad_omega, wave_omega, rho=rho, g=g, progress_bar=progress_bar)
+    if bodies.copies != 1.0:
+        radiation, waves = radiation.scaled(bodies.copies), waves.scaled(bodies.copies)  # identical isolated hulls
     added, damping, forces = _forward_speed_coefficients(radiation, waves, wave_omega, speeds, rho, g)
-    inertia = _kj_matrix(body.inertia_matrix)
-    stiffness = _kj_matrix(body.hydrostatic_stiffness)
     cpt = import_capytaine("building hydrodynamic data with the BEM")
 
     elapsed = time.perf_counter() - start
-    attrs = _particulars_attrs(particulars, actuators)
-    attrs.update({f"form_{k}": v for k, v in asdict(model.form).items()})
+    attrs = _particulars_attrs(description.particulars, description.layout)
+    attrs.update(bodies.attrs)
     attrs.update({
         "mesh_panel_size": s.panel_size,
         "hull_interaction": int(s.hull_interaction),
-        "mesh_hull_panels": int(body.mesh.nb_faces),
-        "mesh_lid_panels": int(body.lid_mesh.nb_faces) if body.lid_mesh is not None else 0,
-        "mesh_displacement_kg": float(body.mass),
-        "mesh_lcb_x": float(model.centre_of_buoyancy[0]),
         "bem_valid_omega": float(valid),
         "bem_high_frequency_blend": "A = Ainf + (A(w_v) - Ainf)(w_v/w)^2, B = B(w_v)(w_v/w)^2 above w_v",
         "forward_speed_method": "Salvesen-Tuck-Faltinsen (1970) corrections of zero-speed 3-D BEM coefficients",
@@ -220,6 +308,8 @@ def build_hydro_dataset(settings: BuildSettings | None = None, *,
                    f"({elapsed:.0f} s, {len(rad_omega) + 1} radiation and {len(wave_omega)} diffraction frequencies)",
         "build_seconds": float(elapsed),
     })
-    ds = make_hydro_dataset(speeds, wave_omega, added, damping, forces, inertia, stiffness, attrs, rho=rho, g=g)
+    attrs.update(_vessel_file_attrs(description))
+    ds = make_hydro_dataset(speeds, wave_omega, added, damping, forces, bodies.inertia, bodies.stiffness, attrs,
+                            rho=rho, g=g)
     ds.attrs["wave_direction"] = HEAD_SEAS
     return validate_hydro_dataset(ds)

@@ -552,7 +552,7 @@ def catamaran_body(particulars: VesselParticulars, panel_size: float, *, lid: bo
     lid_size = min(1.5 * panel_size, particulars.demihull_beam / 5.0) if lid else None
     body = _heave_pitch_body(mesh, lid_size, particulars.z_cg, particulars.name)
     body.mass = rho * float(body.volume)
-    body.inertia_matrix = _inertia_matrix(body.mass, particulars.pitch_inertia)
+    body.inertia_matrix = inertia_matrix(body.mass, particulars.pitch_inertia)
     body.hydrostatic_stiffness = body.compute_hydrostatic_stiffness(rho=rho, g=g)
     return CatamaranModel(body=body, form=form, particulars=particulars, panel_size=panel_size)
 
@@ -587,8 +587,24 @@ def _heave_pitch_body(mesh, lid_size: float | None, z_cg: float, name: str):
     cpt = import_capytaine("a Capytaine hull mesh")
     lid_mesh = catamaran_lid(mesh, lid_size) if lid_size is not None else None
     cog = np.array([0.0, 0.0, z_cg])
-    dofs = cpt.rigid_body_dofs(only=list(DOFS), rotation_center=cog)
-    return cpt.FloatingBody(mesh=mesh, lid_mesh=lid_mesh, dofs=dofs, center_of_mass=cog, name=name)
+    return cpt.FloatingBody(mesh=mesh, lid_mesh=lid_mesh, dofs=heave_pitch_dofs(z_cg), center_of_mass=cog, name=name)
+
+
+def heave_pitch_dofs(z_cg: float):
+    """Capytaine's Heave and Pitch rigid-body dofs about the CG at (0, 0, z_cg).
+
+    Parameters
+    ----------
+    z_cg : float
+        Height of the CG above the waterline [m].
+
+    Returns
+    -------
+    capytaine dofs
+        The two dofs, in the order of :data:`~ridecontrol.model.dofs.DOFS`.
+    """
+    cpt = import_capytaine("a Capytaine hull mesh")
+    return cpt.rigid_body_dofs(only=list(DOFS), rotation_center=np.array([0.0, 0.0, z_cg]))
 
 
 def _mesh_volume(mesh) -> float:
@@ -596,7 +612,20 @@ def _mesh_volume(mesh) -> float:
     return float(np.sum(mesh.faces_centers[:, 2] * mesh.faces_normals[:, 2] * mesh.faces_areas))
 
 
-def _inertia_matrix(mass: float, pitch_inertia: float):
-    """diag(M, I55) as a Capytaine-style DataArray (influenced_dof, radiating_dof)."""
+def inertia_matrix(mass: float, pitch_inertia: float):
+    """diag(M, I55) as a Capytaine-style DataArray (influenced_dof, radiating_dof).
+
+    Parameters
+    ----------
+    mass : float
+        Mass [kg].
+    pitch_inertia : float
+        Pitch moment of inertia about the CG [kg m²].
+
+    Returns
+    -------
+    xarray.DataArray
+        The 2×2 matrix with ``influenced_dof`` and ``radiating_dof`` coordinates.
+    """
     return xr.DataArray(np.diag([mass, pitch_inertia]), dims=["influenced_dof", "radiating_dof"],
                         coords={"influenced_dof": list(DOFS), "radiating_dof": list(DOFS)})

@@ -1,0 +1,149 @@
+"""A hull given as a mesh file (``hull.kind = "mesh"`` of a vessel file): load, check, make the BEM body.
+
+The file holds the wetted surface of **one** hull below the calm waterline in body
+axes (x forward, z up, origin on the waterline above the CG; a catamaran's
+demihull on y = 0), normals outwards, in any format Capytaine reads (GDF, Nemoh
+``.dat``/``.mar``, HST, PNL; STL, MSH, OBJ, VTK through meshio or trimesh). A GDF
+with ``ISY = 1`` (or any mesh Capytaine returns as an xOz-symmetric half) is
+mirrored about y = 0. A catamaran's coefficients are ``hulls`` times those of
+the isolated hull (no hull interaction, as the parametric build's default).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import DataFileError
+from ..model.vessel_file import VesselDescription
+from .optional import import_capytaine
+
+WATERLINE_TOLERANCE: float = 1e-6
+"""|z| [m] below which a vertex counts as on the waterline (and |y| as on the symmetry plane)."""
+DISPLACEMENT_TOLERANCE: float = 0.05
+"""Relative mismatch allowed between the mesh's displacement and ``particulars.mass``."""
+
+
+def open_edges(faces: np.ndarray) -> np.ndarray:
+    """Edges used by exactly one face, as vertex index pairs (a closed surface has none).
+
+    Parameters
+    ----------
+    faces : ndarray of int, shape (n, 4)
+        Quadrilateral faces; a triangle repeats its last vertex.
+
+    Returns
+    -------
+    ndarray of int, shape (m, 2)
+        The open edges (sorted vertex pairs).
+    """
+    f = np.asarray(faces, dtype=int)
+    edges = np.stack([f, np.roll(f, -1, axis=1)], axis=-1).reshape(-1, 2)
+    edges = np.sort(edges[edges[:, 0] != edges[:, 1]], axis=1)
+    unique, counts = np.unique(edges, axis=0, return_counts=True)
+    return unique[counts == 1]
+
+
+def check_hull_surface(vertices: np.ndarray, faces: np.ndarray, *, half: bool, field: str) -> None:
+    """Raise unless a hull surface is below the waterline and closed by it (and the symmetry plane).
+
+    Parameters
+    ----------
+    vertices : ndarray, shape (n, 3)
+        Vertex coordinates [m].
+    faces : ndarray of int, shape (m, 4)
+        Faces.
+    half : bool
+        The surface is the port half of an xOz-symmetric hull (it may also end on y = 0).
+    field : str
+        Name of the file field, used in the error.
+    """
+    v = np.asarray(vertices, dtype=float)
+    if v[:, 2].max() > WATERLINE_TOLERANCE:
+        raise DataFileError(field, f"the hull mesh reaches z = {v[:, 2].max():.3g} m above the waterline; give the "
+                                   "wetted surface only (z <= 0, body axes with the origin on the waterline)")
+    ends = v[open_edges(faces)].reshape(-1, 3)
+    on_boundary = np.abs(ends[:, 2]) <= WATERLINE_TOLERANCE
+    if half:
+        on_boundary |= np.abs(ends[:, 1]) <= WATERLINE_TOLERANCE
+    if not np.all(on_boundary):
+        bad = ends[~on_boundary][0]
+        raise DataFileError(field, "the hull mesh is not closed: it has an open edge at "
+                                   f"({bad[0]:.3g}, {bad[1]:.3g}, {bad[2]:.3g}) m below the waterline")
+
+
+def load_hull_mesh(description: VesselDescription):
+    """The mesh of a vessel file's ``hull.file``, checked closed and below the waterline.
+
+    Parameters
+    ----------
+    description : VesselDescription
+        A vessel file with ``hull.kind = "mesh"``.
+
+    Returns
+    -------
+    capytaine.Mesh or capytaine.ReflectionSymmetricMesh
+        The hull's wetted surface.
+    """
+    cpt = import_capytaine("reading a hull mesh file")
+    path = description.hull.mesh_file
+    field = f"{description.source or '<vessel file>'}:hull.file"
+    try:
+        mesh = cpt.load_mesh(str(path))
+    except (OSError, ValueError, ImportError, KeyError, IndexError) as err:
+        raise DataFileError(field, f"cannot read the mesh {path}: {err}") from None
+    half = isinstance(mesh, cpt.ReflectionSymmetricMesh)
+    surface = mesh.half if half else mesh
+    if half and getattr(mesh, "plane", "xOz") != "xOz":
+        raise DataFileError(field, "only an xOz (y = 0) symmetry plane is supported for a hull mesh")
+    check_hull_surface(surface.vertices, surface.faces, half=half, field=field)
+    return mesh
+
+
+def mesh_lid(mesh, panel_size: float):
+    """Waterplane lid of a hull mesh (mirrored like the mesh) for irregular-frequency removal.
+
+    Parameters
+    ----------
+    mesh : capytaine.Mesh or capytaine.ReflectionSymmetricMesh
+        The hull.
+    panel_size : float
+        Target lid panel size [m].
+
+    Returns
+    -------
+    capytaine mesh or None
+        The lid, or None when no lid panel fits inside the waterline.
+    """
+    cpt = import_capytaine("a waterplane lid")
+    half = isinstance(mesh, cpt.ReflectionSymmetricMesh)
+    lid = (mesh.half if half else mesh).generate_lid(z=0.0, faces_max_radius=panel_size / np.sqrt(2.0))
+    if lid.nb_faces == 0:
+        return None
+    return cpt.ReflectionSymmetricMesh(half=lid, plane="xOz", name=f"{mesh.name}_lid") if half else lid
+
+
+def check_mesh_displacement(description: VesselDescription, volume: float, rho: float) -> float:
+    """Raise unless ``hulls`` × the mesh volume displaces ``particulars.mass`` within 5 %.
+
+    Parameters
+    ----------
+    description : VesselDescription
+        The vessel file.
+    volume : float
+        Displaced volume of one hull's mesh [m³].
+    rho : float
+        Water density [kg/m³].
+
+    Returns
+    -------
+    float
+        The mesh displacement of all hulls [kg].
+    """
+    mass = rho * volume * description.hull.hulls
+    target = description.particulars.mass
+    if abs(mass - target) > DISPLACEMENT_TOLERANCE * target:
+        raise DataFileError(f"{description.source or '<vessel file>'}:hull.file",
+                            f"the mesh displaces {mass / 1e3:.4g} t ({description.hull.hulls} hull(s)) but "
+                            f"particulars.mass is {target / 1e3:.4g} t; they must agree within "
+                            f"{DISPLACEMENT_TOLERANCE:.0%} (check the units, metres, and the waterline z = 0)")
+    return mass

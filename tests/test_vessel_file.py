@@ -24,7 +24,8 @@ def test_wpc86_file_gives_the_previous_constants_exactly():
     assert WPC86 == VesselParticulars(name="wpc86", loa=90.0, lwl=85.66, beam_overall=25.96, draft=2.6,
                                       mass=740.0e3, demihull_beam=4.2, hull_spacing=21.0, lcg_from_transom=39.0,
                                       kg=5.8, pitch_gyradius=0.26 * 85.66)
-    assert WPC86_ACTUATORS == ActuatorLayout(tfoil_x=32.0, tfoil_z=-(2.6 + 1.5), tab_x=-39.0, tab_z=-2.6)
+    assert WPC86_ACTUATORS.positions == ActuatorLayout(tfoil_x=32.0, tfoil_z=-(2.6 + 1.5), tab_x=-39.0,
+                                                       tab_z=-2.6).positions
     tf, tb = WPC86_DESCRIPTION.tfoil, WPC86_DESCRIPTION.tab
     assert (tf.area, tf.span, tf.root_chord, tf.tip_chord, tf.flap_chord_ratio) == (8.8, 4.690, 2.345, 1.407, 0.25)
     assert (tb.span, tb.chord) == (4.8, 1.1)
@@ -37,10 +38,24 @@ def test_wpc86_speeds_are_the_paper_model_speeds_at_full_scale():
     assert WPC86_SPEEDS_MS == (0.0, *(round(v * PAPER_MODEL_SCALE**0.5, 3) for v in PAPER_MODEL_SPEEDS_MS))
 
 
-def test_actuator_set_from_the_wpc86_file_equals_the_default():
-    """ActuatorSet.from_description(wpc86) is the default actuator set (geometry, positions, limits)."""
-    assert ActuatorSet.from_description(WPC86_DESCRIPTION, 21.093) == ActuatorSet.default(21.093)
-    assert ActuatorSet.from_description(WPC86_DESCRIPTION, 4.5, scale=22.0) == ActuatorSet.default(4.5, scale=22.0)
+def test_actuator_set_of_the_wpc86_file_equals_the_one_of_positions_only():
+    """The actuator set of wpc86.toml's layout (with sizes and limits) equals that of its positions alone
+    (sizes and limits then default to wpc86's), at full and model scale."""
+    positions = ActuatorLayout(**WPC86_ACTUATORS.positions)
+    assert ActuatorSet.default(21.093, layout=WPC86_ACTUATORS) == ActuatorSet.default(21.093, layout=positions)
+    assert ActuatorSet.default(4.5, scale=22.0, layout=WPC86_ACTUATORS) == ActuatorSet.default(4.5, scale=22.0,
+                                                                                               layout=positions)
+
+
+def test_actuator_set_follows_the_vessel_file(tmp_path: Path):
+    """A vessel file's T-foil area, counts and limits reach the actuator set."""
+    text = BASE.replace("count = 2                # one under", "count = 4  # one under").replace(
+        "fin_angle_deg = [-15.0, 15.0]", "fin_angle_deg = [-12.0, 10.0]").replace(
+        "area = 8.8 ", "area = 4.4 ").replace("span = 4.69 ", "span = 2.345 ")
+    (tmp_path / "v.toml").write_text(text, encoding="utf-8")
+    act = ActuatorSet.default(20.0, layout=read_vessel_file(tmp_path / "v.toml").layout)
+    assert (act.tfoil.count, act.tfoil.area, act.tfoil.span) == (4, 4.4, 2.345)
+    assert (act.limits.lower[0], act.limits.upper[0]) == (-12.0 * DEG, 10.0 * DEG)
 
 
 def _edit(text: str, old: str, new: str) -> str:

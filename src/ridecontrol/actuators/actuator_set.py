@@ -19,7 +19,7 @@ import numpy as np
 from ..constants import RHO_SEAWATER, knots_to_ms
 from ..errors import InputError, require_finite
 from ..model.particulars import WPC86_ACTUATORS, WPC86_DESCRIPTION, WPC86_DESIGN_SPEED_KN, ActuatorLayout
-from ..model.vessel_file import VesselDescription
+from ..model.vessel_types import TFoilDescription, TrimTabDescription
 from .energy import surface_energy
 from .foils import TFoil, TrimTab, default_tfoil, default_trim_tab
 
@@ -29,9 +29,24 @@ LIMIT_TOLERANCE: float = 1e-12
 """Slack [rad] allowed on angle and rate limits for floating-point round-off."""
 
 
-def _limits_of(description: VesselDescription) -> tuple[tuple[float, float, float], ...]:
+def actuator_geometry(layout: ActuatorLayout) -> tuple[TFoilDescription, TrimTabDescription]:
+    """The T-foil and trim-tab descriptions of a layout (``wpc86``'s where the layout has none).
+
+    Parameters
+    ----------
+    layout : ActuatorLayout
+        Positions, counts and (from a vessel file) sizes and limits.
+
+    Returns
+    -------
+    tuple of TFoilDescription, TrimTabDescription
+        Sizes and limits at full scale.
+    """
+    return layout.tfoil or WPC86_DESCRIPTION.tfoil, layout.tab or WPC86_DESCRIPTION.tab
+
+
+def _limits_of(tf: TFoilDescription, tb: TrimTabDescription) -> tuple[tuple[float, float, float], ...]:
     """(lower, upper, rate) of (fin, flap, tab) [rad, rad/s] from a vessel file's degrees."""
-    tf, tb = description.tfoil, description.tab
     lower = (tf.fin_angle_deg[0] * DEG, tf.flap_angle_deg[0] * DEG, tb.angle_deg[0] * DEG)
     upper = (tf.fin_angle_deg[1] * DEG, tf.flap_angle_deg[1] * DEG, tb.angle_deg[1] * DEG)
     return lower, upper, (tf.fin_rate_deg_s * DEG, tf.flap_rate_deg_s * DEG, tb.rate_deg_s * DEG)
@@ -49,9 +64,9 @@ class ActuatorLimits:
         Rate limits [rad/s]. Default 13.5 °/s each (paper §3), full scale.
     """
 
-    lower: tuple[float, float, float] = field(default_factory=lambda: _limits_of(WPC86_DESCRIPTION)[0])
-    upper: tuple[float, float, float] = field(default_factory=lambda: _limits_of(WPC86_DESCRIPTION)[1])
-    rate: tuple[float, float, float] = field(default_factory=lambda: _limits_of(WPC86_DESCRIPTION)[2])
+    lower: tuple[float, float, float] = field(default_factory=lambda: _limits_of(WPC86_DESCRIPTION.tfoil, WPC86_DESCRIPTION.tab)[0])
+    upper: tuple[float, float, float] = field(default_factory=lambda: _limits_of(WPC86_DESCRIPTION.tfoil, WPC86_DESCRIPTION.tab)[1])
+    rate: tuple[float, float, float] = field(default_factory=lambda: _limits_of(WPC86_DESCRIPTION.tfoil, WPC86_DESCRIPTION.tab)[2])
 
     def __post_init__(self) -> None:
         for name in ("lower", "upper", "rate"):
@@ -172,7 +187,7 @@ class ActuatorSet:
     @classmethod
     def default(cls, speed: float | None = None, *, scale: float = 1.0,
                 layout: ActuatorLayout = WPC86_ACTUATORS, rho: float = RHO_SEAWATER) -> "ActuatorSet":
-        """The default vessel's actuators (two T-foils, two tabs) at a speed.
+        """A vessel's actuators at a speed: the layout's T-foils and tabs (default: ``wpc86``'s).
 
         Parameters
         ----------
@@ -182,42 +197,17 @@ class ActuatorSet:
         scale : float
             Froude scale ratio λ (1 = full scale, 22 = the paper's tank model).
         layout : ActuatorLayout
-            Full-scale actuator positions (default ``WPC86_ACTUATORS``).
+            Full-scale actuator positions and counts (default ``WPC86_ACTUATORS``); its
+            ``tfoil`` and ``tab`` (from a vessel file) give sizes and limits, else ``wpc86``'s.
         rho : float
             Water density [kg/m³].
         """
         if speed is None:
             speed = knots_to_ms(WPC86_DESIGN_SPEED_KN) / math.sqrt(scale)
-        return cls(tfoil=default_tfoil(layout.tfoil_x, scale=scale, count=layout.n_tfoils),
-                   tab=default_trim_tab(layout.tab_x, scale=scale, count=layout.n_tabs),
-                   speed=speed, limits=ActuatorLimits().scaled(scale), rho=rho, scale=scale)
-
-    @classmethod
-    def from_description(cls, description: VesselDescription, speed: float, *, scale: float = 1.0,
-                         rho: float = RHO_SEAWATER) -> "ActuatorSet":
-        """The actuators of a vessel file (geometry, positions, counts, limits) at a speed.
-
-        Parameters
-        ----------
-        description : VesselDescription
-            The vessel file (full scale).
-        speed : float
-            Ship speed [m/s] at the chosen scale.
-        scale : float
-            Froude scale ratio λ (1 = full scale).
-        rho : float
-            Water density [kg/m³].
-
-        Returns
-        -------
-        ActuatorSet
-            The set; ``ActuatorSet.from_description(WPC86_DESCRIPTION, u)`` equals
-            ``ActuatorSet.default(u)``.
-        """
-        tf, tb = description.tfoil, description.tab
-        lower, upper, rate = _limits_of(description)
-        return cls(tfoil=default_tfoil(tf.x, scale=scale, count=tf.count, geometry=tf),
-                   tab=default_trim_tab(tb.x, scale=scale, count=tb.count, geometry=tb),
+        tf, tb = actuator_geometry(layout)
+        lower, upper, rate = _limits_of(tf, tb)
+        return cls(tfoil=default_tfoil(layout.tfoil_x, scale=scale, count=layout.n_tfoils, geometry=tf),
+                   tab=default_trim_tab(layout.tab_x, scale=scale, count=layout.n_tabs, geometry=tb),
                    speed=speed, limits=ActuatorLimits(lower, upper, rate).scaled(scale), rho=rho, scale=scale)
 
     def at_speed(self, speed: float) -> "ActuatorSet":

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 from ..errors import InputError
 from ..model.particulars import WPC86_DESCRIPTION
-from ..model.vessel_file import TFoilDescription, TrimTabDescription
+from ..model.vessel_types import TFoilDescription, TrimTabDescription
 from .energy import HingeMomentModel
 from .lift import (LiftCurve, SAVITSKY_BROWN_PER_DEG, thin_aerofoil_flap_effectiveness, tfoil_lift_curve,
                    trim_tab_lift_curve, whicker_fehlner_slope, NACA2412_SLOPE_PER_DEG)

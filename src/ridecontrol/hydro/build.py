@@ -179,7 +179,7 @@ def _forward_speed_coefficients(radiation, waves, wave_omega: np.ndarray, speeds
 def _particulars_attrs(particulars: VesselParticulars, actuators: ActuatorLayout) -> dict:
     """Particulars under their own field names (``name``, ``lwl``, ``lcg_from_transom``, ...) and the actuators."""
     attrs = dict(asdict(particulars))
-    attrs.update(asdict(actuators))
+    attrs.update(actuators.positions)
     attrs["z_cg"] = particulars.z_cg
     attrs["pitch_inertia"] = particulars.pitch_inertia
     return attrs
@@ -279,6 +279,10 @@ def build_hydro_dataset(settings: BuildSettings | None = None, *,
     """
     s = settings or BuildSettings()
     start = time.perf_counter()
+    if description.hull.kind == "imported":
+        raise InputError(f"{description.source or '<vessel file>'}:hull.kind",
+                         "'imported' has no hull to build (its coefficients come from another code); "
+                         "give a parametric hull or a mesh file")
     make = _mesh_bodies if description.hull.kind == "mesh" else _parametric_bodies
     bodies = make(description, s, rho, g)
     wave_omega = np.asarray(s.omega, dtype=float)

@@ -16,10 +16,11 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import DataFileError, InputError, require_range
-from .vessel_types import ActuatorLayout, VesselParticulars
+from .vessel_types import ActuatorLayout, TFoilDescription, TrimTabDescription, VesselParticulars
 
-HULL_KINDS: tuple[str, ...] = ("parametric", "mesh")
-"""Hull descriptions: ridecontrol's parametric demihull, or a mesh file Capytaine reads."""
+HULL_KINDS: tuple[str, ...] = ("parametric", "mesh", "imported")
+"""Hull descriptions: ridecontrol's parametric demihull, a mesh file Capytaine reads, or none (the
+coefficients were imported, e.g. from VERES, and there is nothing to build)."""
 MESH_SUFFIXES: tuple[str, ...] = (".gdf", ".stl", ".msh", ".dat", ".mar", ".pnl", ".obj", ".vtk", ".vtp")
 """Mesh file endings accepted for ``hull.file`` (Capytaine's readers, meshio for STL/MSH/OBJ/VTK)."""
 TRANSOM_TOLERANCE: float = 0.02
@@ -38,7 +39,7 @@ class HullDescription:
     Parameters
     ----------
     kind : str
-        ``"parametric"`` or ``"mesh"``.
+        ``"parametric"``, ``"mesh"`` or ``"imported"``.
     hulls : int
         1 (monohull) or 2 (catamaran).
     demihull_beam : float
@@ -60,70 +61,6 @@ class HullDescription:
 
 
 @dataclass(frozen=True)
-class TFoilDescription:
-    """One group of T-foils moving together.
-
-    Parameters
-    ----------
-    count : int
-        Number of foils.
-    x, z : float
-        Centre of lift in body axes [m].
-    area, span, root_chord, tip_chord : float
-        Planform of one foil, fin + flap [m², m, m, m].
-    section : str
-        Section name (informational; the lift curve is NACA 2412-like).
-    flap_chord_ratio : float
-        Flap chord over foil chord, in (0, 1).
-    fin_angle_deg, flap_angle_deg : tuple of 2 float
-        Angle limits (lower, upper) [deg].
-    fin_rate_deg_s, flap_rate_deg_s : float
-        Rate limits [deg/s], > 0.
-    """
-
-    count: int
-    x: float
-    z: float
-    area: float
-    span: float
-    root_chord: float
-    tip_chord: float
-    section: str
-    flap_chord_ratio: float
-    fin_angle_deg: tuple[float, float]
-    flap_angle_deg: tuple[float, float]
-    fin_rate_deg_s: float
-    flap_rate_deg_s: float
-
-
-@dataclass(frozen=True)
-class TrimTabDescription:
-    """One group of trim tabs (or interceptors) moving together, at the transom.
-
-    Parameters
-    ----------
-    count : int
-        Number of tabs.
-    x, z : float
-        Centre of lift in body axes [m].
-    span, chord : float
-        Size of one tab [m].
-    angle_deg : tuple of 2 float
-        Angle limits (lower ≥ 0, upper) [deg].
-    rate_deg_s : float
-        Rate limit [deg/s], > 0.
-    """
-
-    count: int
-    x: float
-    z: float
-    span: float
-    chord: float
-    angle_deg: tuple[float, float]
-    rate_deg_s: float
-
-
-@dataclass(frozen=True)
 class VesselDescription:
     """A parsed vessel file.
 
@@ -141,6 +78,8 @@ class VesselDescription:
         The trim tabs.
     source : pathlib.Path or None
         The file read (None for a description parsed from text).
+    data : str or None
+        The built NetCDF file the vessel file names (``data``, relative to the file), if any.
     """
 
     particulars: VesselParticulars
@@ -149,12 +88,19 @@ class VesselDescription:
     tfoil: TFoilDescription
     tab: TrimTabDescription
     source: Path | None = field(default=None, compare=False)
+    data: str | None = None
+
+    def data_path(self) -> Path:
+        """The built NetCDF of this vessel file: ``data`` if given, else ``<file stem>.nc`` beside the file."""
+        folder = self.source.parent if self.source is not None else Path()
+        stem = self.source.stem if self.source is not None else self.particulars.name
+        return folder / (self.data or f"{stem}.nc")
 
     @property
     def layout(self) -> ActuatorLayout:
         """Actuator positions and counts in body axes."""
         return ActuatorLayout(tfoil_x=self.tfoil.x, tfoil_z=self.tfoil.z, tab_x=self.tab.x, tab_z=self.tab.z,
-                              n_tfoils=self.tfoil.count, n_tabs=self.tab.count)
+                              n_tfoils=self.tfoil.count, n_tabs=self.tab.count, tfoil=self.tfoil, tab=self.tab)
 
 
 class _Table:
@@ -205,8 +151,10 @@ class _Table:
             raise self.error(key, f"must be an integer >= 1, got {value!r}")
         return value
 
-    def text(self, key: str, allowed: tuple[str, ...] | None = None, default: Any = ...) -> str:
+    def text(self, key: str, allowed: tuple[str, ...] | None = None, default: Any = ...) -> str | None:
         value = self.raw(key, "a string" if allowed is None else f"one of {allowed}", default)
+        if value is None:  # absent, with no default (TOML has no null)
+            return value
         if not isinstance(value, str) or not value.strip() or (allowed is not None and value not in allowed):
             rule = "a non-empty string" if allowed is None else f"one of {', '.join(map(repr, allowed))}"
             raise self.error(key, f"must be {rule}, got {value!r}")
@@ -253,18 +201,18 @@ def _particulars(top: _Table, hull: _Table, hulls: int) -> VesselParticulars:
                              pitch_gyradius=gyradius)
 
 
-def _hull(hull: _Table, particulars: VesselParticulars, hulls: int, folder: Path) -> HullDescription:
-    """The ``[hull]`` table after the particulars (the mesh file is resolved against ``folder``)."""
+def _hull(hull: _Table, particulars: VesselParticulars, hulls: int, folder: Path | None) -> HullDescription:
+    """The ``[hull]`` table after the particulars (the mesh file is resolved against ``folder``; None: not checked)."""
     kind = hull.text("kind", HULL_KINDS)
     mesh_file, shape = None, ()
     if kind == "mesh":
         name = hull.text("file")
-        mesh_file = (folder / name).resolve()
+        mesh_file = ((folder or Path()) / name).resolve()
         if mesh_file.suffix.lower() not in MESH_SUFFIXES:
             raise hull.error("file", f"{name!r}: unknown mesh format; allowed endings: {', '.join(MESH_SUFFIXES)}")
-        if not mesh_file.is_file():
+        if folder is not None and not mesh_file.is_file():
             raise hull.error("file", f"mesh file {mesh_file} does not exist")
-    else:
+    elif kind == "parametric":
         shape = tuple((k, hull.number(k, 0.0, 4.0, "")) for k in SHAPE_KEYS if k in hull.data)
     hull.finish()
     return HullDescription(kind=kind, hulls=hulls, demihull_beam=particulars.demihull_beam,
@@ -328,7 +276,7 @@ def _trim_tab(t: _Table, p: VesselParticulars) -> TrimTabDescription:
     return TrimTabDescription(**out)
 
 
-def parse_vessel_description(data: dict, where: str = "<vessel file>", folder: Path | None = None
+def parse_vessel_description(data: dict, where: str = "<vessel file>", folder: Path | None = Path()
                              ) -> VesselDescription:
     """Check a vessel file's parsed TOML, field by field, and return its description.
 
@@ -338,8 +286,9 @@ def parse_vessel_description(data: dict, where: str = "<vessel file>", folder: P
         The TOML document as :func:`tomllib.loads` returns it.
     where : str
         Name of the file, used in every error.
-    folder : pathlib.Path, optional
-        Folder that a relative ``hull.file`` is resolved against (default: the working directory).
+    folder : pathlib.Path or None
+        Folder that a relative ``hull.file`` is resolved against (default: the working directory);
+        None skips the check that the mesh file exists (a vessel file stored in a built dataset).
 
     Returns
     -------
@@ -355,9 +304,10 @@ def parse_vessel_description(data: dict, where: str = "<vessel file>", folder: P
     hull = top.table("hull")
     hulls = hull.integer("hulls", (1, 2))
     particulars = _particulars(top, hull, hulls)
-    description = VesselDescription(particulars=particulars, hull=_hull(hull, particulars, hulls, folder or Path()),
+    description = VesselDescription(particulars=particulars, hull=_hull(hull, particulars, hulls, folder),
                                     speeds_ms=_speeds(top), tfoil=_tfoil(top.table("tfoil"), particulars),
-                                    tab=_trim_tab(top.table("trim_tab"), particulars))
+                                    tab=_trim_tab(top.table("trim_tab"), particulars),
+                                    data=top.text("data", default=None))
     top.finish()
     return description
 
@@ -391,4 +341,4 @@ def read_vessel_file(path: str | Path) -> VesselDescription:
         raise DataFileError(str(p), f"not valid TOML: {err}") from None
     description = parse_vessel_description(data, str(p), p.resolve().parent)
     return VesselDescription(description.particulars, description.hull, description.speeds_ms,
-                             description.tfoil, description.tab, source=p.resolve())
+                             description.tfoil, description.tab, source=p.resolve(), data=description.data)

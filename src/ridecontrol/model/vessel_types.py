@@ -1,4 +1,4 @@
-"""The vessel's particulars and actuator layout: the data types a vessel file fills.
+"""The vessel's particulars, actuators and their layout: the data types a vessel file fills.
 
 Axes (SPEC §2): x forward, y to port, z up, origin on the calm waterline above
 the centre of gravity, so the transom is at ``x = -lcg_from_transom``.
@@ -79,6 +79,70 @@ class VesselParticulars:
 
 
 @dataclass(frozen=True)
+class TFoilDescription:
+    """One group of T-foils moving together.
+
+    Parameters
+    ----------
+    count : int
+        Number of foils.
+    x, z : float
+        Centre of lift in body axes [m].
+    area, span, root_chord, tip_chord : float
+        Planform of one foil, fin + flap [m², m, m, m].
+    section : str
+        Section name (informational; the lift curve is NACA 2412-like).
+    flap_chord_ratio : float
+        Flap chord over foil chord, in (0, 1).
+    fin_angle_deg, flap_angle_deg : tuple of 2 float
+        Angle limits (lower, upper) [deg].
+    fin_rate_deg_s, flap_rate_deg_s : float
+        Rate limits [deg/s], > 0.
+    """
+
+    count: int
+    x: float
+    z: float
+    area: float
+    span: float
+    root_chord: float
+    tip_chord: float
+    section: str
+    flap_chord_ratio: float
+    fin_angle_deg: tuple[float, float]
+    flap_angle_deg: tuple[float, float]
+    fin_rate_deg_s: float
+    flap_rate_deg_s: float
+
+
+@dataclass(frozen=True)
+class TrimTabDescription:
+    """One group of trim tabs (or interceptors) moving together, at the transom.
+
+    Parameters
+    ----------
+    count : int
+        Number of tabs.
+    x, z : float
+        Centre of lift in body axes [m].
+    span, chord : float
+        Size of one tab [m].
+    angle_deg : tuple of 2 float
+        Angle limits (lower ≥ 0, upper) [deg].
+    rate_deg_s : float
+        Rate limit [deg/s], > 0.
+    """
+
+    count: int
+    x: float
+    z: float
+    span: float
+    chord: float
+    angle_deg: tuple[float, float]
+    rate_deg_s: float
+
+
+@dataclass(frozen=True)
 class ActuatorLayout:
     """Where the ride-control actuators sit, in body axes.
 
@@ -90,6 +154,10 @@ class ActuatorLayout:
         Position of the trim-tab centre of lift [m] (at the transom).
     n_tfoils, n_tabs : int
         Number of T-foils and trim tabs (one per demihull each).
+    tfoil : TFoilDescription, optional
+        Planform and limits of the T-foils from a vessel file (None: ``wpc86``'s).
+    tab : TrimTabDescription, optional
+        Size and limits of the trim tabs from a vessel file (None: ``wpc86``'s).
     """
 
     tfoil_x: float
@@ -98,6 +166,13 @@ class ActuatorLayout:
     tab_z: float
     n_tfoils: int = 2
     n_tabs: int = 2
+    tfoil: TFoilDescription | None = None
+    tab: TrimTabDescription | None = None
+
+    @property
+    def positions(self) -> dict[str, float | int]:
+        """Positions and counts under their attribute names (``tfoil_x``, ..., ``n_tabs``)."""
+        return {k: getattr(self, k) for k in ("tfoil_x", "tfoil_z", "tab_x", "tab_z", "n_tfoils", "n_tabs")}
 
     @classmethod
     def from_attributes(cls, attrs: Mapping[str, object]) -> "ActuatorLayout":

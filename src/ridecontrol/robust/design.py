@@ -35,6 +35,7 @@ import control
 import numpy as np
 import xarray as xr
 
+from ..actuators.actuator_set import actuator_geometry
 from ..constants import GRAVITY, RHO_SEAWATER
 from ..controller import LinearController
 from ..errors import UnstableSystemError, require_range
@@ -161,8 +162,13 @@ def design_case(vessel: Vessel, speed: float, hs: float, tp: float, *, spectrum:
     motion_spectrum = np.abs(rao_vec) ** 2 * s_enc[:, None]
     band = disturbance_band(we, motion_spectrum)
     layout = vessel.actuator_layout
+    tfoil, tab = actuator_geometry(layout)
     authority = actuator_authority(speed, layout.tfoil_x, layout.tab_x, n_tfoils=layout.n_tfoils,
-                                   n_tabs=layout.n_tabs, rho=float(getattr(vessel, "rho", RHO_SEAWATER)))
+                                   n_tabs=layout.n_tabs, rho=float(getattr(vessel, "rho", RHO_SEAWATER)),
+                                   fin_area=tfoil.area, fin_span=tfoil.span,
+                                   fin_max_angle=math.radians(min(-tfoil.fin_angle_deg[0], tfoil.fin_angle_deg[1])),
+                                   tab_span=tab.span, tab_chord=tab.chord, tab_max_angle=math.radians(tab.angle_deg[1]),
+                                   rate_limit=math.radians(tfoil.fin_rate_deg_s))
     description = {"vessel": str(getattr(vessel, "name", "vessel")), "speed_ms": float(speed),
                    "hs_m": float(hs), "tp_s": float(tp), "sea_state": sea_state_number,
                    "spectrum": spectrum, "design_encounter_omega_rad_s": float(w_design),

@@ -10,7 +10,9 @@ both, and every vessel loader (:func:`ridecontrol.vessel.vessel.load_vessel`,
 
 from __future__ import annotations
 
+import functools
 import os
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -19,8 +21,44 @@ import xarray as xr
 from ..constants import RHO_SEAWATER
 from ..hydro.dataset import load_hydro_dataset, validate_hydro_dataset
 from ..hydro.physics import check_matrices, check_open_loop_stability
-from ..model.particulars import ActuatorLayout
+from ..errors import DataFileError
+from ..model.vessel_file import parse_vessel_description
+from ..model.vessel_types import ActuatorLayout
 from .appendages import passive_foil_damping
+
+VESSEL_FILE_ATTRIBUTE: str = "vessel_file_toml"
+"""Global attribute of a built dataset holding the text of the vessel file it was built from."""
+
+
+@functools.lru_cache(maxsize=16)
+def _layout_of_vessel_file(text: str, where: str) -> ActuatorLayout:
+    """The actuator layout of a vessel file's text (parsed once per text)."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise DataFileError(where, f"the stored vessel file is not valid TOML: {err}") from None
+    return parse_vessel_description(data, where, folder=None).layout
+
+
+def dataset_actuator_layout(attrs, source: str = "<memory>") -> ActuatorLayout:
+    """The actuators of a dataset: its stored vessel file if any, else the position attributes (wpc86 sizes).
+
+    Parameters
+    ----------
+    attrs : mapping
+        Global attributes of a hydrodynamic dataset.
+    source : str
+        Name of the dataset, used in errors.
+
+    Returns
+    -------
+    ActuatorLayout
+        Positions and counts, with sizes and limits when a vessel file is stored.
+    """
+    text = attrs.get(VESSEL_FILE_ATTRIBUTE)
+    if text is None:
+        return ActuatorLayout.from_attributes(attrs)
+    return _layout_of_vessel_file(str(text), f"{source}:{VESSEL_FILE_ATTRIBUTE}")
 
 
 def foil_damping_by_speed(ds: xr.Dataset) -> dict[float, np.ndarray]:
@@ -36,7 +74,7 @@ def foil_damping_by_speed(ds: xr.Dataset) -> dict[float, np.ndarray]:
     dict
         Speed [m/s] → 2×2 damping matrix [k, j].
     """
-    layout = ActuatorLayout.from_attributes(ds.attrs)
+    layout = dataset_actuator_layout(ds.attrs)
     rho = float(ds.attrs.get("rho", RHO_SEAWATER))
     return {float(u): passive_foil_damping(float(u), layout, rho) for u in ds["forward_speed"].values}
 

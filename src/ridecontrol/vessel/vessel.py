@@ -17,17 +17,20 @@ import xarray as xr
 
 from ..constants import GRAVITY, RHO_SEAWATER
 from ..errors import InputError, require_range
-from ..hydro.dataset import blend_radiation, excitation, radiation_coefficients, speed_bracket
+from ..hydro.dataset import blend_radiation, excitation, load_hydro_dataset, radiation_coefficients, speed_bracket
 from ..model.dofs import DOFS
-from ..model.particulars import ActuatorLayout
+from ..model.vessel_file import read_vessel_file
+from ..model.vessel_types import ActuatorLayout
 from ..model.coefficients import HeavePitchCoefficients, frequency_response, motion_impedance
 from ..waves.encounter import encounter_frequency
 from .appendages import default_foil_damper, foil_stiffness_matrix, foil_wave_excitation, passive_foil_damping
-from .checks import load_vessel_data
+from .checks import VESSEL_FILE_ATTRIBUTE, check_vessel_data, dataset_actuator_layout, load_vessel_data
 from .radiation import RadiationModel, cached_fit_radiation, fit_radiation
 
 BUILTIN_VESSELS: dict[str, str] = {"wpc86": "wpc86.nc", "s175": "s175.nc"}
 """Built-in vessel names and their data files in ``ridecontrol/data``."""
+BUILTIN_VESSEL_FILES: dict[str, str] = {"s175": "s175.toml"}
+"""Built-in vessels whose actuators come from a vessel file beside their data (``wpc86``'s are the defaults)."""
 
 
 def builtin_data_path(name: str) -> Path:
@@ -130,8 +133,8 @@ class Vessel:
 
     @property
     def actuator_layout(self) -> ActuatorLayout:
-        """Positions of the T-foils and trim tabs from the data file's attributes."""
-        return ActuatorLayout.from_attributes(self.hydro.attrs)
+        """The T-foils and trim tabs: the stored vessel file's, else the position attributes (wpc86 sizes)."""
+        return dataset_actuator_layout(self.hydro.attrs, self.name)
 
     @property
     def speed_range(self) -> tuple[float, float]:
@@ -415,24 +418,45 @@ class Vessel:
 
 
 def load_vessel(name_or_path: str | Path = "wpc86") -> Vessel:
-    """Load a built-in vessel by name or a vessel from its hydrodynamic NetCDF file.
+    """Load a built-in vessel by name, a vessel file's built data, or a hydrodynamic NetCDF file.
 
     Parameters
     ----------
     name_or_path : str or path-like
-        ``"wpc86"`` or a path to a NetCDF file.
+        ``"wpc86"``, ``"s175"``, a vessel file (``.toml``, whose built NetCDF is its
+        ``data`` or ``<stem>.nc`` beside it) or a path to a NetCDF file.
 
     Returns
     -------
     Vessel
-        The vessel.
+        The vessel; its actuators are those of the vessel file it was built from.
     """
     key = str(name_or_path)
     if key in BUILTIN_VESSELS:
-        return Vessel(name=key, hydro=load_vessel_data(builtin_data_path(key)))
+        path = builtin_data_path(key)
+        if key not in BUILTIN_VESSEL_FILES:
+            return Vessel(name=key, hydro=load_vessel_data(path))
+        ds = load_hydro_dataset(path)
+        ds.attrs[VESSEL_FILE_ATTRIBUTE] = path.with_name(BUILTIN_VESSEL_FILES[key]).read_text(encoding="utf-8")
+        return Vessel(name=key, hydro=check_vessel_data(ds, str(path)))
     path = Path(key)
+    if path.suffix.lower() == ".toml":
+        return _load_vessel_file(path)
     if path.suffix.lower() not in (".nc", ".nc4", ".netcdf") and not path.exists():
         allowed = ", ".join(BUILTIN_VESSELS)
-        raise InputError("vessel", f"unknown vessel {key!r}: give a built-in name ({allowed}) or a NetCDF file path")
+        raise InputError("vessel", f"unknown vessel {key!r}: give a built-in name ({allowed}), a vessel file "
+                                   "(.toml) or a NetCDF file path")
     ds = load_vessel_data(path)
     return Vessel(name=str(ds.attrs.get("vessel_name", ds.attrs.get("name", path.stem))), hydro=ds)
+
+
+def _load_vessel_file(path: Path) -> Vessel:
+    """The built data of a vessel file, with the file's actuators (InputError with the build command if not built)."""
+    description = read_vessel_file(path)
+    data = description.data_path()
+    if not data.is_file():
+        raise InputError("vessel", f"{data} (the data of {path}) is not built yet; build it first with: "
+                                   f"ridecontrol hydro build --vessel {path} --output {data}")
+    ds = load_hydro_dataset(data)
+    ds.attrs[VESSEL_FILE_ATTRIBUTE] = description.source.read_text(encoding="utf-8")
+    return Vessel(name=description.particulars.name, hydro=check_vessel_data(ds, str(data)))

@@ -1,0 +1,93 @@
+"""A hull given as a mesh file: hydro build --vessel builds it, and it matches the same hull built parametrically."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from ridecontrol.cli.main import _register, cli
+from ridecontrol.errors import DataFileError
+from ridecontrol.hydro.build import BuildSettings
+from ridecontrol.hydro.dataset import load_hydro_dataset
+from ridecontrol.hydro.hull_file import check_hull_surface, open_edges
+from ridecontrol.model.particulars import WPC86, WPC86_FILE
+
+_register()
+
+COEFFICIENTS = ("added_mass", "radiation_damping", "excitation_force", "hydrostatic_stiffness", "inertia_matrix")
+
+
+def write_gdf(path: Path, vertices: np.ndarray, faces: np.ndarray, *, isy: int) -> Path:
+    """Write a WAMIT GDF mesh: four corner points per panel (a triangle repeats its last vertex)."""
+    lines = ["ridecontrol test hull", "1.0 9.81", f"0 {isy}", str(len(faces))]
+    lines += [" ".join(repr(float(c)) for c in vertices[i]) for face in faces for i in face]
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def demihull_half(panel_size: float):
+    """The port half of the isolated wpc86 demihull that the coarse parametric build solves (vertices, faces)."""
+    from ridecontrol.hydro.mesh import catamaran_body, isolated_demihull_mesh
+
+    model = catamaran_body(WPC86, panel_size)
+    half = isolated_demihull_mesh(model.form, panel_size).half
+    return np.asarray(half.vertices), np.asarray(half.faces)
+
+
+def mesh_vessel_file(folder: Path, mesh_name: str) -> Path:
+    """wpc86.toml with the parametric hull replaced by the mesh file ``mesh_name``."""
+    text = WPC86_FILE.read_text(encoding="utf-8").replace('kind = "parametric"', f'kind = "mesh"\nfile = "{mesh_name}"')
+    path = folder / "mesh-hull.toml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def test_open_edges_of_a_closed_and_an_open_surface():
+    """A tetrahedron has no open edge; removing one face leaves its three edges open."""
+    faces = np.array([[0, 1, 2, 2], [0, 3, 1, 1], [1, 3, 2, 2], [0, 2, 3, 3]])
+    assert open_edges(faces).shape == (0, 2)
+    assert sorted(map(tuple, open_edges(faces[1:]))) == [(0, 1), (0, 2), (1, 2)]
+
+
+def test_a_hull_mesh_with_a_hole_is_not_closed():
+    """A hull surface with a missing panel below the waterline is refused, naming the field."""
+    pytest.importorskip("capytaine")
+    vertices, faces = demihull_half(2.0)
+    deep = np.argmin(vertices[faces].mean(axis=1)[:, 2])
+    check_hull_surface(vertices, faces, half=True, field="hull.file")  # the intact half is closed
+    with pytest.raises(DataFileError, match="hull.file: the hull mesh is not closed"):
+        check_hull_surface(vertices, np.delete(faces, deep, axis=0), half=True, field="hull.file")
+
+
+def test_a_hull_mesh_above_the_waterline_is_refused():
+    """A mesh that reaches above z = 0 (the whole hull, not the wetted surface) is refused."""
+    faces = np.array([[0, 1, 2, 2]])
+    with pytest.raises(DataFileError, match="above the waterline"):
+        check_hull_surface(np.array([[0.0, 0.0, 1.0], [1.0, 0.0, -1.0], [0.0, 1.0, -1.0]]), faces, half=False,
+                           field="hull.file")
+
+
+def test_mesh_file_hull_builds_and_matches_the_parametric_build(tmp_path: Path):
+    """The coarse parametric demihull written as a GDF file and built with ``hydro build --vessel`` gives the
+    coefficients (A, B, excitation, C, inertia) of the coarse parametric build within 1 % of each one's peak."""
+    pytest.importorskip("capytaine")
+    vertices, faces = demihull_half(BuildSettings.coarse().panel_size)
+    write_gdf(tmp_path / "demihull.gdf", vertices, faces, isy=1)
+    toml = mesh_vessel_file(tmp_path, "demihull.gdf")
+    runner = CliRunner()
+    runs = {}
+    for name, vessel in (("mesh", str(toml)), ("parametric", "wpc86")):
+        out = tmp_path / f"{name}.nc"
+        result = runner.invoke(cli, ["hydro", "build", "--vessel", vessel, "--coarse", "--no-progress",
+                                     "--output", str(out)])
+        assert result.exit_code == 0, result.output
+        runs[name] = load_hydro_dataset(out)
+    for var in COEFFICIENTS:
+        mesh, parametric = runs["mesh"][var].values, runs["parametric"][var].values
+        peak = np.abs(parametric).max(axis=tuple(range(parametric.ndim - 2)) or None, keepdims=True) \
+            if var in ("added_mass", "radiation_damping") else np.abs(parametric).max()
+        assert np.max(np.abs(mesh - parametric) / peak) < 0.01, var
+    assert runs["mesh"].attrs["vessel_file"] == "mesh-hull.toml"

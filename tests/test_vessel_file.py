@@ -10,7 +10,7 @@ import pytest
 
 from ridecontrol.actuators.actuator_set import ActuatorLimits, ActuatorSet
 from ridecontrol.constants import PAPER_MODEL_SCALE
-from ridecontrol.errors import DataFileError
+from ridecontrol.errors import DataFileError, InputError
 from ridecontrol.model.particulars import (PAPER_MODEL_SPEEDS_MS, WPC86, WPC86_ACTUATORS, WPC86_DESCRIPTION,
                                            WPC86_FILE, WPC86_SPEEDS_MS)
 from ridecontrol.model.vessel_file import read_vessel_file
@@ -126,3 +126,22 @@ def test_missing_and_invalid_toml_files_name_the_file(tmp_path: Path):
     (tmp_path / "bad.toml").write_text("name = [", encoding="utf-8")
     with pytest.raises(DataFileError, match="not valid TOML"):
         read_vessel_file(tmp_path / "bad.toml")
+
+
+def test_a_vessel_file_not_built_yet_names_the_build_command(tmp_path: Path):
+    """load_vessel of a .toml whose NetCDF does not exist says to build it, with the exact command."""
+    from ridecontrol.vessel.vessel import load_vessel
+
+    path = tmp_path / "mine.toml"
+    path.write_text(BASE, encoding="utf-8")
+    with pytest.raises(InputError, match=re.escape(f"ridecontrol hydro build --vessel {path} --output "
+                                                   f"{path.resolve().with_suffix('.nc')}")):
+        load_vessel(path)
+
+
+def test_s175_actuators_come_from_its_vessel_file():
+    """The built-in s175 carries the T-foils and tabs of data/s175.toml (ours: four 10 m² foils, 5 m × 2 m tabs)."""
+    from ridecontrol.vessel.vessel import load_vessel
+
+    layout = load_vessel("s175").actuator_layout
+    assert (layout.n_tfoils, layout.tfoil.area, layout.tab.span, layout.tab.chord) == (4, 10.0, 5.0, 2.0)

@@ -57,6 +57,9 @@ import numpy as np
 
 from ..constants import RHO_SEAWATER
 from ..errors import InputError, require_range
+from ..model.particulars import WPC86_DESCRIPTION
+
+_TFOIL, _TAB = WPC86_DESCRIPTION.tfoil, WPC86_DESCRIPTION.tab  # defaults: wpc86.toml
 
 __all__ = [
     "ActuatorAuthority",
@@ -139,10 +142,10 @@ class ActuatorAuthority:
 
 
 def actuator_authority(speed: float, tfoil_x: float, tab_x: float, *, n_tfoils: int = 2, n_tabs: int = 2,
-                       rho: float = RHO_SEAWATER, fin_area: float = 8.8, fin_span: float = 4.690,
-                       fin_max_angle: float = math.radians(15.0), tab_span: float = 4.8, tab_chord: float = 1.1,
-                       tab_max_angle: float = math.radians(15.0),
-                       rate_limit: float = math.radians(13.5)) -> ActuatorAuthority:
+                       rho: float = RHO_SEAWATER, fin_area: float = _TFOIL.area, fin_span: float = _TFOIL.span,
+                       fin_max_angle: float = math.radians(_TFOIL.fin_angle_deg[1]), tab_span: float = _TAB.span,
+                       tab_chord: float = _TAB.chord, tab_max_angle: float = math.radians(_TAB.angle_deg[1]),
+                       rate_limit: float = math.radians(_TFOIL.fin_rate_deg_s)) -> ActuatorAuthority:
     """Actuator authority of T-foils and trim tabs at a forward speed (paper eq. 3, SPEC §5).
 
     Parameters

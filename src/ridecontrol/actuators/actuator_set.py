@@ -18,7 +18,8 @@ import numpy as np
 
 from ..constants import RHO_SEAWATER, knots_to_ms
 from ..errors import InputError, require_finite
-from ..model.particulars import WPC86_ACTUATORS, WPC86_DESIGN_SPEED_KN, ActuatorLayout
+from ..model.particulars import WPC86_ACTUATORS, WPC86_DESCRIPTION, WPC86_DESIGN_SPEED_KN, ActuatorLayout
+from ..model.vessel_types import TFoilDescription, TrimTabDescription
 from .energy import surface_energy
 from .foils import TFoil, TrimTab, default_tfoil, default_trim_tab
 
@@ -28,6 +29,29 @@ LIMIT_TOLERANCE: float = 1e-12
 """Slack [rad] allowed on angle and rate limits for floating-point round-off."""
 
 
+def actuator_geometry(layout: ActuatorLayout) -> tuple[TFoilDescription, TrimTabDescription]:
+    """The T-foil and trim-tab descriptions of a layout (``wpc86``'s where the layout has none).
+
+    Parameters
+    ----------
+    layout : ActuatorLayout
+        Positions, counts and (from a vessel file) sizes and limits.
+
+    Returns
+    -------
+    tuple of TFoilDescription, TrimTabDescription
+        Sizes and limits at full scale.
+    """
+    return layout.tfoil or WPC86_DESCRIPTION.tfoil, layout.tab or WPC86_DESCRIPTION.tab
+
+
+def _limits_of(tf: TFoilDescription, tb: TrimTabDescription) -> tuple[tuple[float, float, float], ...]:
+    """(lower, upper, rate) of (fin, flap, tab) [rad, rad/s] from a vessel file's degrees."""
+    lower = (tf.fin_angle_deg[0] * DEG, tf.flap_angle_deg[0] * DEG, tb.angle_deg[0] * DEG)
+    upper = (tf.fin_angle_deg[1] * DEG, tf.flap_angle_deg[1] * DEG, tb.angle_deg[1] * DEG)
+    return lower, upper, (tf.fin_rate_deg_s * DEG, tf.flap_rate_deg_s * DEG, tb.rate_deg_s * DEG)
+
+
 @dataclass(frozen=True)
 class ActuatorLimits:
     """Angle and rate limits of (fin, flap, tab).
@@ -35,14 +59,14 @@ class ActuatorLimits:
     Parameters
     ----------
     lower, upper : tuple of 3 float
-        Angle limits [rad]. Defaults: fin and flap ±15°, tab 0…15° (paper §3).
+        Angle limits [rad]. Defaults (``data/wpc86.toml``): fin and flap ±15°, tab 0…15° (paper §3).
     rate : tuple of 3 float
         Rate limits [rad/s]. Default 13.5 °/s each (paper §3), full scale.
     """
 
-    lower: tuple[float, float, float] = (-15.0 * DEG, -15.0 * DEG, 0.0)
-    upper: tuple[float, float, float] = (15.0 * DEG, 15.0 * DEG, 15.0 * DEG)
-    rate: tuple[float, float, float] = (13.5 * DEG, 13.5 * DEG, 13.5 * DEG)
+    lower: tuple[float, float, float] = field(default_factory=lambda: _limits_of(WPC86_DESCRIPTION.tfoil, WPC86_DESCRIPTION.tab)[0])
+    upper: tuple[float, float, float] = field(default_factory=lambda: _limits_of(WPC86_DESCRIPTION.tfoil, WPC86_DESCRIPTION.tab)[1])
+    rate: tuple[float, float, float] = field(default_factory=lambda: _limits_of(WPC86_DESCRIPTION.tfoil, WPC86_DESCRIPTION.tab)[2])
 
     def __post_init__(self) -> None:
         for name in ("lower", "upper", "rate"):
@@ -163,7 +187,7 @@ class ActuatorSet:
     @classmethod
     def default(cls, speed: float | None = None, *, scale: float = 1.0,
                 layout: ActuatorLayout = WPC86_ACTUATORS, rho: float = RHO_SEAWATER) -> "ActuatorSet":
-        """The default vessel's actuators (two T-foils, two tabs) at a speed.
+        """A vessel's actuators at a speed: the layout's T-foils and tabs (default: ``wpc86``'s).
 
         Parameters
         ----------
@@ -173,15 +197,18 @@ class ActuatorSet:
         scale : float
             Froude scale ratio λ (1 = full scale, 22 = the paper's tank model).
         layout : ActuatorLayout
-            Full-scale actuator positions (default ``WPC86_ACTUATORS``).
+            Full-scale actuator positions and counts (default ``WPC86_ACTUATORS``); its
+            ``tfoil`` and ``tab`` (from a vessel file) give sizes and limits, else ``wpc86``'s.
         rho : float
             Water density [kg/m³].
         """
         if speed is None:
             speed = knots_to_ms(WPC86_DESIGN_SPEED_KN) / math.sqrt(scale)
-        return cls(tfoil=default_tfoil(layout.tfoil_x, scale=scale, count=layout.n_tfoils),
-                   tab=default_trim_tab(layout.tab_x, scale=scale, count=layout.n_tabs),
-                   speed=speed, limits=ActuatorLimits().scaled(scale), rho=rho, scale=scale)
+        tf, tb = actuator_geometry(layout)
+        lower, upper, rate = _limits_of(tf, tb)
+        return cls(tfoil=default_tfoil(layout.tfoil_x, scale=scale, count=layout.n_tfoils, geometry=tf),
+                   tab=default_trim_tab(layout.tab_x, scale=scale, count=layout.n_tabs, geometry=tb),
+                   speed=speed, limits=ActuatorLimits(lower, upper, rate).scaled(scale), rho=rho, scale=scale)
 
     def at_speed(self, speed: float) -> "ActuatorSet":
         """The same actuators at another speed.

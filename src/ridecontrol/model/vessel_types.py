@@ -1,0 +1,194 @@
+"""The vessel's particulars, actuators and their layout: the data types a vessel file fills.
+
+Axes (SPEC §2): x forward, y to port, z up, origin on the calm waterline above
+the centre of gravity, so the transom is at ``x = -lcg_from_transom``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+from ..constants import RHO_SEAWATER
+
+
+@dataclass(frozen=True)
+class VesselParticulars:
+    """Main particulars of a catamaran.
+
+    Parameters
+    ----------
+    name : str
+        Identifier.
+    loa, lwl : float
+        Length overall and on the waterline [m].
+    beam_overall : float
+        Overall beam [m].
+    draft : float
+        Draft of each demihull [m].
+    mass : float
+        Displacement mass [kg].
+    demihull_beam : float
+        Waterline beam of one demihull [m].
+    hull_spacing : float
+        Distance between demihull centrelines [m].
+    lcg_from_transom : float
+        Longitudinal centre of gravity measured forward of the transom [m].
+    kg : float
+        Vertical centre of gravity above the keel [m].
+    pitch_gyradius : float
+        Radius of gyration in pitch about the centre of gravity [m].
+    """
+
+    name: str
+    loa: float
+    lwl: float
+    beam_overall: float
+    draft: float
+    mass: float
+    demihull_beam: float
+    hull_spacing: float
+    lcg_from_transom: float
+    kg: float
+    pitch_gyradius: float
+
+    @property
+    def volume(self) -> float:
+        """Displaced volume of both demihulls [m^3] in sea water."""
+        return self.mass / RHO_SEAWATER
+
+    @property
+    def pitch_inertia(self) -> float:
+        """Rigid-body pitch moment of inertia I55 about the CG [kg m^2]."""
+        return self.mass * self.pitch_gyradius**2
+
+    @property
+    def x_transom(self) -> float:
+        """x of the transom in body axes [m] (negative)."""
+        return -self.lcg_from_transom
+
+    @property
+    def x_bow(self) -> float:
+        """x of the forward end of the waterline in body axes [m]."""
+        return self.lwl - self.lcg_from_transom
+
+    @property
+    def z_cg(self) -> float:
+        """z of the centre of gravity in body axes [m] (positive above the waterline)."""
+        return self.kg - self.draft
+
+
+@dataclass(frozen=True)
+class TFoilDescription:
+    """One group of T-foils moving together.
+
+    Parameters
+    ----------
+    count : int
+        Number of foils.
+    x, z : float
+        Centre of lift in body axes [m].
+    area, span, root_chord, tip_chord : float
+        Planform of one foil, fin + flap [m², m, m, m].
+    section : str
+        Section name (informational; the lift curve is NACA 2412-like).
+    flap_chord_ratio : float
+        Flap chord over foil chord, in (0, 1).
+    fin_angle_deg, flap_angle_deg : tuple of 2 float
+        Angle limits (lower, upper) [deg].
+    fin_rate_deg_s, flap_rate_deg_s : float
+        Rate limits [deg/s], > 0.
+    """
+
+    count: int
+    x: float
+    z: float
+    area: float
+    span: float
+    root_chord: float
+    tip_chord: float
+    section: str
+    flap_chord_ratio: float
+    fin_angle_deg: tuple[float, float]
+    flap_angle_deg: tuple[float, float]
+    fin_rate_deg_s: float
+    flap_rate_deg_s: float
+
+
+@dataclass(frozen=True)
+class TrimTabDescription:
+    """One group of trim tabs (or interceptors) moving together, at the transom.
+
+    Parameters
+    ----------
+    count : int
+        Number of tabs.
+    x, z : float
+        Centre of lift in body axes [m].
+    span, chord : float
+        Size of one tab [m].
+    angle_deg : tuple of 2 float
+        Angle limits (lower ≥ 0, upper) [deg].
+    rate_deg_s : float
+        Rate limit [deg/s], > 0.
+    """
+
+    count: int
+    x: float
+    z: float
+    span: float
+    chord: float
+    angle_deg: tuple[float, float]
+    rate_deg_s: float
+
+
+@dataclass(frozen=True)
+class ActuatorLayout:
+    """Where the ride-control actuators sit, in body axes.
+
+    Parameters
+    ----------
+    tfoil_x, tfoil_z : float
+        Position of the T-foil centre of lift [m] (one under each demihull bow).
+    tab_x, tab_z : float
+        Position of the trim-tab centre of lift [m] (at the transom).
+    n_tfoils, n_tabs : int
+        Number of T-foils and trim tabs (one per demihull each).
+    tfoil : TFoilDescription, optional
+        Planform and limits of the T-foils from a vessel file (None: ``wpc86``'s).
+    tab : TrimTabDescription, optional
+        Size and limits of the trim tabs from a vessel file (None: ``wpc86``'s).
+    """
+
+    tfoil_x: float
+    tfoil_z: float
+    tab_x: float
+    tab_z: float
+    n_tfoils: int = 2
+    n_tabs: int = 2
+    tfoil: TFoilDescription | None = None
+    tab: TrimTabDescription | None = None
+
+    @property
+    def positions(self) -> dict[str, float | int]:
+        """Positions and counts under their attribute names (``tfoil_x``, ..., ``n_tabs``)."""
+        return {k: getattr(self, k) for k in ("tfoil_x", "tfoil_z", "tab_x", "tab_z", "n_tfoils", "n_tabs")}
+
+    @classmethod
+    def from_attributes(cls, attrs: Mapping[str, object]) -> "ActuatorLayout":
+        """The layout stored in a hydrodynamic data file's global attributes.
+
+        Parameters
+        ----------
+        attrs : mapping
+            Global attributes with ``tfoil_x``, ``tfoil_z``, ``tab_x``, ``tab_z`` and,
+            optionally, ``n_tfoils`` and ``n_tabs`` (default 2: one per demihull).
+
+        Returns
+        -------
+        ActuatorLayout
+            The layout.
+        """
+        return cls(tfoil_x=float(attrs["tfoil_x"]), tfoil_z=float(attrs["tfoil_z"]),
+                   tab_x=float(attrs["tab_x"]), tab_z=float(attrs["tab_z"]),
+                   n_tfoils=int(attrs.get("n_tfoils", 2)), n_tabs=int(attrs.get("n_tabs", 2)))

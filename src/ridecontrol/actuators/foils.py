@@ -95,38 +95,28 @@ class TFoil:
         return self.flap_chord_ratio * self.mean_chord
 
     def effective_angle(self, fin: float, flap: float) -> float:
-        """α_e = α_fin + τ·α_flap [rad].
+        """The effective angle of attack α_e = α_fin + τ·α_flap [rad] the lift curve is read at.
 
         Parameters
         ----------
         fin, flap : float
-            Fin and flap angles [rad].
-
-        Returns
-        -------
-        float
-            The effective angle of attack [rad].
+            Fin and flap angles [rad]; τ is :attr:`flap_effectiveness`.
         """
         return fin + self.flap_effectiveness * flap
 
     def lift_force(self, fin: float, flap: float, speed: float, rho: float) -> float:
-        """Total upward lift of all ``count`` foils [N] (paper eq. 3).
+        """Upward lift of all ``count`` foils together [N] (paper eq. 3) at the effective angle.
 
         Parameters
         ----------
         fin, flap : float
-            Fin and flap angles [rad].
+            Fin and flap angles [rad], combined by :meth:`effective_angle`.
         speed : float
-            Inflow speed [m/s].
+            Inflow speed U at the foil [m/s].
         rho : float
             Water density [kg/m³].
-
-        Returns
-        -------
-        float
-            Lift of all the foils together [N].
         """
-        return self.count * 0.5 * rho * speed * speed * self.area * self.lift.value(self.effective_angle(fin, flap))
+        return _total_lift(self.count, self.area, speed, rho, self.lift.value(self.effective_angle(fin, flap)))
 
 
 @dataclass(frozen=True)
@@ -168,23 +158,23 @@ class TrimTab:
         return self.span * self.chord
 
     def lift_force(self, angle: float, speed: float, rho: float) -> float:
-        """Total upward lift of all ``count`` tabs [N] (paper eq. 3, Savitsky–Brown).
+        """Upward lift of all ``count`` tabs together [N] (paper eq. 3, Savitsky–Brown lift).
 
         Parameters
         ----------
         angle : float
-            Tab angle [rad].
+            Tab angle below the hull bottom [rad].
         speed : float
-            Ship speed [m/s] (the tab lies in the flow leaving the transom).
+            Ship speed [m/s]: the tab lies in the flow leaving the transom.
         rho : float
-            Water density [kg/m³].
-
-        Returns
-        -------
-        float
-            Lift of all the tabs together [N].
+            Density of that flow [kg/m³].
         """
-        return self.count * 0.5 * rho * speed * speed * self.area * self.lift.value(angle)
+        return _total_lift(self.count, self.area, speed, rho, self.lift.value(angle))
+
+
+def _total_lift(count: int, area: float, speed: float, rho: float, lift_coefficient: float) -> float:
+    """n ½ρU² A C_L: the lift of ``count`` identical surfaces [N]."""
+    return count * 0.5 * rho * speed * speed * area * lift_coefficient
 
 
 def default_tfoil(x: float, *, scale: float = 1.0, count: int = 2,

@@ -66,7 +66,7 @@ class _Branch:
 
 @dataclass(frozen=True)
 class LiftCurve:
-    """A lift-coefficient table ``C_L(angle)`` with linear interpolation.
+    """A lift-coefficient table ``C_L(angle)`` with linear interpolation (a shipped CSV curve).
 
     Parameters
     ----------

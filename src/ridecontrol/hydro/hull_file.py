@@ -123,21 +123,16 @@ def mesh_lid(mesh, panel_size: float):
 
 
 def check_mesh_displacement(description: VesselDescription, volume: float, rho: float) -> float:
-    """Raise unless ``hulls`` × the mesh volume displaces ``particulars.mass`` within 5 %.
+    """The mesh displacement of all hulls [kg]; raise unless it is ``particulars.mass`` within 5 %.
 
     Parameters
     ----------
     description : VesselDescription
-        The vessel file.
+        The vessel file (its hull count and mass).
     volume : float
         Displaced volume of one hull's mesh [m³].
     rho : float
-        Water density [kg/m³].
-
-    Returns
-    -------
-    float
-        The mesh displacement of all hulls [kg].
+        Density the mesh displaces [kg/m³].
     """
     mass = rho * volume * description.hull.hulls
     target = description.particulars.mass

@@ -14,12 +14,12 @@ from ..constants import RHO_SEAWATER
 
 @dataclass(frozen=True)
 class VesselParticulars:
-    """Main particulars of a catamaran.
+    """Main particulars of a catamaran (the ``[particulars]`` table of a vessel file).
 
     Parameters
     ----------
     name : str
-        Identifier.
+        The vessel's name, which also names its data files (e.g. ``"wpc86"``).
     loa, lwl : float
         Length overall and on the waterline [m].
     beam_overall : float
@@ -80,14 +80,14 @@ class VesselParticulars:
 
 @dataclass(frozen=True)
 class TFoilDescription:
-    """One group of T-foils moving together.
+    """One group of T-foils moving together (the ``[tfoil]`` table of a vessel file).
 
     Parameters
     ----------
     count : int
-        Number of foils.
+        Number of foils, port and starboard together.
     x, z : float
-        Centre of lift in body axes [m].
+        Each foil's centre of lift in body axes [m], ahead of the CG and below the hull.
     area, span, root_chord, tip_chord : float
         Planform of one foil, fin + flap [m², m, m, m].
     section : str
@@ -122,9 +122,9 @@ class TrimTabDescription:
     Parameters
     ----------
     count : int
-        Number of tabs.
+        Number of tabs across the transom(s).
     x, z : float
-        Centre of lift in body axes [m].
+        Tab hinge line at the transom, body axes [m].
     span, chord : float
         Size of one tab [m].
     angle_deg : tuple of 2 float

@@ -69,7 +69,7 @@ def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window, pla
             outputs.discard(_run_file(out, GA_RUN))
         attainable = out / "paper_case_attainable.md"
         if limit:  # the clairvoyant limits add a few CPU minutes per objective on a 30-minute record
-            _attainable(vessel, scenario, result, settings, outputs.path(attainable))
+            _attainable(vessel, scenario, result, settings, plant_kind, outputs.path(attainable))
         else:
             outputs.discard(attainable)
     click.echo("")
@@ -110,10 +110,11 @@ def _write_demo_files(outputs, out: Path, vessel: Vessel, scenario: Scenario, re
 
 
 def _attainable(vessel: Vessel, scenario: Scenario, result: ComparisonResult, settings: LoopSettings,
-                path: Path) -> None:
+                plant_kind: str, path: Path) -> None:
     """Print and write each controller's share of the attainable reduction (docs/limit-mpc.md)."""
     attainable = limits_for_runs(vessel, scenario, {k: v for k, v in result.runs.items() if k != GA_RUN},
-                                 ClarabelSolver(), settings=settings, start_time=result.summary.attrs["start_time"])
+                                 ClarabelSolver(), settings=settings, start_time=result.summary.attrs["start_time"],
+                                 plant_kind=plant_kind)
     tables = comparison_tables(attainable)
     for table_title, table_headers, table_rows in tables:
         click.echo(table_title)

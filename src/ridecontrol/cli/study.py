@@ -27,6 +27,7 @@ from ..metrics.tables import to_csv, to_markdown, to_text
 from ..simulation.plant import PLANT_KINDS
 from ..simulation.scenario import Scenario
 from ..study.cache import prepare_folder
+from ..study.case_limit import LIMIT_OBJECTIVES
 from ..study.controllers import DesignPoint
 from ..study.evaluation import ALLOCATORS, AllocatorChoice
 from ..study.grid import DEFAULT_GRID, GridCase, GridSettings, designs_per_speed, run_grid
@@ -153,9 +154,13 @@ def check_study_options(duration: float, tp: float, jobs: int, design_cache: str
               show_default=True)
 @click.option("--plant", "plant_kind", type=click.Choice(PLANT_KINDS), default="memory", show_default=True,
               help="Time-domain plant: memory (Cummins) or constant (paper eq. 5).")
+@click.option("--limit/--no-limit", default=False, show_default=True,
+              help="Also solve each case's clairvoyant limits (heave, pitch, bow acceleration; one QP each, about "
+                   "a CPU minute per objective on a 20-minute record) and show each controller's share of the "
+                   "attainable reduction (docs/limit-mpc.md); cached in OUTDIR/limits.")
 def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, scheduler, design_cache,
-           plant_kind) -> None:
-    """Vertical motions over a grid of sea states × speeds: uncontrolled, PD and μ (resumable)."""
+           plant_kind, limit) -> None:
+    """Vertical motions over a grid of sea states × speeds: uncontrolled, PD, μ and MPC (resumable)."""
     check_jobs(jobs)
     vessel = load_vessel(vessel_name)
     grid_cases = parse_cases(cases)
@@ -172,8 +177,9 @@ def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, sch
                             allocator=AllocatorChoice(ALLOCATORS[allocator_name]), plant=plant_kind)
     _prepare_outdir(out, names, "cases")
     with interrupt_handling(out / "cases", "case"), output_set(out, planned=names) as outputs:
-        result = run_grid(grid_cases, designs_per_speed(vessel, design_sea, design_cache), settings, out, n_jobs=jobs, scheduler=scheduler,
-                          vessel=vessel)
+        result = run_grid(grid_cases, designs_per_speed(vessel, design_sea, design_cache), settings, out,
+                          n_jobs=jobs, scheduler=scheduler, vessel=vessel,
+                          limit_objectives=LIMIT_OBJECTIVES if limit else ())
         headers, rows = grid_rows(result)
         write_netcdf(result, outputs.path(names[0]))
         write_text(to_csv(headers, rows), outputs.path(names[1]))
@@ -224,7 +230,9 @@ def robustness(vessel_name, samples, seed, wave_seed, uncertainty, duration, spe
         write_text(to_markdown(headers, rows), outputs.path(names[2]))
     click.echo(to_text(headers, rows))
     n_unstable = int((~mc["stable"]).sum())
-    click.echo(f"closed loops unstable: {n_unstable} of {mc['stable'].size}; wrote {out}/robustness.md")
+    excess = float(mc["limit_violation"].max())
+    click.echo(f"closed loops unstable: {n_unstable} of {mc['stable'].size}; largest angle or rate limit excess "
+               f"{excess:.2g} rad; wrote {out}/robustness.md")
     if n_unstable:
         raise SystemExit(1)
 

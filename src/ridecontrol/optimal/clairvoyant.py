@@ -68,7 +68,8 @@ class LimitRun:
 
 def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver: QPSolver, *,
                       settings: LoopSettings = LoopSettings(), start_time: float = 30.0,
-                      plant: LinearPlant | None = None, window: tuple[float, float] | None = None,
+                      plant: LinearPlant | None = None, plant_kind: str = "memory",
+                      window: tuple[float, float] | None = None,
                       lift_passes: int = 1, effective_angle_limit: float | None = TFOIL_LINEAR_RANGE) -> LimitRun:
     """The best any controller could do on this record with these actuators, replayed through the simulator.
 
@@ -87,7 +88,11 @@ def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver
     start_time : float
         Samples before this time [s] do not count (as in the study statistics).
     plant : LinearPlant, optional
-        Plant to optimise on (default :func:`flown_plant`); the replay flies the simulator's own plant.
+        Plant to optimise on (default :func:`flown_plant` of ``plant_kind``); the replay flies the
+        simulator's own plant of ``plant_kind``.
+    plant_kind : str
+        The simulator's time-domain plant, ``"memory"`` (default, as ``simulate``) or ``"constant"``:
+        the plant the controllers being compared fly.
     window : (float, float), optional
         ``(kept, preview)`` seconds: solve in receding windows with this preview
         (:func:`~ridecontrol.optimal.limit.solve_limit_windowed`); default one QP over the whole record.
@@ -103,7 +108,7 @@ def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver
     LimitRun
         The limit.
     """
-    plant = plant if plant is not None else flown_plant(vessel, scenario)
+    plant = plant if plant is not None else flown_plant(vessel, scenario, plant_kind)
     actuators = ActuatorSet.default(speed=scenario.speed, layout=vessel.actuator_layout, rho=vessel.rho)
     servo = Servo.for_actuators(actuators)
     model = actuation_model(plant, actuators, dt=scenario.dt, steps=settings.steps_per_control(scenario.dt),
@@ -126,7 +131,7 @@ def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver
     solution = dataclasses.replace(solution, seconds=seconds, cpu_seconds=cpu)
     run = simulate_closed_loop(vessel, scenario, schedule_controller(f"limit-{objective}"),
                                ScheduleAllocator(actuators, solution.commands), Servo.for_actuators(actuators),
-                               settings=settings)
+                               settings=settings, plant=plant_kind)
     ds = run.dataset
     replayed = goal.value(output_records(ds)[mask > 0])
     errors = _linearisation_error(ds, model.jacobian, settings.rest_angles)

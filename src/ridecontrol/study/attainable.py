@@ -103,7 +103,8 @@ def attainable_comparison(vessel: Vessel, scenario: Scenario, controllers: dict,
 
 def limits_for_runs(vessel: Vessel, scenario: Scenario, runs: dict[str, ClosedLoopRun], solver: QPSolver, *,
                     settings: LoopSettings = LoopSettings(), start_time: float = 30.0,
-                    objectives: tuple[str, ...] = ("pitch", "heave", "bow-acc")) -> AttainableComparison:
+                    objectives: tuple[str, ...] = ("pitch", "heave", "bow-acc"),
+                    plant_kind: str = "memory") -> AttainableComparison:
     """Add the limits of the record to runs already flown (e.g. the paper's case) and compare.
 
     Parameters
@@ -122,14 +123,16 @@ def limits_for_runs(vessel: Vessel, scenario: Scenario, runs: dict[str, ClosedLo
         Statistics start [s].
     objectives : tuple of str
         Limits to compute.
+    plant_kind : str
+        The plant the runs flew (``"memory"`` or ``"constant"``): the limits are solved and replayed on it.
 
     Returns
     -------
     AttainableComparison
         Runs, limits and the summary.
     """
-    limits = {name: clairvoyant_limit(vessel, scenario, name, solver, settings=settings, start_time=start_time)
-              for name in objectives}
+    limits = {name: clairvoyant_limit(vessel, scenario, name, solver, settings=settings, start_time=start_time,
+                                      plant_kind=plant_kind) for name in objectives}
     return AttainableComparison(dict(runs), limits, _summary(runs, limits, start_time))
 
 

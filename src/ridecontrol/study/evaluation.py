@@ -194,3 +194,25 @@ def reduction(value: float, reference: float) -> float:
         Reduction [%]; NaN if the reference is zero.
     """
     return 100.0 * (1.0 - value / reference) if reference else float("nan")
+
+
+def attainable_share(value: float, uncontrolled: float, limit: float) -> float:
+    """Share of the attainable reduction: (uncontrolled − value) / (uncontrolled − limit).
+
+    Parameters
+    ----------
+    value : float
+        The controller's figure (e.g. RMS pitch).
+    uncontrolled : float
+        The same figure uncontrolled, on the same record.
+    limit : float
+        The clairvoyant limit's figure on the same record (its objective's limit).
+
+    Returns
+    -------
+    float
+        1 at the limit, 0 at no reduction, negative for a controller that makes it worse; NaN if the
+        limit reduces nothing.
+    """
+    attainable = uncontrolled - limit
+    return (uncontrolled - value) / attainable if attainable else float("nan")

@@ -24,17 +24,19 @@ import xarray as xr
 
 from ..allocation.exact import ExactAllocator
 from ..constants import KNOT
-from ..controller import LinearController, load_controller
+from ..controller import LinearController
 from ..errors import IncompleteRunError
 from ..model.particulars import WPC86_SPEEDS_MS
+from ..optimal.mpc_file import MpcDesign, load_any_controller
 from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario
 from ..vessel.vessel import Vessel, load_vessel
 from ..waves.spectra import SeaState, nato_sea_state
+from .case_limit import LimitWork, run_limit
 from .controllers import DesignPoint, cached_controllers
 from .cache import Entry, digest, find_entries, options_of, prepare_folder, strip_cache_attrs, timed, unit_inputs
 from .evaluation import AllocatorChoice, run_controller, summarise, summary_dataset
-from .parallel import ControllerData, WorkUnit, built_controllers, controller_data, run_units
+from .parallel import UnitController, WorkUnit, built_controllers, controller_data, run_units
 
 
 @dataclass(frozen=True)
@@ -104,8 +106,8 @@ class GridSettings:
     plant: str = "memory"
 
 
-ControllerSource = LinearController | str | os.PathLike
-"""A controller, or the file it is stored in (read in this process, never on a worker)."""
+ControllerSource = LinearController | MpcDesign | str | os.PathLike
+"""A controller (or an MPC design), or the file it is stored in (read in this process, never on a worker)."""
 
 
 def evaluate_case(case: GridCase, controllers: Mapping[str, ControllerSource], settings: GridSettings,
@@ -129,8 +131,8 @@ def evaluate_case(case: GridCase, controllers: Mapping[str, ControllerSource], s
         Summary over ``run`` (``none`` first), with the case and the options in attributes.
     """
     vessel = vessel or load_vessel(settings.vessel)
-    sea = nato_sea_state(case.sea_state)
-    scenario = Scenario(sea, case.speed, duration=settings.duration, seed=settings.seed, dt=settings.dt)
+    scenario = case_scenario(case, settings)
+    sea = scenario.sea_state
     rows = {"none": summarise(run_controller(vessel, scenario, None, settings.allocator, plant=settings.plant).dataset,
                               settings.start_time)}
     for label, source in controllers.items():
@@ -145,20 +147,64 @@ def evaluate_case(case: GridCase, controllers: Mapping[str, ControllerSource], s
     return summary_dataset(rows, attrs)
 
 
-def as_controller(source: ControllerSource) -> LinearController:
+def case_scenario(case: GridCase, settings: GridSettings) -> Scenario:
+    """The record of a case: its NATO sea and speed with the grid's duration, seed and step.
+
+    Parameters
+    ----------
+    case : GridCase
+        Sea state and speed.
+    settings : GridSettings
+        Duration, seed and integration step.
+
+    Returns
+    -------
+    Scenario
+        The same record for the uncontrolled run, every controller and the limits.
+    """
+    return Scenario(nato_sea_state(case.sea_state), case.speed, duration=settings.duration, seed=settings.seed,
+                    dt=settings.dt)
+
+
+def limit_works(case: GridCase, vessel: Vessel, settings: GridSettings,
+                objectives: Sequence[str]) -> list[LimitWork]:
+    """The limit work units of a case, one per objective, on the case's record, loop and plant.
+
+    Parameters
+    ----------
+    case : GridCase
+        The case.
+    vessel : Vessel
+        The vessel.
+    settings : GridSettings
+        Shared settings.
+    objectives : sequence of str
+        Limit objectives (e.g. :data:`ridecontrol.study.case_limit.LIMIT_OBJECTIVES`).
+
+    Returns
+    -------
+    list of LimitWork
+        The units.
+    """
+    scenario = case_scenario(case, settings)
+    return [LimitWork(case.case_id, vessel, scenario, o, settings.loop, settings.start_time, settings.plant)
+            for o in objectives]
+
+
+def as_controller(source: ControllerSource) -> LinearController | MpcDesign:
     """The controller itself, read from its file if a path is given.
 
     Parameters
     ----------
-    source : LinearController or path-like
-        Controller or controller file.
+    source : LinearController, MpcDesign or path-like
+        Controller, MPC design, or the file of either.
 
     Returns
     -------
-    LinearController
+    LinearController or MpcDesign
         The controller.
     """
-    return source if isinstance(source, LinearController) else load_controller(source)
+    return source if isinstance(source, (LinearController, MpcDesign)) else load_any_controller(source)
 
 
 @dataclass(frozen=True)
@@ -173,7 +219,7 @@ class CaseWork:
         The case.
     vessel : Vessel
         The vessel with its hydrodynamic data.
-    controllers : tuple of (str, ControllerData)
+    controllers : tuple of (str, ControllerData or MpcDesign)
         Run label and controller, in run order.
     settings : GridSettings
         Shared settings.
@@ -181,7 +227,7 @@ class CaseWork:
 
     case: GridCase
     vessel: Vessel
-    controllers: tuple[tuple[str, ControllerData], ...]
+    controllers: tuple[tuple[str, UnitController], ...]
     settings: GridSettings
 
     def inputs(self) -> dict:
@@ -206,27 +252,29 @@ def run_case(work: CaseWork) -> tuple[xr.Dataset, float]:
 
 
 @dataclass(frozen=True)
-class _CasePlan:
-    """A case with its work unit and its cache entry."""
+class _UnitPlan:
+    """A work unit (a case or one of its limits) with its cache entry."""
 
-    work: CaseWork
+    case_id: str
+    unit: WorkUnit
     entry: Entry
 
-    @property
-    def case_id(self) -> str:
-        return self.work.case.case_id
 
-
-def _plan(case: GridCase, controllers: Mapping[str, ControllerSource], vessel: Vessel, settings: GridSettings,
-          case_dir: Path) -> _CasePlan:
-    """The work unit and cache entry of a case."""
+def _plans(case: GridCase, controllers: Mapping[str, ControllerSource], vessel: Vessel, settings: GridSettings,
+           folders: tuple[Path, Path], objectives: Sequence[str]) -> list[_UnitPlan]:
+    """The case's unit and entry, then one per limit objective."""
     work = CaseWork(case, vessel, controller_data({k: as_controller(c) for k, c in controllers.items()}), settings)
-    return _CasePlan(work, Entry.of(case.case_id, work.inputs(), case_dir))
+    plans = [_UnitPlan(case.case_id, WorkUnit(case.case_id, run_case, work),
+                       Entry.of(case.case_id, work.inputs(), folders[0]))]
+    for lw in limit_works(case, vessel, settings, objectives):
+        plans.append(_UnitPlan(case.case_id, WorkUnit(lw.label, run_limit, lw), Entry.of(lw.label, lw.inputs(),
+                                                                                          folders[1])))
+    return plans
 
 
 def run_grid(cases: Sequence[GridCase], controllers_for: Callable[[GridCase], Mapping[str, ControllerSource]],
              settings: GridSettings, outdir: str | Path, *, n_jobs: int = 2, scheduler: str | None = None,
-             vessel: Vessel | None = None) -> xr.Dataset:
+             vessel: Vessel | None = None, limit_objectives: Sequence[str] = ()) -> xr.Dataset:
     """Run (or resume) a grid of cases and gather their summaries.
 
     Parameters
@@ -234,18 +282,21 @@ def run_grid(cases: Sequence[GridCase], controllers_for: Callable[[GridCase], Ma
     cases : sequence of GridCase
         The grid (no duplicates).
     controllers_for : callable
-        Case → {run label: controller or controller file}; called in this process for every case
-        (designs are made once per speed and cached, not per worker); the controllers' data go to the workers.
+        Case → {run label: controller, MPC design or the file of either}; called in this process for every
+        case (designs are made once per speed and cached, not per worker); their data go to the workers.
     settings : GridSettings
         Shared settings.
     outdir : path-like
-        Study folder; case entries go to ``outdir/cases``.
+        Study folder; case entries go to ``outdir/cases``, limit entries to ``outdir/limits``.
     n_jobs : int
         Local worker processes (1: in this process).
     scheduler : str, optional
         Address of a Dask scheduler; the cases then run on its workers.
     vessel : Vessel, optional
         The vessel's data; default: loaded from ``settings.vessel``.
+    limit_objectives : sequence of str
+        Clairvoyant limits to solve on each case's record (one work unit and cache entry each); their runs
+        ``limit-<objective>`` join the case's runs. Default none.
 
     Returns
     -------
@@ -258,27 +309,31 @@ def run_grid(cases: Sequence[GridCase], controllers_for: Callable[[GridCase], Ma
         If some cases failed (after every other case has finished and been stored).
     """
     vessel = vessel or load_vessel(settings.vessel)
-    case_dir = prepare_folder(Path(outdir) / "cases", field="outdir")
-    plans = [_plan(c, controllers_for(c), vessel, settings, case_dir) for c in cases]
-    todo = _missing(plans)
-    by_id = {p.case_id: p for p in todo}
+    folders = (prepare_folder(Path(outdir) / "cases", field="outdir"),
+               prepare_folder(Path(outdir) / "limits", field="outdir") if limit_objectives else Path(outdir))
+    plans = [p for c in cases for p in _plans(c, controllers_for(c), vessel, settings, folders, limit_objectives)]
+    found = find_entries([p.entry for p in plans], "case")
+    todo = {p.unit.label: p for p in plans if p.unit.label not in found}
     vessel_sha = digest(vessel)
 
-    def store(case_id: str, outcome: tuple[xr.Dataset, float]) -> None:
+    def store(label: str, outcome: tuple[xr.Dataset, float]) -> None:
         summary, seconds = outcome
-        plan = by_id[case_id]
         summary.attrs["vessel_sha256"] = vessel_sha
-        plan.entry.write(summary, seconds)
+        todo[label].entry.write(summary, seconds)
 
-    units = [WorkUnit(p.case_id, run_case, p.work) for p in todo]
-    failures = run_units(units, store, n_jobs=n_jobs, scheduler=scheduler, total=len(plans), unit_name="case")
+    failures = run_units([p.unit for p in todo.values()], store, n_jobs=n_jobs, scheduler=scheduler,
+                         total=len(plans), unit_name="case")
     if failures:
         raise IncompleteRunError(failures, total=len(plans), unit="case")
-    return gather_cases([p.entry.path for p in plans])
+    by_case: dict[str, list[Path]] = {}
+    for p in plans:
+        by_case.setdefault(p.case_id, []).append(p.entry.path)
+    return gather_cases(list(by_case.values()))
 
 
-#: The controllers every study row compares with the uncontrolled vessel.
-STUDY_RUNS: tuple[str, ...] = ("pd", "pd-rms", "mu")
+#: The controllers every study row compares with the uncontrolled vessel (the MPC is designed on the nominal
+#: model at the same design point as μ).
+STUDY_RUNS: tuple[str, ...] = ("pd", "pd-rms", "mu", "mpc")
 
 
 def designs_per_speed(vessel: Vessel, design_sea: SeaState,
@@ -304,16 +359,10 @@ def designs_per_speed(vessel: Vessel, design_sea: SeaState,
     def controllers_for(case: GridCase) -> dict[str, Path]:
         if case.speed not in designs:
             point = DesignPoint(speed=case.speed, sea_state=design_sea)
-            designs[case.speed] = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), cache_dir)
+            designs[case.speed] = cached_controllers(vessel, point, ("mu", "pd", "pd-rms", "mpc"), cache_dir)
         return {k: designs[case.speed][k] for k in STUDY_RUNS}
 
     return controllers_for
-
-
-def _missing(plans: Sequence[_CasePlan]) -> list[_CasePlan]:
-    """The plans without a valid cache entry (logging why a present entry is not used)."""
-    found = find_entries([p.entry for p in plans], "case")
-    return [p for p in plans if p.case_id not in found]
 
 
 def _json(value) -> str:
@@ -326,13 +375,14 @@ RESULT_ATTRS = ("duration", "dt", "seed", "allocator", "start_time", "vessel", "
 """Case attributes that every case of a grid shares and the gathered result keeps (the options it was made with)."""
 
 
-def gather_cases(paths: Sequence[Path]) -> xr.Dataset:
+def gather_cases(paths: Sequence[Sequence[Path]]) -> xr.Dataset:
     """Concatenate case summaries into one Dataset over ``case``.
 
     Parameters
     ----------
-    paths : sequence of path
-        Case entries written by :func:`run_grid`.
+    paths : sequence of sequences of path
+        Per case, the entries written by :func:`run_grid`: the case's first, then those of its limits
+        (whose runs join the case's).
 
     Returns
     -------
@@ -341,9 +391,8 @@ def gather_cases(paths: Sequence[Path]) -> xr.Dataset:
         (:data:`RESULT_ATTRS`) global attributes.
     """
     parts = []
-    for p in paths:
-        with xr.open_dataset(p, engine="netcdf4") as ds:
-            part = strip_cache_attrs(ds.load())
+    for case_paths in paths:
+        part = _case_summary(case_paths)
         a = part.attrs
         part = part.expand_dims(case=[a["case_id"]]).assign_coords(
             sea_state=("case", [int(a["sea_state"])]), hs=("case", [float(a["hs"])]),
@@ -352,3 +401,14 @@ def gather_cases(paths: Sequence[Path]) -> xr.Dataset:
     out = xr.concat(parts, dim="case", combine_attrs="drop")
     out.attrs = {k: v for k, v in parts[0].attrs.items() if k in RESULT_ATTRS}
     return out
+
+
+def _case_summary(paths: Sequence[Path]) -> xr.Dataset:
+    """One case's summary over ``run``: its own entry's runs, then its limits' (the case's attributes)."""
+    loaded = []
+    for p in paths:
+        with xr.open_dataset(p, engine="netcdf4") as ds:
+            loaded.append(strip_cache_attrs(ds.load()))
+    if len(loaded) == 1:
+        return loaded[0]
+    return xr.concat(loaded, dim="run", combine_attrs="override")

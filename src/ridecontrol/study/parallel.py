@@ -2,8 +2,10 @@
 
 A work unit carries data, never paths: a module-level function and one
 picklable argument holding everything it needs (the case, the vessel's
-hydrodynamic data, the controllers' matrices as :class:`ControllerData`, the
-settings). The worker returns a result (a summary Dataset); the caller's
+hydrodynamic data, the linear controllers' matrices as :class:`ControllerData`
+and an MPC as its :class:`ridecontrol.optimal.mpc_file.MpcDesign` — design point
+and tuning, no solver: the worker builds the MPC and its OSQP problem for the run —
+and the settings). The worker returns a result (a summary Dataset); the caller's
 ``on_result`` stores it in this process, so workers need no shared file system.
 
 Results are consumed as they complete, in any order: a unit that raises is
@@ -32,6 +34,7 @@ import numpy as np
 
 from ..controller import DEMANDS, MEASUREMENTS, LinearController
 from ..errors import InputError
+from ..optimal.mpc_file import MpcDesign
 from ..progress import log_progress, progress_stride
 from .cache import RESULT_FORMAT_VERSION
 
@@ -93,36 +96,43 @@ class ControllerData:
                                 metadata=json.loads(self.metadata_json))
 
 
-def controller_data(controllers: Mapping[str, LinearController]) -> tuple[tuple[str, ControllerData], ...]:
+UnitController = ControllerData | MpcDesign
+"""A controller as a work unit carries it: a linear controller's matrices, or an MPC's design (data only)."""
+
+
+def controller_data(controllers: Mapping[str, LinearController | MpcDesign]) -> tuple[tuple[str, UnitController], ...]:
     """Controllers as (run label, data) pairs, in run order, to put into a work unit.
 
     Parameters
     ----------
     controllers : mapping
-        Run label → controller.
+        Run label → LinearController, or MpcDesign (already plain data: design point and tuning; the
+        worker builds the controller and its solver for the run, :meth:`MpcDesign.build`).
 
     Returns
     -------
-    tuple of (str, ControllerData)
+    tuple of (str, ControllerData or MpcDesign)
         The pairs.
     """
-    return tuple((label, ControllerData.from_controller(c)) for label, c in controllers.items())
+    return tuple((label, c if isinstance(c, MpcDesign) else ControllerData.from_controller(c))
+                 for label, c in controllers.items())
 
 
-def built_controllers(pairs: Sequence[tuple[str, ControllerData]]) -> dict[str, LinearController]:
+def built_controllers(pairs: Sequence[tuple[str, UnitController]]) -> dict[str, LinearController | MpcDesign]:
     """The controllers of a work unit again (worker side).
 
     Parameters
     ----------
-    pairs : sequence of (str, ControllerData)
+    pairs : sequence of (str, ControllerData or MpcDesign)
         From :func:`controller_data`.
 
     Returns
     -------
     dict
-        Run label → controller.
+        Run label → LinearController, or the MpcDesign itself (the run builds it for its own loop,
+        :func:`ridecontrol.study.evaluation.run_controller`).
     """
-    return {label: data.build() for label, data in pairs}
+    return {label: data if isinstance(data, MpcDesign) else data.build() for label, data in pairs}
 
 
 @dataclass(frozen=True)

@@ -34,12 +34,13 @@ from .cache import RESULT_FORMAT_VERSION, Entry, digest, find_entries, options_o
 from .evaluation import AllocatorChoice, reduction, run_controller, summarise
 from .controllers import DesignPoint, cached_controllers
 from .grid import STUDY_RUNS, ControllerSource, as_controller
-from .parallel import ControllerData, WorkUnit, built_controllers, controller_data, run_units
+from .parallel import UnitController, WorkUnit, built_controllers, controller_data, run_units
 from .worst_case import worst_case_delta
 
 logger = logging.getLogger(__name__)
 
-METRICS: dict[str, str] = {"rms_heave": "m", "rms_pitch": "rad", "msi_bow": "%", "driving_energy": "J"}
+METRICS: dict[str, str] = {"rms_heave": "m", "rms_pitch": "rad", "msi_bow": "%", "driving_energy": "J",
+                           "limit_violation": "rad"}
 """Metrics kept per sample and run, with units."""
 
 REDUCTIONS: tuple[tuple[str, str, str], ...] = (("heave", "rms_heave", "heave_reduction"),
@@ -116,8 +117,10 @@ def evaluate_sample(delta: np.ndarray, controllers: Mapping[str, ControllerSourc
         except UnstableSystemError:
             out["stable"][label], out["summary"][label] = False, None
             continue
-        out["stable"][label] = True
-        out["summary"][label] = summarise(run.dataset, settings.start_time)
+        summary = summarise(run.dataset, settings.start_time)
+        # A linear loop's stability is checked before it flies; the MPC's (nonlinear) loop is judged by its record.
+        out["stable"][label] = bool(np.all(np.isfinite(list(summary.values()))))
+        out["summary"][label] = summary if out["stable"][label] else None
     return out
 
 
@@ -187,8 +190,8 @@ class SampleWork:
         Normalised perturbation.
     vessel : Vessel
         The nominal vessel with its hydrodynamic data (the sample perturbs its coefficients).
-    controllers : tuple of (str, ControllerData)
-        Run label and controller matrices, in run order; the same for every sample.
+    controllers : tuple of (str, ControllerData or MpcDesign)
+        Run label and controller matrices (or MPC design), in run order; the same for every sample.
     settings : RobustnessSettings
         Sea, box size and loop, shared by the samples.
     """
@@ -196,7 +199,7 @@ class SampleWork:
     label: str
     delta: tuple[float, ...]
     vessel: Vessel
-    controllers: tuple[tuple[str, ControllerData], ...]
+    controllers: tuple[tuple[str, UnitController], ...]
     settings: RobustnessSettings
 
     def inputs(self) -> dict:
@@ -340,7 +343,7 @@ def robustness_study(vessel: Vessel, point: DesignPoint, settings: RobustnessSet
     WorstCase
         The μ worst case run as ``mu_worst``.
     """
-    files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms"), design_cache)
+    files = cached_controllers(vessel, point, ("mu", "pd", "pd-rms", "mpc"), design_cache)
     worst = WorstCase(*worst_case_delta(vessel, point, files["mu"]))
     logger.info("μ-analysis worst case: robust-stability μ lower bound %.3f at %.3f rad/s; δ on the box boundary = "
                 "[%s]", worst.mu_lower, worst.omega, ", ".join(f"{d:+.2f}" for d in worst.delta))
@@ -367,7 +370,7 @@ def _pack(samples: Sequence[xr.Dataset], runs: list[str], settings: RobustnessSe
     ds = xr.Dataset(coords={"sample": labels, "run": runs, "coefficient": list(COEFFICIENT_NAMES)})
     for m, units in METRICS.items():
         ds[m] = (("sample", "run"), data[m], {"units": units})
-    ds["stable"] = (("sample", "run"), stable, {"long_name": "linear closed loop stable"})
+    ds["stable"] = (("sample", "run"), stable, {"long_name": "closed loop stable (linear: eigenvalues; MPC: finite record)"})
     for _, metric, name in REDUCTIONS:
         ref = data[metric][:, :1]
         ds[name] = (("sample", "run"), np.vectorize(reduction)(data[metric], ref),

@@ -5,7 +5,13 @@ from __future__ import annotations
 import xarray as xr
 
 from ..metrics.tables import DISPLAY_FACTORS, column
-from .evaluation import reduction
+from .evaluation import attainable_share, reduction
+
+SHARE_RUNS: tuple[tuple[str, str], ...] = (("pd-rms", "PD-rms"), ("mu", "μ"), ("mpc", "MPC"))
+"""(run label, column title) of the controllers whose shares of the attainable reduction the grid table shows."""
+
+TABLE_FIGURES: tuple[tuple[str, str], ...] = (("rms_heave", "heave"), ("rms_pitch", "pitch"), ("msi_bow", "bow-acc"))
+"""(metric, limit objective that bounds it) of the heave/pitch/MSI columns of the grid table."""
 
 TABLE_METRICS: tuple[tuple[str, str, float], ...] = (
     column("rms_heave", "RMS heave", "m"), column("rms_pitch", "RMS pitch", "deg"),
@@ -77,9 +83,14 @@ def grid_rows(grid: xr.Dataset, controller: str = "mu", baseline: str = "pd") ->
                "μ vs PD heave/pitch/MSI [pts]", "energy PD/μ [kJ]"]
     if fair:
         headers += ["μ vs PD-rms heave/pitch/MSI [pts]"]
-    mpc = "mpc" in [str(r) for r in grid["run"].values]
+    runs = [str(r) for r in grid["run"].values]
+    mpc = "mpc" in runs
     if mpc:
-        headers += ["MPC heave/pitch/MSI red. vs none %"]
+        headers += ["MPC heave/pitch/MSI red. vs none %"] + (["MPC vs PD-rms heave/pitch/MSI [pts]"] if fair else [])
+    shared = share_runs(runs)
+    if shared:
+        headers += ["limit heave/pitch/MSI red. vs none %"] + [f"share {dict(SHARE_RUNS)[r]} heave/pitch/MSI %"
+                                                              for r in shared]
     rows = []
     deg = DISPLAY_FACTORS["deg"]
     for case in grid["case"].values:
@@ -101,8 +112,40 @@ def grid_rows(grid: xr.Dataset, controller: str = "mu", baseline: str = "pd") ->
             f"{val('driving_energy', baseline) / 1e3:.0f}/{val('driving_energy', controller) / 1e3:.0f}",
         ] + ([_lead(val, controller, "pd-rms")] if fair else [])
           + (["/".join(f"{reduction(val(m, 'mpc'), val(m, 'none')):.1f}" for m in ("rms_heave", "rms_pitch", "msi_bow"))]
-             if mpc else []))
+             if mpc else [])
+          + ([_lead(val, "mpc", "pd-rms")] if mpc and fair else [])
+          + (_share_cells(val, shared) if shared else []))
     return headers, rows
+
+
+def share_runs(runs: list[str]) -> list[str]:
+    """The controllers whose shares of the attainable reduction the grid table shows (empty without limits).
+
+    Parameters
+    ----------
+    runs : list of str
+        The grid's run labels.
+
+    Returns
+    -------
+    list of str
+        Those of :data:`SHARE_RUNS` present, if every limit of :data:`TABLE_FIGURES` was solved.
+    """
+    if not all(f"limit-{objective}" in runs for _, objective in TABLE_FIGURES):
+        return []
+    return [r for r, _ in SHARE_RUNS if r in runs]
+
+
+def _share_cells(val, runs: list[str]) -> list[str]:
+    """The limit's reductions, then each run's ``heave/pitch/MSI`` shares of the attainable reduction [%]."""
+    def limit(metric: str, objective: str) -> float:
+        return val(metric, f"limit-{objective}")
+
+    cells = ["/".join(f"{reduction(limit(m, o), val(m, 'none')):.1f}" for m, o in TABLE_FIGURES)]
+    for run in runs:
+        cells.append("/".join(f"{100 * attainable_share(val(m, run), val(m, 'none'), limit(m, o)):.1f}"
+                              for m, o in TABLE_FIGURES))
+    return cells
 
 
 def _lead(val, controller: str, baseline: str) -> str:

@@ -411,4 +411,7 @@ def _case_summary(paths: Sequence[Path]) -> xr.Dataset:
             loaded.append(strip_cache_attrs(ds.load()))
     if len(loaded) == 1:
         return loaded[0]
-    return xr.concat(loaded, dim="run", combine_attrs="override")
+    merged = xr.concat(loaded, dim="run", combine_attrs="override")
+    # Fresh labels: the case entry's run labels carry its NetCDF encoding (a fixed string width that would
+    # cut "limit-pitch" to the width of "pd-rms" when the table is written).
+    return merged.assign_coords(run=[str(r) for r in merged["run"].values])

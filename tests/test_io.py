@@ -83,6 +83,8 @@ def test_interrupt_during_the_moves_is_held_until_the_set_is_complete(tmp_path, 
         real_replace(src, dst)
 
     monkeypatch.setattr(io.os, "replace", replace_and_interrupt)
+    # Python's own SIGINT handler, whatever an earlier test (a CLI run, a Dask cluster) left installed.
+    previous_handler = signal.signal(signal.SIGINT, signal.default_int_handler)
     stop = threading.Event()
     other = threading.Thread(target=stop.wait, daemon=True)
     other.start()
@@ -91,6 +93,7 @@ def test_interrupt_during_the_moves_is_held_until_the_set_is_complete(tmp_path, 
             for name in ("a.csv", "b.csv", "c.csv"):
                 write_text(name, outputs.path(tmp_path / name))
     stop.set()
+    signal.signal(signal.SIGINT, previous_handler)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.csv", "b.csv", "c.csv"]
 
 

@@ -66,7 +66,7 @@ from ridecontrol.io import write_text  # noqa: E402
 from ridecontrol.robust.freqresp import freqresp  # noqa: E402
 from ridecontrol.robust.hinf import closed_loop_spectral_abscissa  # noqa: E402
 from ridecontrol.robust.interconnect import closed_loop  # noqa: E402
-from ridecontrol.robust.mussv import mussv  # noqa: E402
+from ridecontrol.robust.mu import mussv  # noqa: E402
 from ridecontrol.robust.musyn import musyn  # noqa: E402
 
 #: Published worst-case gains (``wcgain``) of the example's controllers.

@@ -1,4 +1,4 @@
-"""Benchmark: μ bounds of ridecontrol.robust.mussv against SLICOT AB13MD, on six test sets.
+"""Benchmark: μ bounds of ridecontrol.robust.mu.mussv against SLICOT AB13MD, on six test sets.
 
 Two sets use the WPC block structure: eight real scalars (the perturbed hydrodynamic
 coefficients) and one 2×2 complex full block (the performance channel),
@@ -8,7 +8,7 @@ coefficients) and one 2×2 complex full block (the performance channel),
   matrix (12 states, lightly to moderately damped modes between 0.2 and 20 rad/s);
 * ``random``: 200 seeded random complex 10×10 matrices (standard normal entries).
 
-Four sets exercise the all-complex fast path (:mod:`ridecontrol.robust.mu_sigma`):
+Four sets exercise the all-complex fast path (:mod:`ridecontrol.robust.mu._upper_complex`):
 200 seeded random 4×4 matrices, complex (``complex-*``) and real (``real-*``, where
 σ̄ is often double at the optimum), with the HIMAT structure ``[[2,2],[2,2]]``
 (``*-2``) and the distillation column's ``[[1,1],[1,1],[2,2]]`` (``*-3``).
@@ -19,7 +19,7 @@ of ours over AB13MD, and our largest relative gain), and the median and smallest
 ratio lower/upper of mussv's lower bound with its time. On ``random`` (where the D–G
 upper bound, not the lower bound, limits the ratio: ``benchmarks/mu_gap.py``) one more
 line gives the median ratio lower/upper with the upper bound tightened by branch and
-bound on the real parameters (``ridecontrol.robust.mu_branch``, rel_tol 0.01, at most
+bound on the real parameters (``ridecontrol.robust.mu.mu_branch_and_bound``, rel_tol 0.01, at most
 400 boxes per matrix), how many matrices converged, the median of the tightened upper
 bound over the plain D–G one, and the time of the branch and bound alone (it starts
 from the mussv result above). BLAS runs single-threaded, as AB13MD does.
@@ -41,8 +41,7 @@ from dataclasses import dataclass  # noqa: E402
 import numpy as np  # noqa: E402
 import slycot  # noqa: E402
 
-from ridecontrol.robust import mussv  # noqa: E402
-from ridecontrol.robust.mu_branch import mu_branch_and_bound  # noqa: E402
+from ridecontrol.robust.mu import mu_branch_and_bound, mussv  # noqa: E402
 
 BLOCKS = [[-1, 0]] * 8 + [[2, 2]]
 

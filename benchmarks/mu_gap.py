@@ -21,7 +21,7 @@ the gap is the D–G upper bound's own conservatism.
 
 Prints per matrix: mussv's upper and lower bound, their ratio, the outcome of the proof
 and the boxes it took; then the medians. The recentring and halving are those of
-``ridecontrol.robust.mu_branch`` (boxes halved along the widest parameter here), whose
+``ridecontrol.robust.mu.mu_branch_and_bound`` (boxes halved along the widest parameter here), whose
 ``mu_branch_and_bound`` turns this proof into a tightened upper bound
 (``benchmarks/mu.py`` prints it).
 
@@ -39,9 +39,8 @@ import argparse  # noqa: E402
 import numpy as np  # noqa: E402
 
 from mu import random_matrices  # noqa: E402  (benchmarks/mu.py beside this script: the same random set)
-from ridecontrol.robust import mussv  # noqa: E402
-from ridecontrol.robust.blocks import parse_blocks  # noqa: E402
-from ridecontrol.robust.mu_branch import box_matrices, halve  # noqa: E402
+from ridecontrol.robust.mu import mussv, parse_blocks  # noqa: E402
+from ridecontrol.robust.mu._branch import box_matrices, halve  # noqa: E402
 
 BLOCKS = [[-1, 0]] * 8 + [[2, 2]]
 STRUCTURE = parse_blocks(BLOCKS)

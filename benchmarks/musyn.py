@@ -51,7 +51,7 @@ example (``DkIterFixedOrder``, SLICOT H∞, LMI μ bisection, 4th-order SLICOT D
 ``pip install dkpy`` if missing), in a subprocess that prints JSON; for HIMAT the
 same settings are kept (one scalar D per full block, so 4th order is ample).
 ``musyn`` runs with its defaults. Both controllers are then re-analysed here with
-:func:`ridecontrol.robust.mussv` on a dense grid (400 points over 1e-4 … 1e4 rad/s for
+:func:`ridecontrol.robust.mu.mussv` on a dense grid (400 points over 1e-4 … 1e4 rad/s for
 the distillation column, 450 over 1e-4 … 1e5 for HIMAT, whose W_del pole is at 1e4),
 and the closed-loop poles of both are checked. Before the D–K runs each tool's plain
 H∞ synthesis on the unscaled interconnection is printed (same problem, so γ must agree).
@@ -89,8 +89,8 @@ import numpy as np  # noqa: E402
 from ridecontrol.io import write_text  # noqa: E402
 from ridecontrol.robust.freqresp import freqresp  # noqa: E402
 from ridecontrol.robust.hinf import closed_loop_spectral_abscissa, hinf_synthesis  # noqa: E402
+from ridecontrol.robust.mu import mussv  # noqa: E402
 from ridecontrol.robust.musyn import musyn  # noqa: E402
-from ridecontrol.robust.mussv import mussv  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 DKPY_VENV = HERE / ".venv-dkpy"

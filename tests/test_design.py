@@ -365,7 +365,7 @@ def test_one_iteration_mu_design_reports_the_mu_of_its_controller(caplog) -> Non
     are what mussv gives for the returned controller at the peak frequencies (relative 1e-6),
     the metadata carries the same peaks, and the D–K iteration reports itself on the logging
     channel (one INFO record per iteration)."""
-    from ridecontrol.robust.mussv import mussv
+    from ridecontrol.robust.mu import mussv
 
     case = synthetic_case()
     grid = np.logspace(-1, 1, 15)

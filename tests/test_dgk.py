@@ -12,15 +12,14 @@ import numpy as np
 import pytest
 from test_musyn import GRID, distillation_plant
 
-from ridecontrol.robust.blocks import parse_blocks
 from ridecontrol.robust.dfit import DScaleFit
 from ridecontrol.robust.dgk import (CentreFit, GTransform, MobiusTransform, disc_centres, disc_height, disc_radius,
                                     mobius_response, transform_response, transformed_plant)
 from ridecontrol.robust.freqresp import freqresp
 from ridecontrol.robust.hinf import hinf_synthesis
 from ridecontrol.robust.interconnect import closed_loop
+from ridecontrol.robust.mu import mussv, parse_blocks
 from ridecontrol.robust.musyn import musyn
-from ridecontrol.robust.mussv import mussv
 
 MIXED = [[-1, 0], [-1, 0], [-1, 0], [2, 2]]
 COVER = [[1, 0], [1, 0], [1, 0], [2, 2]]

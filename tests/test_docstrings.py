@@ -34,8 +34,9 @@ def modules_of(top: str) -> list[str]:
     path = PACKAGE / top
     if not path.is_dir():
         return [f"ridecontrol.{top}"]
+    # the prefix lets walk_packages import a subpackage (robust.mu) to walk into it
     names = [f"ridecontrol.{top}"]
-    names += [f"ridecontrol.{top}.{info.name}" for info in pkgutil.walk_packages([str(path)])]
+    names += [info.name for info in pkgutil.walk_packages([str(path)], prefix=f"ridecontrol.{top}.")]
     return names
 
 

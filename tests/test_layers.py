@@ -7,7 +7,9 @@ of every module is found with ``ast`` (also imports inside functions and the
 * an import of a package in the same or a higher layer;
 * a circle of imports between modules (also within one package);
 * an import inside a function of anything but an optional heavy dependency, or
-  one without a comment saying why it is lazy.
+  one without a comment saying why it is lazy;
+* an import against a narrower rule of the second table (``robust.mu`` imports only
+  numpy, scipy and ``errors``; ``optimal`` imports neither ``robust`` nor ``design``).
 
 The checker is run on a small planted package too, so it is known to fail.
 """
@@ -16,6 +18,7 @@ from __future__ import annotations
 
 import ast
 import re
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -31,6 +34,8 @@ LAZY_ALLOWED = frozenset({"capytaine", "dask", "distributed", "joblib", "matplot
 TOP = "ridecontrol"
 
 _LAYER_ROW = re.compile(r"^\|\s*(L\d+[a-z]?|top)\s*\|(.+)\|\s*$")
+#: a row of the narrower rules: ``| robust.mu | only numpy, scipy, errors |`` or ``| optimal | not robust, design |``
+_RULE_ROW = re.compile(r"^\|\s*([a-z_][a-z_.]*)\s*\|\s*(only|not)\s+([^|]+?)\s*\|\s*$")
 
 
 @dataclass(frozen=True)
@@ -52,6 +57,49 @@ def read_layers(text: str) -> dict[str, int]:
         for name in row.group(2).split(","):
             ranks[name.strip().replace("\\_", "_")] = rank
     return ranks
+
+
+@dataclass(frozen=True)
+class Rule:
+    """A narrower import rule of one package (or subpackage): ``only`` these targets, or ``not`` these."""
+
+    package: str
+    kind: str
+    names: tuple[str, ...]
+
+
+def read_rules(text: str) -> list[Rule]:
+    """The narrower import rules from the markdown table of docs/architecture.md (names relative to the top)."""
+    rows = [m for m in map(_RULE_ROW.match, text.splitlines()) if m]
+    return [Rule(m.group(1), m.group(2), tuple(n.strip().strip("`") for n in m.group(3).split(","))) for m in rows]
+
+
+def _within(module: str, name: str) -> bool:
+    """Whether the dotted ``module`` is ``name`` or below it."""
+    return module == name or module.startswith(name + ".")
+
+
+def rule_violations(imports: list[Import], rules: list[Rule], top: str = TOP) -> list[str]:
+    """Imports that break a narrower rule; ``only`` rules also allow the standard library and the package itself.
+
+    A name in a rule is a package of ridecontrol (``errors``, ``robust``) unless it is an
+    installed top-level module such as ``numpy`` or ``scipy``.
+    """
+    bad = []
+    for rule in rules:
+        package = f"{top}.{rule.package}"
+        names = [n if n.split(".")[0] in ("numpy", "scipy") else f"{top}.{n}" for n in rule.names]
+        for imp in imports:
+            if not _within(imp.importer, package):
+                continue
+            if rule.kind == "not":
+                hit = any(_within(imp.target, n) for n in names)
+            else:
+                own = _within(imp.target, package) or imp.target.split(".")[0] in sys.stdlib_module_names
+                hit = not own and not any(_within(imp.target, n) for n in names)
+            if hit:
+                bad.append(f"{_where(imp)}  ({rule.package}: {rule.kind} {', '.join(rule.names)})")
+    return bad
 
 
 def module_files(root: Path, top: str) -> dict[str, Path]:
@@ -190,6 +238,7 @@ def lazy_import_violations(imports: list[Import]) -> list[str]:
 
 
 RANKS = read_layers(ARCHITECTURE.read_text(encoding="utf-8"))
+RULES = read_rules(ARCHITECTURE.read_text(encoding="utf-8"))
 IMPORTS = collect_imports(PACKAGE_DIR)
 
 
@@ -203,6 +252,13 @@ def test_no_import_sideways_or_up():
     """No module imports a package of its own or a higher layer."""
     bad = layer_violations(IMPORTS, RANKS)
     assert not bad, "imports against the layers of docs/architecture.md:\n" + "\n".join(bad)
+
+
+def test_narrower_rules_hold():
+    """``robust.mu`` imports only numpy, scipy and errors."""
+    assert {rule.package for rule in RULES} >= {"robust.mu"}, "the rules table of docs/architecture.md"
+    bad = rule_violations(IMPORTS, RULES)
+    assert not bad, "imports against the narrower rules of docs/architecture.md:\n" + "\n".join(bad)
 
 
 def test_no_import_circle():
@@ -241,6 +297,15 @@ def test_checker_catches_planted_faults(tmp_path):
     assert import_circles(imports, "pkg") == [["pkg.low.a", "pkg.low.b"]]
     lazy = lazy_import_violations(imports)
     assert [entry.split("  ")[0] for entry in lazy] == ["pkg.high.c:2 -> numpy", "pkg.high.c:3 -> matplotlib"]
+
+
+def test_rule_checker_catches_planted_faults(tmp_path):
+    """An ``only`` rule flags an import outside its list (not the standard library); a ``not`` rule its names."""
+    _plant_package(tmp_path)
+    (tmp_path / "high" / "d.py").write_text("import enum\nimport numpy\nfrom ..low import a\n", encoding="utf-8")
+    rules = read_rules("| high | only numpy |\n| low | not high |\n")
+    bad = [entry.split("  ")[0] for entry in rule_violations(collect_imports(tmp_path, "pkg"), rules, "pkg")]
+    assert bad == ["pkg.high.c:3 -> matplotlib", "pkg.high.d:3 -> pkg.low.a", "pkg.low:1 -> pkg.high"]
 
 
 def test_checker_resolves_relative_and_submodule_imports(tmp_path):

@@ -1,4 +1,4 @@
-"""Branch and bound on the real parameters of mixed μ (ridecontrol.robust.mu_branch).
+"""Branch and bound on the real parameters of mixed μ (ridecontrol.robust.mu._branch).
 
 The maths checked:
 
@@ -23,10 +23,8 @@ import numpy as np
 import pytest
 
 from ridecontrol.errors import InputError
-from ridecontrol.robust import mussv
-from ridecontrol.robust.blocks import parse_blocks
-from ridecontrol.robust.mu_branch import box_matrices, box_perturbation, centre_lower, mu_branch_and_bound
-from ridecontrol.robust.mu_lower import structured_norm
+from ridecontrol.robust.mu import mu_branch_and_bound, mussv, parse_blocks
+from ridecontrol.robust.mu._branch import box_matrices, box_perturbation, centre_lower
 
 MIXED = [[-1, 0]] * 3 + [[2, 2]]
 
@@ -61,7 +59,7 @@ def test_bounds_bracket_mu_and_never_exceed_the_plain_upper_bound(rng: np.random
     np.testing.assert_array_equal(r.converged, r.upper <= 1.01 * r.lower * (1 + 1e-12))
     # each lower bound is achieved: Δ in the structure, ‖Δ‖ = 1/lower, I − MΔ singular
     assert np.all(r.lower > 0)
-    np.testing.assert_allclose(structured_norm(r.delta, structure) * r.lower, 1.0, rtol=1e-9)
+    np.testing.assert_allclose(structure.structured_norm(r.delta) * r.lower, 1.0, rtol=1e-9)
     assert np.all(structure.off_structure_norm(r.delta) <= 1e-12)
     smin = np.linalg.svd(np.eye(5) - M @ r.delta, compute_uv=False)[:, -1]
     assert np.all(smin <= 1e-7 * (1 + np.linalg.norm(M, 2, axis=(1, 2)) / r.lower))

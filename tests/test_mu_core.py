@@ -9,13 +9,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ridecontrol.robust import mussv
-from ridecontrol.robust.blocks import parse_blocks
-from ridecontrol.robust.mu_lower import LowerBound, _complex_mu
-from ridecontrol.robust.mu_newton import NewtonObjective, _trust_step, newton_stage, softmax_newton_terms
-from ridecontrol.robust.mu_scaling import scalar_index, scaled_bound_squared, scaling_layout
-from ridecontrol.robust.mu_upper import mu_upper_bound
-from ridecontrol.robust.mussv import _retry_mixed
+from ridecontrol.robust.mu import mu_upper_bound, mussv, parse_blocks
+from ridecontrol.robust.mu._lower import LowerBound, _complex_mu
+from ridecontrol.robust.mu._lower_seeds import _retry_mixed
+from ridecontrol.robust.mu._scaling import scalar_index, scaled_bound_squared, scaling_layout
+from ridecontrol.robust.mu._upper_newton import NewtonObjective, _trust_step, newton_stage, softmax_newton_terms
 
 #: the WPC design's structure: eight real parameters and the 2×2 performance block
 WPC_BLOCKS = [[-1, 0]] * 8 + [[2, 2]]

@@ -1,4 +1,4 @@
-"""Tests of ridecontrol.robust.mussv: μ upper/lower bounds and their certificates.
+"""Tests of ridecontrol.robust.mu.mussv: μ upper/lower bounds and their certificates.
 
 Each test names the identity or published value it checks and its tolerance.
 """
@@ -11,8 +11,7 @@ import slycot
 from scipy.optimize import minimize_scalar
 
 from ridecontrol.errors import InputError
-from ridecontrol.robust import MuResult, mussv
-from ridecontrol.robust.blocks import parse_blocks
+from ridecontrol.robust.mu import MuResult, mussv, parse_blocks
 
 
 def _crandn(rng: np.random.Generator, *shape: int) -> np.ndarray:

@@ -1,4 +1,4 @@
-"""Tests of the all-complex fast path of the μ upper bound (ridecontrol.robust.mu_sigma).
+"""Tests of the all-complex fast path of the μ upper bound (ridecontrol.robust.mu._upper_complex).
 
 For structures of complex full blocks and complex 1×1 scalars the bound is
 ``min_x σ₁(diag(e^{x_L}) M diag(e^{−x_R}))``; the fast path computes it without the
@@ -14,11 +14,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ridecontrol.robust import mussv
-from ridecontrol.robust.blocks import parse_blocks
-from ridecontrol.robust.mu_scaling import scalar_index, scaled_bound_squared, scaling_layout
-from ridecontrol.robust.mu_sigma import minimise_convex, sigma_max, sigma_terms
-from ridecontrol.robust.mu_upper import SHARPNESS, _softmax_params, _start_point
+from ridecontrol.robust.mu import mussv, parse_blocks
+from ridecontrol.robust.mu._optimise import minimise_convex
+from ridecontrol.robust.mu._scaling import scalar_index, scaled_bound_squared, scaling_layout
+from ridecontrol.robust.mu._upper import SHARPNESS, _softmax_params, _start_point
+from ridecontrol.robust.mu._upper_complex import sigma_max, sigma_terms
 
 #: all-complex structures: one free scale (1-D minimiser) and two or three (Newton)
 STRUCTURES = [[[2, 2], [2, 2]], [[3, 2], [1, 1]], [[1, 1], [1, 1], [2, 2]],

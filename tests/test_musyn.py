@@ -16,12 +16,11 @@ import pytest
 import slycot
 
 from ridecontrol.errors import InputError
-from ridecontrol.robust.blocks import parse_blocks
 from ridecontrol.robust.freqresp import freqresp
 from ridecontrol.robust.hinf import closed_loop_spectral_abscissa
 from ridecontrol.robust.interconnect import closed_loop
+from ridecontrol.robust.mu import mussv, parse_blocks
 from ridecontrol.robust.musyn import musyn
-from ridecontrol.robust.mussv import mussv
 from random_systems import stable_system
 
 BLOCKS = [[1, 1], [1, 1], [2, 2]]

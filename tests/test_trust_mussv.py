@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from ridecontrol.errors import InputError
-from ridecontrol.robust.mussv import mussv
+from ridecontrol.robust.mu import mussv
 
 SCALES = [1e-300, 1e-170, 1e-160, 1.0, 1e150, 1e300]
 

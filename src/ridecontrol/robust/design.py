@@ -48,7 +48,7 @@ from .freqresp import freqresp
 from .hinf import hinf_synthesis
 from .interconnect import (VertexCheck, closed_loop, closed_loop_rms, reduce_controller,
                            spectral_abscissa, vertex_check)
-from .mussv import mussv
+from .mu import mussv
 from .musyn import MusynIteration, MusynResult, musyn
 from .weights import (STATIC_FLOOR, ActuatorAuthority, DesignWeights, DisturbanceBand, actuator_authority,
                       design_weights, disturbance_band, objective_weight)

@@ -2,8 +2,8 @@
 
 Why a disc
 ----------
-For a real scalar block ``δ ∈ [−1, 1]`` the Fan–Tits–Doyle certificate of
-:mod:`ridecontrol.robust.mu_upper` at level β, in its scaled coordinates
+For a real scalar block ``δ ∈ [−1, 1]`` the Fan–Tits–Doyle certificate of the
+upper bound of :mod:`ridecontrol.robust.mu` at level β, in its scaled coordinates
 ``A = T M T⁻¹/β`` and ``g = Ĝ_ii/β``, says exactly that ``I − A Δ`` stays
 invertible for every ``δ`` in the complex disc with centre ``j g`` and radius
 ``√(1 + g²)`` — a disc through ±1, i.e. a tighter cover of the interval than the
@@ -43,10 +43,9 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from .blocks import BlockStructure
 from .dfit import DScaleFit, fit_dscale
 from .interconnect import closed_loop, identity, scale_plant
-from .mussv import MuResult
+from .mu import BlockStructure, MuResult
 
 __all__ = ["CentreFit", "GTransform", "MobiusTransform", "disc_centres", "disc_height", "fit_centres",
            "g_transform", "mobius_plant", "mobius_response", "mobius_transform", "transform_response",

@@ -24,7 +24,7 @@ Iteration
    on the D-scaled plant ``diag(D_L, I) P diag(D_R⁻¹, I)``, starting from ``D = I``;
    every accepted controller gives an internally stable loop that achieves its γ.
 2. **Analysis**: μ upper bounds of ``N(jω)`` on the frequency grid
-   (:func:`ridecontrol.robust.mussv`) with the D-step structure (real scalars
+   (:func:`ridecontrol.robust.mu.mussv`) with the D-step structure (real scalars
    covered by complex ones) and, with ``real="mixed"``, also with the true real
    structure; the iterate's figure of merit is the peak upper bound of the
    evaluation structure. Lower bounds are computed once at the end, for every
@@ -68,13 +68,12 @@ import numpy as np
 
 from ..errors import InputError, UnstableSystemError
 from ..progress import log_progress
-from .blocks import parse_blocks
 from .dfit import DScaleFit, fit_dscale, minimum_phase_phase
 from .dgk import GTransform, MobiusTransform, g_transform, mobius_transform
 from .freqresp import freqresp
 from .hinf import HinfResult, closed_loop_spectral_abscissa, hinf_synthesis
 from .interconnect import closed_loop, scale_plant
-from .mussv import MuResult, mussv
+from .mu import MuResult, mussv, parse_blocks
 
 __all__ = ["MusynIteration", "MusynResult", "musyn", "default_frequency_grid", "scaled_peak"]
 

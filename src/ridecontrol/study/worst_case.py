@@ -3,7 +3,7 @@
 The loop seen by the eight real δ is M(jω) = F_l(P, K) from w to z, with P the
 LFT of the perturbed heave/pitch model (:mod:`ridecontrol.uncertainty.lft`) and K
 the controller. At the frequency of the largest achieved lower bound, the
-perturbation Δ* that :func:`ridecontrol.robust.mussv` returns makes
+perturbation Δ* that :func:`ridecontrol.robust.mu.mussv` returns makes
 det(I − M Δ*) = 0 with σ̄(Δ*) = 1/μ; it is the most destabilising direction.
 Scaled to the box boundary (max |δ_i| = 1) it is the worst case flown by the
 robustness study.
@@ -20,7 +20,7 @@ from ..model.dofs import CONTROL_INPUTS
 from ..robust.design import DELTA_INPUTS
 from ..robust.freqresp import freqresp
 from ..robust.interconnect import closed_loop
-from ..robust.mussv import mussv
+from ..robust.mu import mussv
 from ..uncertainty.lft import N_DELTA, parameter_box, uncertain_plant
 from ..vessel.vessel import Vessel
 from .controllers import DesignPoint, design_point_case

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InputError
+from ...errors import InputError
 
 
 class BlockKind(enum.Enum):
@@ -185,6 +185,25 @@ class BlockStructure:
             Block *i* as ``(..., rows_i, cols_i)``.
         """
         return [delta[..., b.row_slice, b.col_slice] for b in self.blocks]
+
+    def structured_norm(self, delta: np.ndarray) -> np.ndarray:
+        """``σ̄(Δ)`` of a Δ in the structure: the largest norm of its diagonal blocks.
+
+        Parameters
+        ----------
+        delta : ndarray
+            A perturbation (or a stack of them) in the ``(..., m, n)`` layout.
+
+        Returns
+        -------
+        ndarray
+            Largest singular value per perturbation, shape ``(...,)``.
+        """
+        out = np.zeros(delta.shape[:-2])
+        for b in self.blocks:
+            part = delta[..., b.row_slice, b.col_slice]
+            out = np.maximum(out, np.linalg.svd(part, compute_uv=False)[..., 0])
+        return out
 
     def off_structure_norm(self, delta: np.ndarray) -> np.ndarray:
         """Largest deviation of ``delta`` from the structure (0 if it is in it).

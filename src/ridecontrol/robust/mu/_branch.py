@@ -1,6 +1,6 @@
 """Mixed-μ upper bound tightened by branch and bound on the real parameters.
 
-The D–G upper bound of :func:`ridecontrol.robust.mussv` can lie a few per cent above μ
+The D–G upper bound of :func:`ridecontrol.robust.mu.mussv` can lie a few per cent above μ
 when a structure has real scalars (a median 5.7 % on the random mixed set of
 ``benchmarks/mu_gap.py``). Branch and bound over the real parameters removes most of
 that gap. The maths, with ``‖Δ‖`` the largest block norm and 𝚫 the block structure:
@@ -69,10 +69,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError
-from .blocks import BlockStructure, check_matrix, parse_blocks
-from .mu_lower import structured_norm
-from .mussv import MuResult, mussv
+from ...errors import InputError
+from ._blocks import BlockStructure, check_matrix, parse_blocks
+from ._mussv import MuResult, mussv
 
 __all__ = ["BranchResult", "box_matrices", "box_perturbation", "centre_lower", "halve", "mu_branch_and_bound",
            "split_scores"]
@@ -227,7 +226,7 @@ def halve(centres: np.ndarray, widths: np.ndarray, scores: np.ndarray | None = N
 
 def _destabilising(M: np.ndarray, delta: np.ndarray, structure: BlockStructure) -> np.ndarray:
     """Lower bounds ``1/‖Δ‖`` of the Δ (B, m, n) that make ``I − MΔ`` singular, else 0."""
-    size = structured_norm(delta, structure)
+    size = structure.structured_norm(delta)
     resid = np.linalg.svd(np.eye(structure.n)[None] - M[None] @ delta, compute_uv=False)[:, -1]
     good = (size > 0) & (resid <= DET_TOL * (1.0 + np.linalg.norm(M, 2) * size))
     return np.where(good, 1.0 / np.where(size > 0, size, 1.0), 0.0)

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .blocks import Block, BlockKind, BlockStructure
+from ._blocks import Block, BlockKind, BlockStructure
 
 _SCAN_POINTS = 48          # α grid points per decade-spanning scan
 _SCAN_SPAN = 1e3           # scan α from 1/upper to 1e3/upper (lower ≥ upper/1e3)
@@ -66,28 +66,6 @@ class LowerBound:
 
 def _conj_t(A: np.ndarray) -> np.ndarray:
     return np.conj(np.swapaxes(A, -1, -2))
-
-
-def structured_norm(delta: np.ndarray, structure: BlockStructure) -> np.ndarray:
-    """``σ̄(Δ)`` of a block-diagonal Δ: the largest block norm.
-
-    Parameters
-    ----------
-    delta : ndarray (..., m, n)
-        Block-diagonal perturbation.
-    structure : BlockStructure
-        Its structure.
-
-    Returns
-    -------
-    ndarray (...,)
-        Largest singular value.
-    """
-    out = np.zeros(delta.shape[:-2])
-    for b in structure.blocks:
-        part = delta[..., b.row_slice, b.col_slice]
-        out = np.maximum(out, np.linalg.svd(part, compute_uv=False)[..., 0])
-    return out
 
 
 def align_blocks(x: np.ndarray, w: np.ndarray, structure: BlockStructure,
@@ -191,7 +169,7 @@ def complex_power_lower(M: np.ndarray, structure: BlockStructure, *, starts: lis
         prev = np.zeros(F)
         for _ in range(n_iter):
             lam, x, y = _dominant_eigen(M @ delta)
-            norm = structured_norm(delta, structure)
+            norm = structure.structured_norm(delta)
             val = np.abs(lam) / np.where(norm > 0, norm, np.inf)
             better = (val > best) & (np.abs(lam) > 0)
             if better.any():
@@ -241,7 +219,7 @@ def _power_per_matrix(M: np.ndarray, structure: BlockStructure, starts: list[np.
                 break
             Mr = M[rows]
             lam, x, y = _dominant_eigen(Mr @ delta)
-            norm = structured_norm(delta, structure)
+            norm = structure.structured_norm(delta)
             val = np.abs(lam) / np.where(norm > 0, norm, np.inf)
             better = (val > best[rows]) & (np.abs(lam) > 0)
             best[rows[better]] = val[better]
@@ -725,7 +703,7 @@ def _achieved_mixed(sp_all: _SchurParts, part: _Partition, structure: BlockStruc
     if ok.size:
         d, _, _ = _mixed_delta(sp_all.take(ok), part, structure, best_alpha[ok], best_q[ok])
         delta[ok] = d
-        norm = structured_norm(d, structure)
+        norm = structure.structured_norm(d)
         value[ok] = np.where(norm > 0, 1.0 / norm, 0.0)
     return LowerBound(value, delta)
 
@@ -880,7 +858,7 @@ class _RealCandidates:
         rows : ndarray of int
             Their matrices.
         """
-        norm = structured_norm(delta, self.structure)
+        norm = self.structure.structured_norm(delta)
         with np.errstate(divide="ignore"):
             val = np.where(norm > 0, 1.0 / norm, 0.0)
         ok = np.isfinite(val) & (val > self.value[rows])

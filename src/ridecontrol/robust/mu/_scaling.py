@@ -1,7 +1,7 @@
 """The D–G scaling parameters of the μ upper bound and the matrices they build.
 
-Shared by :mod:`ridecontrol.robust.mu_upper` (the optimiser) and
-:mod:`ridecontrol.robust.mu_newton` (the exact-Hessian steps of scalar-D structures):
+Shared by :mod:`._upper` (the optimiser) and
+:mod:`._upper_newton` (the exact-Hessian steps of scalar-D structures):
 the layout of the parameter vector, the scalings ``T_l, T_r, Ĝ`` it encodes, the
 Hermitian matrix ``H(T, Ĝ)`` whose ``λ_max`` is the squared bound, the soft-max of its
 eigenvalues, and the index vectors of the loop-free scalar-D fast path.
@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .blocks import Block, BlockStructure
+from ._blocks import Block, BlockStructure
 
 
 @dataclass(frozen=True)

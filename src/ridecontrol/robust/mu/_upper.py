@@ -18,7 +18,7 @@ infimum is found by a quasi-Newton (BFGS) descent on a soft-max smoothing of
 every frequency. Any iterate is a valid bound; the best one met is returned.
 
 All-complex structures whose D scalings are scalars (complex full blocks and 1×1
-complex scalars: no G) take a fast path instead, :mod:`ridecontrol.robust.mu_sigma`,
+complex scalars: no G) take a fast path instead, :mod:`._upper_complex`,
 which minimises σ̄(D M D⁻¹) itself (a bracketing 1-D search for one free scale,
 exact Newton and a crossing search for more); the matrices it cannot certify
 optimal go on with the soft-max path from its scalings.
@@ -35,12 +35,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .blocks import BlockStructure
-from .mu_newton import NewtonObjective, newton_stage, softmax_newton_terms, softmax_value
-from .mu_sigma import CROSSING_RTOL, complex_log_scales
-from .mu_scaling import (ScalarIndex, Scalings, ScalingLayout, build_scalings, hermitian_matrix,
-                         reject_non_finite, safe_eigh, scalar_index, scaled_bound_squared,
-                         scaling_layout, softmax_of_eigenvalues)
+from ._blocks import BlockStructure
+from ._optimise import bfgs_stage
+from ._scaling import (ScalarIndex, Scalings, ScalingLayout, build_scalings, hermitian_matrix,
+                       reject_non_finite, safe_eigh, scalar_index, scaled_bound_squared,
+                       scaling_layout, softmax_of_eigenvalues)
+from ._upper_complex import CROSSING_RTOL, complex_log_scales
+from ._upper_newton import NewtonObjective, newton_stage, softmax_newton_terms, softmax_value
 
 #: soft-max sharpness relative to the current λ_max, one Newton (or BFGS) run per entry;
 #: steps of 100 with a fresh trust radius per stage were the tightest and cheapest measured
@@ -51,6 +52,15 @@ POLISH_ITER = 2
 NEWTON_RTOL = 1e-3
 #: trust radius each Newton stage starts from (parameters are log-scales and arcsinh(g))
 NEWTON_RADIUS = 1.0
+#: continuation of the ``fast`` upper bound (:func:`fast_mu_upper_bound`): sharpness stages and
+#: Newton iterations per stage
+FAST_SHARPNESS: tuple[float, ...] = (1e2, 1e4, 1e6, 1e8)
+FAST_NEWTON_ITER: int = 20
+#: ... and the stages that finish, in that mode, what the all-complex fast path could not
+#: certify (it leaves near-optimal scalings, so the blunt early stages are skipped)
+FAST_FALLBACK_SHARPNESS: tuple[float, ...] = (1e6, 1e8)
+#: ... and the relative gap σ₁ − σ₂ at which that path takes a double σ₁ as reached
+FAST_CROSSING_RTOL: float = 1e-7
 
 
 def _softmax_value_and_gradient(M: np.ndarray, x: np.ndarray, layout: ScalingLayout,
@@ -246,168 +256,6 @@ def osborne_start(M: np.ndarray, layout: ScalingLayout, sweeps: int = 8) -> np.n
             x[:, ds.start] = logd[:, i]
         else:
             x[:, ds.start:ds.start + b.rows] = logd[:, i:i + 1]
-    return x
-
-
-Evaluator = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
-Recorder = Callable[[np.ndarray, np.ndarray, np.ndarray], None]
-
-
-def _quasi_newton_direction(Hinv: np.ndarray, g: np.ndarray, ia: np.ndarray
-                            ) -> tuple[np.ndarray, np.ndarray]:
-    """BFGS direction ``−H⁻¹ g`` of the rows ``ia``, steepest descent where it is not downhill.
-
-    Parameters
-    ----------
-    Hinv : ndarray (F, p, p)
-        Inverse-Hessian approximations; rows that fall back to steepest descent are
-        reset to the identity in place.
-    g : ndarray (F, p)
-        Gradients.
-    ia : ndarray of int
-        Rows still iterating.
-
-    Returns
-    -------
-    d, slope
-        Directions (len(ia), p) and directional derivatives ``d·g`` (len(ia),).
-    """
-    p = g.shape[1]
-    d = -np.einsum("fij,fj->fi", Hinv[ia], g[ia])
-    slope = np.einsum("fi,fi->f", d, g[ia])
-    bad = slope >= 0.0
-    if bad.any():
-        Hinv[ia[bad]] = np.eye(p)
-        d[bad] = -g[ia[bad]]
-        slope[bad] = -np.einsum("fi,fi->f", g[ia[bad]], g[ia[bad]])
-    return d, slope
-
-
-def _armijo_backtrack(evaluate: Evaluator, record: Recorder, x: np.ndarray, f: np.ndarray,
-                      g: np.ndarray, ia: np.ndarray, d: np.ndarray, slope: np.ndarray
-                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Batched Armijo backtracking (factor 0.3, at most 30 trials) along ``d``.
-
-    Parameters
-    ----------
-    evaluate : callable
-        ``evaluate(rows, x) -> (f, grad, lam_max)``.
-    record : callable
-        ``record(rows, lam_max, x)`` on every evaluation.
-    x, f, g : ndarray
-        Current iterates (F, p), values (F,) and gradients (F, p).
-    ia : ndarray of int
-        Rows searched.
-    d, slope : ndarray
-        Directions (len(ia), p) and their slopes (len(ia),).
-
-    Returns
-    -------
-    step, f_new, g_new, accepted
-        Final step lengths, the values and gradients there, and which rows found a
-        sufficient decrease.
-    """
-    # cap trial steps at e^5 in any scaling so the first trial cannot overflow
-    step = np.minimum(1.0, 5.0 / np.maximum(np.abs(d).max(axis=1), 1e-300))
-    accepted = np.zeros(ia.size, dtype=bool)
-    f_new = f[ia].copy()
-    g_new = g[ia].copy()
-    for _ls in range(30):
-        todo = np.flatnonzero(~accepted)
-        if todo.size == 0:
-            break
-        it = ia[todo]
-        xt = x[it] + step[todo, None] * d[todo]
-        ft, gt, lt = evaluate(it, xt)
-        record(it, lt, xt)
-        ok = np.isfinite(ft) & (ft <= f[it] + 1e-4 * step[todo] * slope[todo])
-        accepted[todo[ok]] = True
-        f_new[todo[ok]] = ft[ok]
-        g_new[todo[ok]] = gt[ok]
-        step[todo[~ok]] *= 0.3
-    return step, f_new, g_new, accepted
-
-
-def _bfgs_update(Hinv: np.ndarray, rows: np.ndarray, s_vec: np.ndarray, y_vec: np.ndarray
-                 ) -> None:
-    """BFGS update of the inverse Hessians of ``rows`` in place (skipped where s·y ≤ 0).
-
-    Parameters
-    ----------
-    Hinv : ndarray (F, p, p)
-        Inverse-Hessian approximations.
-    rows : ndarray of int
-        Rows that took a step.
-    s_vec, y_vec : ndarray (len(rows), p)
-        Steps and gradient changes.
-    """
-    sy = np.einsum("fi,fi->f", s_vec, y_vec)
-    upd = sy > 1e-12 * np.sqrt(np.einsum("fi,fi->f", s_vec, s_vec) *
-                               np.einsum("fi,fi->f", y_vec, y_vec))
-    if upd.any():
-        Hu = Hinv[rows[upd]]
-        su, yu, rho = s_vec[upd], y_vec[upd], 1.0 / sy[upd]
-        Hy = np.einsum("fij,fj->fi", Hu, yu)
-        yHy = np.einsum("fi,fi->f", yu, Hy)
-        Hu = (Hu - rho[:, None, None] * (np.einsum("fi,fj->fij", Hy, su) +
-                                         np.einsum("fi,fj->fij", su, Hy))
-              + ((rho ** 2 * yHy + rho)[:, None, None]) * np.einsum("fi,fj->fij", su, su))
-        Hinv[rows[upd]] = Hu
-
-
-def _bfgs_stage(evaluate: Evaluator, x0: np.ndarray, Hinv: np.ndarray, record: Recorder,
-                max_iter: int, rtol: float) -> np.ndarray:
-    """One batched BFGS minimisation of the soft-max at fixed sharpness.
-
-    Every matrix runs its own BFGS (own inverse Hessian ``Hinv``, updated in place, and
-    own Armijo backtracking); they share the batched eigen-decompositions. A matrix
-    stops when its value improves by less than ``rtol`` (relative) on two successive
-    steps, or when the line search fails.
-
-    Parameters
-    ----------
-    evaluate : callable
-        ``evaluate(rows, x) -> (f, grad, lam_max)`` for the matrices ``rows``.
-    x0 : ndarray (F, p)
-        Start.
-    Hinv : ndarray (F, p, p)
-        Inverse-Hessian approximations, updated in place.
-    record : callable
-        ``record(rows, lam_max, x)``: called on every evaluation (keeps the best).
-    max_iter : int
-        Iteration cap.
-    rtol : float
-        A matrix stops after two successive steps with a relative gain below it.
-
-    Returns
-    -------
-    ndarray (F, p)
-        The last BFGS iterates.
-    """
-    F = x0.shape[0]
-    x = x0.copy()
-    rows_all = np.arange(F)
-    f, g, lam = evaluate(rows_all, x)
-    record(rows_all, lam, x)
-    active = np.ones(F, dtype=bool)
-    slow = np.zeros(F, dtype=int)
-    for _ in range(max_iter):
-        ia = np.flatnonzero(active)
-        if ia.size == 0:
-            break
-        d, slope = _quasi_newton_direction(Hinv, g, ia)
-        step, f_new, g_new, accepted = _armijo_backtrack(evaluate, record, x, f, g, ia, d, slope)
-        # a line search that cannot decrease the smoothed value means convergence
-        active[ia[~accepted]] = False
-        io = ia[accepted]
-        s_vec = step[accepted, None] * d[accepted]
-        _bfgs_update(Hinv, io, s_vec, g_new[accepted] - g[io])
-        gain = (f[io] - f_new[accepted]) / np.maximum(np.abs(f[io]), 1e-300)
-        x[io] = x[io] + s_vec
-        f[io] = f_new[accepted]
-        g[io] = g_new[accepted]
-        slow[io] = np.where(gain < rtol, slow[io] + 1, 0)
-        active[io[slow[io] >= 2]] = False
     return x
 
 
@@ -617,7 +465,7 @@ def _bfgs_run(stage: _Stage, layout: ScalingLayout, Hinv: np.ndarray, max_iter: 
                                            stage.g_scale[rows])
 
     H_live = Hinv[stage.live]
-    _bfgs_stage(evaluate, stage.start(), H_live, stage.record, max_iter, rtol=rtol)
+    bfgs_stage(evaluate, stage.start(), H_live, stage.record, max_iter, rtol=rtol)
     Hinv[stage.live] = H_live
 
 
@@ -726,7 +574,7 @@ def mu_upper_bound(M: np.ndarray, structure: BlockStructure, *, x0: np.ndarray |
         ``log(m)/t``).
     fallback_sharpness : sequence of float, optional
         All-complex structures with scalar D scalings take the fast path of
-        :mod:`ridecontrol.robust.mu_sigma` (exact minimisation of σ̄(D M D⁻¹)); the
+        :mod:`._upper_complex` (exact minimisation of σ̄(D M D⁻¹)); the
         matrices it cannot certify optimal go on with the soft-max path from its
         near-optimal scalings, with these stages (default: ``sharpness``).
     crossing_rtol : float
@@ -754,3 +602,29 @@ def mu_upper_bound(M: np.ndarray, structure: BlockStructure, *, x0: np.ndarray |
     lam = scaled_bound_squared(M, x_best, layout)
     value = np.sqrt(np.maximum(lam, 0.0))
     return UpperBound(value=value, x=x_best, scalings=build_scalings(x_best, layout))
+
+
+def fast_mu_upper_bound(M: np.ndarray, structure: BlockStructure, *, x0: np.ndarray | None = None) -> UpperBound:
+    """:func:`mu_upper_bound` in the fast mode of a D–K loop's intermediate analyses.
+
+    The continuation stops at soft-max sharpness ``FAST_SHARPNESS[-1]`` with
+    ``FAST_NEWTON_ITER`` Newton iterations per stage; on all-complex structures a
+    double σ̄ counts as reached at relative gap ``FAST_CROSSING_RTOL``. The bound is
+    still certified.
+
+    Parameters
+    ----------
+    M : ndarray (F, n, m)
+        Complex matrices.
+    structure : BlockStructure
+        Block structure.
+    x0 : ndarray (F, size), optional
+        Warm-start scaling parameters.
+
+    Returns
+    -------
+    UpperBound
+        The bound and its scalings.
+    """
+    return mu_upper_bound(M, structure, x0=x0, newton_iter=FAST_NEWTON_ITER, sharpness=FAST_SHARPNESS,
+                          fallback_sharpness=FAST_FALLBACK_SHARPNESS, crossing_rtol=FAST_CROSSING_RTOL)

@@ -1,7 +1,7 @@
 """Exact Newton on ``σ̄(D M D⁻¹)`` for all-complex structures with scalar D scalings.
 
 For a structure of complex full blocks and complex 1×1 scalars (no real blocks, so
-no G scaling), the D–G upper bound of :mod:`ridecontrol.robust.mu_upper` reduces to
+no G scaling), the D–G upper bound of :mod:`._upper` reduces to
 
     β = min_x σ₁(M̃(x)),   M̃ = diag(e^{x_L}) M diag(e^{−x_R}),
 
@@ -30,17 +30,17 @@ a subgradient test. With one free scale a bracketing 1-D search
 (:func:`minimise_convex`) handles kinks and smooth minima alike.
 :func:`complex_log_scales` picks the method by the number of free scales; a matrix
 none of them certifies is left to the general soft-max path by the caller
-(:mod:`ridecontrol.robust.mu_upper`).
+(:mod:`._upper`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
-from .mu_scaling import ScalarIndex
+from ._optimise import minimise_convex
+from ._scaling import ScalarIndex
 
 #: Newton iterations before a matrix is handed to the general path
 MAX_ITER: int = 30
@@ -349,205 +349,6 @@ def sigma_gradient(M: np.ndarray, x: np.ndarray, si: ScalarIndex) -> tuple[np.nd
     v2 = np.abs(Vh[:, 0, :]) ** 2
     grad = s[:, :1] * (u2 @ si.left_onehot[:, :p] - v2 @ si.right_onehot[:, :p])
     return s[:, 0], grad
-
-
-#: an oracle of a batched convex function of one variable:
-#: ``oracle(rows, t) -> (value, slope, extra)``, ``extra`` (len(rows), k) any side data
-Oracle = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
-
-
-@dataclass
-class Bracket:
-    """Per row: the best point of a 1-D convex minimisation and its final bracket.
-
-    Parameters
-    ----------
-    t, f : ndarray (F,)
-        Best point and value met.
-    s : ndarray (F,)
-        The slope at the best point.
-    e : ndarray (F, k)
-        The oracle's side data at the best point.
-    ta, fa, sa, ea : ndarray
-        Left end (slope ``sa ≤ 0``), its value, slope and oracle side data (F, k).
-    tb, fb, sb, eb : ndarray
-        Right end (slope ``sb ≥ 0``), likewise; ``ta = tb = t`` where the minimum is
-        at a box limit or a zero slope was met.
-    converged : ndarray of bool (F,)
-        Where the optimality gap closed (or the bracket collapsed) within the
-        iteration cap.
-    """
-
-    t: np.ndarray
-    f: np.ndarray
-    s: np.ndarray
-    e: np.ndarray
-    ta: np.ndarray
-    fa: np.ndarray
-    sa: np.ndarray
-    ea: np.ndarray
-    tb: np.ndarray
-    fb: np.ndarray
-    sb: np.ndarray
-    eb: np.ndarray
-    converged: np.ndarray
-
-    def take(self, rows: np.ndarray, t: np.ndarray, f: np.ndarray, s: np.ndarray,
-             e: np.ndarray) -> None:
-        """Fold new evaluations of ``rows`` into the brackets and best points (in place).
-
-        Parameters
-        ----------
-        rows : ndarray of int
-            Rows evaluated.
-        t, f, s, e : ndarray
-            Points, values, slopes and side data.
-        """
-        better = f < self.f[rows]
-        rb = rows[better]
-        self.t[rb], self.f[rb], self.s[rb], self.e[rb] = t[better], f[better], s[better], e[better]
-        left = (s <= 0) & (t >= self.ta[rows])
-        right = (s >= 0) & (t <= self.tb[rows])
-        for side, (tt, ff, ss, ee) in ((left, (self.ta, self.fa, self.sa, self.ea)),
-                                       (right, (self.tb, self.fb, self.sb, self.eb))):
-            r = rows[side]
-            tt[r], ff[r], ss[r], ee[r] = t[side], f[side], s[side], e[side]
-
-
-def _cut(br: Bracket, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Tangent-line intersection (a kink's Newton point), its lower bound, and the slope secant.
-
-    Parameters
-    ----------
-    br : Bracket
-        Brackets (both slopes finite, ``sa < 0 < sb``).
-    rows : ndarray of int
-        Rows.
-
-    Returns
-    -------
-    t_cut, lower, t_sec
-        The intersection of the two end tangents, the value there (a lower bound of
-        the minimum, by convexity) and the zero of the slopes' linear interpolant.
-    """
-    ta, fa, sa = br.ta[rows], br.fa[rows], br.sa[rows]
-    tb, fb, sb = br.tb[rows], br.fb[rows], br.sb[rows]
-    ds = sb - sa
-    t_cut = np.clip((fa - fb - sa * ta + sb * tb) / ds, ta, tb)
-    lower = np.minimum(fa + sa * (t_cut - ta), fb + sb * (t_cut - tb))
-    t_sec = np.clip(ta - sa * (tb - ta) / ds, ta, tb)
-    return t_cut, lower, t_sec
-
-
-def _expand(oracle: Oracle, br: Bracket, limit: float) -> None:
-    """Step away from each start, doubling, until the slope changes sign or the box ends.
-
-    Parameters
-    ----------
-    oracle : Oracle
-        The function.
-    br : Bracket
-        Holds the starts (``ta = tb = t``) and is updated in place.
-    limit : float
-        Box ``|t| ≤ limit``.
-    """
-    direction = np.where(br.sa < 0, 1.0, np.where(br.sa > 0, -1.0, 0.0))
-    h = np.ones_like(br.t)
-    todo = np.flatnonzero(direction != 0)
-    # the start's slope sits at both ends; make the far end open
-    br.tb[direction > 0], br.sb[direction > 0] = np.inf, np.inf
-    br.ta[direction < 0], br.sa[direction < 0] = -np.inf, -np.inf
-    while todo.size:
-        t = np.clip(br.t[todo] + direction[todo] * h[todo], -limit, limit)
-        f, s, e = oracle(todo, t)
-        br.take(todo, t, f, s, e)
-        at_limit = np.abs(t) >= limit
-        found = direction[todo] * s >= 0
-        stop = found | at_limit
-        # a minimum on the box limit: collapse the bracket there
-        edge = todo[at_limit & ~found]
-        for tt, ff, ss, ee in ((br.ta, br.fa, br.sa, br.ea), (br.tb, br.fb, br.sb, br.eb)):
-            tt[edge], ff[edge] = br.t[edge], br.f[edge]
-            ss[edge] = 0.0
-            ee[edge] = e[at_limit & ~found]
-        h[todo] *= 2.0
-        todo = todo[~stop]
-
-
-def minimise_convex(oracle: Oracle, t0: np.ndarray, *, limit: float = 40.0, rtol: float = 1e-13,
-                    max_iter: int = 60) -> Bracket:
-    """Batched minimisation of convex functions of one variable from slopes (subgradients).
-
-    Each row keeps a bracket ``[ta, tb]`` with ``slope(ta) ≤ 0 ≤ slope(tb)`` and
-    evaluates, per iteration and in one batched oracle call, the intersection of the
-    two end tangents (Newton's point for a kink, where two smooth branches cross) and
-    two points straddling it by the kink's position uncertainty (gap over slope, so
-    that both ends move in) and the zero of the slope secant (superlinear at a smooth minimum), plus the midpoint
-    when the last iteration shrank the bracket by less than half. By convexity the
-    best value f(t) exceeds the minimum by at most ``f(t) − lower`` (``lower`` the
-    value at the tangent intersection) and by at most ``|f'(t)| (tb − ta)``; a row
-    stops when the smaller is within ``rtol`` (relative) of f(t).
-
-    Parameters
-    ----------
-    oracle : Oracle
-        ``oracle(rows, t) -> (value, slope, extra)``.
-    t0 : ndarray (F,)
-        Starts.
-    limit : float
-        The variable stays in ``[−limit, limit]``.
-    rtol : float
-        Relative optimality gap at which a row stops.
-    max_iter : int
-        Iteration cap after the bracketing.
-
-    Returns
-    -------
-    Bracket
-        Best points and final brackets.
-    """
-    F = t0.shape[0]
-    t = np.clip(np.asarray(t0, dtype=float), -limit, limit)
-    f, s, e = oracle(np.arange(F), t)
-    br = Bracket(t.copy(), f.copy(), s.copy(), e.copy(), t.copy(), f.copy(), s.copy(), e.copy(),
-                 t.copy(), f.copy(), s.copy(), e.copy(), np.zeros(F, dtype=bool))
-    _expand(oracle, br, limit)
-    active = (br.sa < 0) & (br.sb > 0) & (br.tb > br.ta)
-    br.converged[~active] = True
-    poor = np.zeros(F, dtype=bool)
-    for _ in range(max_iter):
-        rows = np.flatnonzero(active)
-        if rows.size == 0:
-            break
-        t_cut, lower, t_sec = _cut(br, rows)
-        # f(t) − f* ≤ min(f(t) − lower, |f'(t)| (tb − ta)) by convexity, t* ∈ [ta, tb]
-        slack = np.minimum(br.f[rows] - lower, np.abs(br.s[rows]) * (br.tb[rows] - br.ta[rows]))
-        done = slack <= rtol * np.abs(br.f[rows])
-        active[rows[done]] = False
-        br.converged[rows[done]] = True
-        keep = ~done
-        rows, t_cut, t_sec, gap = rows[keep], t_cut[keep], t_sec[keep], (br.f[rows] - lower)[keep]
-        if rows.size == 0:
-            break
-        width = br.tb[rows] - br.ta[rows]
-        # straddle the tangent intersection by the kink's position uncertainty, so that
-        # both ends of the bracket move in (one end alone would stall the lower bound)
-        slope_min = np.maximum(np.minimum(-br.sa[rows], br.sb[rows]), 1e-300)
-        delta = np.clip(gap / slope_min, 1e-15 * (1.0 + np.abs(t_cut)), 0.25 * width)
-        mid = rows[poor[rows]]
-        pts_rows = np.concatenate([rows, rows, rows, rows, mid])
-        pts = np.concatenate([t_cut, np.maximum(t_cut - delta, br.ta[rows]), np.minimum(t_cut + delta, br.tb[rows]),
-                              t_sec, 0.5 * (br.ta[mid] + br.tb[mid])])
-        fv, sv, ev = oracle(pts_rows, pts)
-        # fold in one point per row at a time (fancy assignment keeps only the last duplicate)
-        for chunk in np.split(np.arange(pts.size), np.cumsum([rows.size] * 4)):
-            br.take(pts_rows[chunk], pts[chunk], fv[chunk], sv[chunk], ev[chunk])
-        new_width = br.tb[rows] - br.ta[rows]
-        poor[rows] = new_width > 0.5 * width
-        stop = np.concatenate([pts_rows[sv == 0], rows[~(new_width > 1e-15 * (1.0 + np.abs(br.t[rows])))]])
-        active[stop] = False
-        br.converged[stop] = True
-    return br
 
 
 def _one_scale(M: np.ndarray, x0: np.ndarray, si: ScalarIndex) -> tuple[np.ndarray, np.ndarray]:

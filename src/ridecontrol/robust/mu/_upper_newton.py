@@ -2,7 +2,7 @@
 
 For structures whose D scalings are scalars (full complex blocks and 1×1 scalar
 blocks, which covers the WPC structure and every structure AB13MD accepts), the
-objective of :mod:`ridecontrol.robust.mu_upper`,
+objective of :mod:`._upper`,
 
     f(x) = (1/t) log tr exp(t H(x)),   H = M̃^H M̃ + j(Ĝ^H M̃ − M̃^H Ĝ),
     M̃ = diag(e^{x_l}) M diag(e^{−x_r}),  Ĝ = Σ_r s g_r E_r,
@@ -25,8 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .mu_scaling import (ScalarIndex, finite_or_identity, reject_non_finite, safe_eigh,
-                         softmax_of_eigenvalues)
+from ._scaling import (ScalarIndex, finite_or_identity, reject_non_finite, safe_eigh,
+                       softmax_of_eigenvalues)
 
 Recorder = Callable[[np.ndarray, np.ndarray, np.ndarray], None]
 

@@ -21,9 +21,10 @@ from unittest import mock  # noqa: E402
 
 from ridecontrol import load_vessel  # noqa: E402
 from ridecontrol.constants import KNOT  # noqa: E402
+from ridecontrol.design.case import design_case  # noqa: E402
+from ridecontrol.design.plant import weighted_generalised_plant  # noqa: E402
+from ridecontrol.design.weights import OBJECTIVES  # noqa: E402
 from ridecontrol.robust import hinf  # noqa: E402
-from ridecontrol.robust.design import design_case, weighted_generalised_plant  # noqa: E402
-from ridecontrol.robust.weights import OBJECTIVES  # noqa: E402
 from ridecontrol.waves import nato_sea_state  # noqa: E402
 
 

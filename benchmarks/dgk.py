@@ -34,13 +34,15 @@ import time  # noqa: E402
 import control  # noqa: E402
 
 from ridecontrol import load_vessel  # noqa: E402
-from ridecontrol.baseline import tune_baseline  # noqa: E402
 from ridecontrol.constants import knots_to_ms  # noqa: E402
+from ridecontrol.design.baseline_tuning import tune_baseline  # noqa: E402
+from ridecontrol.design.case import design_case  # noqa: E402
+from ridecontrol.design.heave_pitch_loop import vertex_check  # noqa: E402
+from ridecontrol.design.mu_design import design_mu_controller, mu_analysis, mu_peaks  # noqa: E402
+from ridecontrol.design.plant import design_frequency_grid, weighted_generalised_plant  # noqa: E402
+from ridecontrol.design.static_gain import static_gain_check  # noqa: E402
+from ridecontrol.design.weights import STATIC_FLOOR  # noqa: E402
 from ridecontrol.io import write_text  # noqa: E402
-from ridecontrol.robust.design import (design_case, design_frequency_grid,  # noqa: E402
-                                       design_mu_controller, mu_analysis, mu_peaks, static_gain_check,
-                                       vertex_check, weighted_generalised_plant)
-from ridecontrol.robust.weights import STATIC_FLOOR  # noqa: E402
 from ridecontrol.uncertainty import uncertain_plant  # noqa: E402
 from ridecontrol.waves import nato_sea_state  # noqa: E402
 

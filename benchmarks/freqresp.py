@@ -47,9 +47,10 @@ import numpy as np  # noqa: E402
 
 from ridecontrol import load_vessel  # noqa: E402
 from ridecontrol.constants import knots_to_ms  # noqa: E402
+from ridecontrol.design.case import design_case  # noqa: E402
+from ridecontrol.design.plant import design_frequency_grid, weighted_generalised_plant  # noqa: E402
 from ridecontrol.model.dofs import CONTROL_INPUTS, MOTIONS  # noqa: E402
 from ridecontrol.model.statespace import vessel_statespace  # noqa: E402
-from ridecontrol.robust.design import design_case, design_frequency_grid, weighted_generalised_plant  # noqa: E402
 from ridecontrol.robust.freqresp import freqresp  # noqa: E402
 from ridecontrol.robust.hinf import hinf_synthesis  # noqa: E402
 from ridecontrol.robust.interconnect import closed_loop  # noqa: E402

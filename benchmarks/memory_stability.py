@@ -27,7 +27,8 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from ridecontrol.constants import KNOT  # noqa: E402
 from ridecontrol.controller import load_controller  # noqa: E402
-from ridecontrol.robust.design import design_case, design_mu_controller  # noqa: E402
+from ridecontrol.design.case import design_case  # noqa: E402
+from ridecontrol.design.mu_design import design_mu_controller  # noqa: E402
 from ridecontrol.robust.interconnect import closed_loop_matrix  # noqa: E402
 from ridecontrol.simulation.plant import LinearPlant  # noqa: E402
 from ridecontrol.simulation.scenario import Scenario, design_coefficients, memory_plant  # noqa: E402

@@ -22,7 +22,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 
 from ridecontrol.constants import KNOT  # noqa: E402
-from ridecontrol.optimal.mpc_design import design_mpc  # noqa: E402
+from ridecontrol.design.mpc_design import design_mpc  # noqa: E402
 from ridecontrol.simulation.closedloop import LoopSettings  # noqa: E402
 from ridecontrol.simulation.scenario import Scenario  # noqa: E402
 from ridecontrol.study.evaluation import ALLOCATORS, AllocatorChoice, run_controller, summarise  # noqa: E402

@@ -8,14 +8,15 @@ import control
 import numpy as np
 import pytest
 
-from ridecontrol.baseline import nominal_objective, pid_controller, pid_statespace, tune_baseline
+from ridecontrol.design.baseline_tuning import nominal_objective, tune_baseline
+from ridecontrol.design.pid import pid_controller, pid_statespace
+from ridecontrol.design.plant import generalised_plant
+from ridecontrol.design.weights import DisturbanceBand, actuator_authority, design_weights
 from ridecontrol.errors import InputError
-from ridecontrol.robust.design import generalised_plant
-from ridecontrol.robust.freqresp import freqresp
-from ridecontrol.robust.weights import DisturbanceBand, actuator_authority, design_weights
-from ridecontrol.uncertainty import parameter_box, uncertain_plant
 from ridecontrol.model.dofs import CONTROL_INPUTS, MOTIONS
 from ridecontrol.model.statespace import HeavePitchCoefficients, vessel_statespace
+from ridecontrol.robust.freqresp import freqresp
+from ridecontrol.uncertainty import parameter_box, uncertain_plant
 
 
 def wpc_like_coefficients() -> HeavePitchCoefficients:

@@ -4,12 +4,12 @@ import control
 import numpy as np
 import pytest
 
-from ridecontrol.baseline.tuning import tune_baseline_rms
+from ridecontrol.design.baseline_tuning import tune_baseline_rms
+from ridecontrol.design.case import design_case
+from ridecontrol.design.heave_pitch_loop import closed_loop_rms
 from ridecontrol.errors import InputError
 from ridecontrol.model.dofs import CONTROL_INPUTS, MOTIONS
 from ridecontrol.model.statespace import vessel_statespace
-from ridecontrol.robust.design import design_case
-from ridecontrol.robust.interconnect import closed_loop_rms
 from ridecontrol.vessel.vessel import Vessel
 
 

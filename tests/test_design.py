@@ -10,17 +10,19 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from ridecontrol.baseline import pid_controller
+from ridecontrol.design.case import DesignCase
+from ridecontrol.design.heave_pitch_loop import closed_loop_rms, vertex_check
+from ridecontrol.design.mu_design import design_mu_controller, mu_analysis, mu_peaks
+from ridecontrol.design.pid import pid_controller
+from ridecontrol.design.plant import DELTA_INPUTS, DELTA_OUTPUTS, generalised_plant
+from ridecontrol.design.weights import (DisturbanceBand, actuator_authority, band_pass, design_weights,
+                                        disturbance_band, helmbold_lift_slope, inscribed_force_moment_box)
 from ridecontrol.errors import InputError
 from ridecontrol.model.dofs import CONTROL_INPUTS, MOTIONS
-from ridecontrol.robust.design import (DELTA_INPUTS, DELTA_OUTPUTS, DesignCase, design_mu_controller,
-                                       generalised_plant, mu_analysis, mu_peaks)
-from ridecontrol.robust.freqresp import freqresp
-from ridecontrol.robust.interconnect import closed_loop, closed_loop_rms, vertex_check
-from ridecontrol.robust.weights import (DisturbanceBand, actuator_authority, band_pass, design_weights,
-                                        disturbance_band, helmbold_lift_slope, inscribed_force_moment_box)
-from ridecontrol.uncertainty import parameter_box, uncertain_plant
 from ridecontrol.model.statespace import HeavePitchCoefficients, vessel_statespace
+from ridecontrol.robust.freqresp import freqresp
+from ridecontrol.robust.interconnect import closed_loop
+from ridecontrol.uncertainty import parameter_box, uncertain_plant
 
 MASS = 740e3
 LWL = 85.66
@@ -140,7 +142,7 @@ def test_static_control_weight_prices_static_effort_by_one_over_floor() -> None:
     """(s + a)/(s + φa): gain 1/φ at s = 0, |W(ja)| = √2/√(1 + φ²), → 1 far above a (exact up to
     rounding); in design_weights it multiplies the lead, so W_r(0) = 1/(φ u_max) while at ten times
     the corner W_r is within 0.5 % of the plain lead's."""
-    from ridecontrol.robust.weights import STATIC_CORNER_FRACTION, static_control_weight
+    from ridecontrol.design.weights import STATIC_CORNER_FRACTION, static_control_weight
 
     a, phi = 0.15, 0.02
     w = freqresp(static_control_weight(a, phi), [0.0, a, 1e6 * a])[:, 0, 0]
@@ -302,7 +304,7 @@ def test_design_grid_resolves_the_resonance() -> None:
     """The design grid is dense at the lightly damped resonance: its spacing near each damped
     natural frequency ω_d is below the half-power half-width ζω_d of a ζ = 0.025 mode (so a μ peak
     there cannot be stepped over), and it spans 0.05–50 rad/s."""
-    from ridecontrol.robust.design import design_frequency_grid
+    from ridecontrol.design.plant import design_frequency_grid
 
     case = synthetic_case()
     grid = design_frequency_grid(case.coefficients, case.band)
@@ -318,7 +320,7 @@ def test_wpc86_design_robust_stability_and_vertices() -> None:
     controller's mixed-μ robust-stability peak is < 1 (upper bound; lower ≤ upper), every one of
     the 256 vertex closed loops is stable (the design's time is benchmarks/dgk.py's business)."""
     import ridecontrol
-    from ridecontrol.robust.design import design_case
+    from ridecontrol.design.case import design_case
 
     vessel = ridecontrol.load_vessel("wpc86")
     case = design_case(vessel, 21.09, 3.25, 9.7, sea_state_number=5)
@@ -335,7 +337,7 @@ def test_blend_objective_optimum_lies_between_its_parts_and_their_controllers() 
     at least each part's optimum and at most the blend norm of either part's optimal controller
     (1e-3 bisection tolerance each side). SB10AD alone returns γ = 134 on it (docs/robust-design.md);
     the exogenous-input padding of hinf_synthesis gives the optimum."""
-    from ridecontrol.robust.design import weighted_generalised_plant
+    from ridecontrol.design.plant import weighted_generalised_plant
     from ridecontrol.robust.hinf import hinf_synthesis
 
     case = synthetic_case()

@@ -222,7 +222,7 @@ def test_g_iter_zero_is_the_complex_cover_run_judged_by_mixed_mu() -> None:
 def test_static_gain_check_reads_k0_against_stiffness() -> None:
     """K(0) of a first-order controller is D − C A⁻¹ B; the check divides its diagonal by C33/C55
     (exact to 1e-12) and passes only if both |fractions| < 10 %."""
-    from ridecontrol.robust.design import static_gain_check
+    from ridecontrol.design.static_gain import static_gain_check
     from ridecontrol.model.statespace import HeavePitchCoefficients
 
     coeffs = HeavePitchCoefficients(mass_matrix=np.eye(2), added_mass=np.zeros((2, 2)), damping=np.eye(2),
@@ -238,7 +238,7 @@ def test_static_gain_check_reads_k0_against_stiffness() -> None:
 
 def test_static_rolloff_removes_the_static_gain_only() -> None:
     """The washout s/(s + a) has zero gain at ω = 0 (to 1e-15) and is within 1 % of unity above 10 a."""
-    from ridecontrol.robust.design import static_rolloff
+    from ridecontrol.design.static_gain import static_rolloff
 
     H = static_rolloff(0.1, 0.0)
     assert np.max(np.abs(H(0.0))) < 1e-15
@@ -248,7 +248,7 @@ def test_static_rolloff_removes_the_static_gain_only() -> None:
 def test_msi_weight_is_iso_band_and_strictly_proper() -> None:
     """s²·Wf (ISO 2631-1 Wf) peaks inside the motion-sickness band 0.08–0.63 Hz and is strictly
     proper (D = 0, so it can weigh a displacement); gain scales it linearly (1e-12)."""
-    from ridecontrol.robust.weights import msi_weight
+    from ridecontrol.design.weights import msi_weight
 
     W = msi_weight(1.0)
     f = np.logspace(-2, 1, 400)
@@ -261,8 +261,8 @@ def test_msi_weight_is_iso_band_and_strictly_proper() -> None:
 
 def test_objective_needs_a_point() -> None:
     """bow-msi without a point, or an unknown objective, is one InputError naming the field."""
+    from ridecontrol.design.weights import DisturbanceBand, objective_weight
     from ridecontrol.errors import InputError
-    from ridecontrol.robust.weights import DisturbanceBand, objective_weight
 
     band = DisturbanceBand(centre=np.array([1.4, 1.5]), damping=np.array([0.3, 0.3]),
                            amplitude=np.array([0.7, 0.03]))

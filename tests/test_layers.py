@@ -255,8 +255,8 @@ def test_no_import_sideways_or_up():
 
 
 def test_narrower_rules_hold():
-    """``robust.mu`` imports only numpy, scipy and errors."""
-    assert {rule.package for rule in RULES} >= {"robust.mu"}, "the rules table of docs/architecture.md"
+    """``robust.mu`` imports only numpy, scipy and errors; ``optimal`` imports neither robust nor design."""
+    assert {rule.package for rule in RULES} >= {"robust.mu", "optimal"}, "the rules table of docs/architecture.md"
     bad = rule_violations(IMPORTS, RULES)
     assert not bad, "imports against the narrower rules of docs/architecture.md:\n" + "\n".join(bad)
 

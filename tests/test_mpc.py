@@ -11,13 +11,13 @@ from scipy.linalg import solve_discrete_are, solve_discrete_lyapunov
 from ridecontrol.actuators.actuator_set import ActuatorSet
 from ridecontrol.actuators.servo import Servo
 from ridecontrol.constants import KNOT
+from ridecontrol.design.case import design_case
+from ridecontrol.design.mpc_design import design_mpc
 from ridecontrol.errors import InputError
 from ridecontrol.optimal.actuation import actuation_model
 from ridecontrol.optimal.estimator import disturbance_model
 from ridecontrol.optimal.mpc import MpcSettings, block_lengths, mpc_problem, prediction
-from ridecontrol.optimal.mpc_design import design_mpc
 from ridecontrol.optimal.objectives import motion_objective
-from ridecontrol.robust.design import design_case
 from ridecontrol.simulation.closedloop import LoopSettings, simulate_closed_loop
 from ridecontrol.simulation.plant import LinearPlant
 from ridecontrol.simulation.scenario import Scenario
@@ -50,7 +50,8 @@ def _lq_problem(vessel, case, horizon):
     """The test's model, objective, penalty and QP (one-step blocks, ``horizon`` [s])."""
     plant = LinearPlant.from_coefficients(case.coefficients)
     model = _unit_model(vessel, plant)
-    dist = disturbance_model(case.band, 0.5, (0.01, np.radians(0.05)), model.control_dt)
+    dist = disturbance_model(case.band.centre, case.band.damping, case.band.amplitude, 0.5, (0.01, np.radians(0.05)),
+                             model.control_dt)
     goal = motion_objective("blend", np.array([0.7, 0.026, 2.4, 0.1, 4.7]))
     penalty = 2.0
     lengths = block_lengths(MpcSettings(horizon=horizon, block=1), model.control_dt)
@@ -132,7 +133,7 @@ def test_unconstrained_long_horizon_mpc_is_the_lq_regulator(vessel, case):
 def test_disturbance_model_has_the_design_sea_variance(case):
     """The stationary variance of the discrete disturbance model's heave and pitch is (a/2)² of the design
     band (a = significant amplitude), to 1e-6 relative."""
-    dist = disturbance_model(case.band, 0.5, (0.01, np.radians(0.05)), 0.05)
+    dist = disturbance_model(case.band.centre, case.band.damping, case.band.amplitude, 0.5, (0.01, np.radians(0.05)), 0.05)
     cov = solve_discrete_lyapunov(dist.phi, dist.process)
     variance = np.diag(dist.c_motion @ cov @ dist.c_motion.T)
     assert variance == pytest.approx((case.band.amplitude / 2) ** 2, rel=1e-6)
@@ -199,10 +200,10 @@ def test_bad_mpc_settings_are_input_errors():
 def test_mpc_design_file_round_trip_and_dispatch(tmp_path):
     """An MpcDesign saved and read back is equal (speed, sea, tuning); load_any_controller returns it for an MPC
     file and a LinearController for a PD file; a non-controller file is a DataFileError."""
-    from ridecontrol.baseline.pid import pid_controller
+    from ridecontrol.design.mpc_file import MpcDesign, load_any_controller
+    from ridecontrol.design.pid import pid_controller
     from ridecontrol.errors import DataFileError
     from ridecontrol.io import write_netcdf
-    from ridecontrol.optimal.mpc_file import MpcDesign, load_any_controller
     import xarray as xr
 
     design = MpcDesign(name="x-mpc", speed=SPEED, sea_state=nato_sea_state(5),

@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from ridecontrol.allocation import ExactAllocator
 from ridecontrol.constants import KNOT
-from ridecontrol.optimal.mpc_file import MpcDesign
+from ridecontrol.design.mpc_file import MpcDesign
 from ridecontrol.optimal.qp import ClarabelSolver
 from ridecontrol.simulation.closedloop import LoopSettings
 from ridecontrol.simulation.scenario import Scenario
@@ -18,7 +19,6 @@ from ridecontrol.study.evaluation import AllocatorChoice, attainable_share, run_
 from ridecontrol.study.grid import CaseWork, GridCase, GridSettings, run_case, run_grid
 from ridecontrol.study.parallel import WorkUnit, controller_data, run_units
 from ridecontrol.study.tables import grid_rows
-from ridecontrol.allocation import ExactAllocator
 from ridecontrol.vessel.vessel import load_vessel
 from ridecontrol.waves import nato_sea_state
 from study_support import damper

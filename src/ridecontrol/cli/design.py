@@ -18,12 +18,12 @@ import time
 
 import click
 
+from ..design.heave_pitch_loop import closed_loop_rms
+from ..design.mpc_file import MpcDesign
+from ..design.weights import OBJECTIVES, STATIC_FLOOR
 from ..errors import InputError, require_range
 from ..io import output_set, save_figure
-from ..optimal.mpc_file import MpcDesign
 from ..plots.mu import plot_mu
-from ..robust.interconnect import closed_loop_rms
-from ..robust.weights import OBJECTIVES, STATIC_FLOOR
 from ..study.design_job import CONTROLLER_KINDS, DesignJob, DesignSettings, design_controller
 from ..vessel.vessel import load_vessel
 from .options import output_file_path, resolve_sea_input, sea_options

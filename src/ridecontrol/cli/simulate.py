@@ -10,12 +10,12 @@ import numpy as np
 
 from ..constants import KNOT
 from ..controller import load_controller
+from ..design.mpc_design import design_mpc
+from ..design.mpc_file import load_any_controller
 from ..errors import InputError, require_range
 from ..io import check_output_location, output_set, save_figure, write_netcdf, write_text
 from ..metrics.summary import motion_statistics
 from ..metrics.tables import to_csv, to_markdown, to_text
-from ..optimal.mpc_design import design_mpc
-from ..optimal.mpc_file import load_any_controller
 from ..plots.rao import plot_raos
 from ..plots.timeseries import ACTUATOR_PANELS, MOTION_PANELS, plot_panels
 from ..simulation.closedloop import LoopSettings

@@ -4,7 +4,7 @@ The objective is the nominal-performance figure of the μ design: the peak over
 frequency of ``σ̄(N(jω))``, where ``N`` is the closed loop of the *nominal*
 generalised plant (Δ = 0) from the normalised wave-induced motion and sensor
 noise ``[d̂, n̂]`` to the weighted outputs ``[W_p (heave, pitch), W_r (F_u, M_u)]``
-(:mod:`ridecontrol.robust.design`). It is minimised over the gains with SciPy's
+(:mod:`ridecontrol.design.plant`). It is minimised over the gains with SciPy's
 Nelder–Mead simplex on ``log10`` of the gains normalised by the vessel's own
 coefficients (``k_p`` by ``C_kk``, ``k_d`` by ``B_kk``, ``k_i`` by ``C_kk ω_e``), from
 several seeded starting points; a gain set whose closed loop is not stable gets a
@@ -28,11 +28,13 @@ from ..controller import LinearController
 from ..errors import InputError
 from ..model.dofs import CONTROL_INPUTS, MOTIONS
 from ..model.statespace import HeavePitchCoefficients, vessel_statespace
-from ..robust.design import DesignCase, GeneralisedPlant, design_frequency_grid
 from ..robust.freqresp import freqresp
-from ..robust.interconnect import closed_loop_matrix, closed_loop_rms, spectral_abscissa
-from ..robust.weights import DisturbanceBand
+from ..robust.interconnect import closed_loop_matrix, spectral_abscissa
+from .case import DesignCase
+from .heave_pitch_loop import closed_loop_rms
 from .pid import pid_controller, pid_statespace
+from .plant import GeneralisedPlant, design_frequency_grid
+from .weights import DisturbanceBand
 
 __all__ = ["BaselineTuning", "nominal_objective", "tune_baseline", "tune_baseline_rms"]
 
@@ -85,7 +87,7 @@ def nominal_objective(gp: GeneralisedPlant, controller: LinearController, omega:
 
     Parameters
     ----------
-    gp : ridecontrol.robust.design.GeneralisedPlant
+    gp : ridecontrol.design.plant.GeneralisedPlant
         The generalised plant of the design.
     controller : LinearController
         Any controller in physical units.
@@ -218,7 +220,7 @@ def tune_baseline(gp: GeneralisedPlant, kind: str = "pd", *, filter_ratio: float
 
     Parameters
     ----------
-    gp : ridecontrol.robust.design.GeneralisedPlant
+    gp : ridecontrol.design.plant.GeneralisedPlant
         Generalised plant of the μ design (same weights, nominal model used).
     kind : {"pd", "pid"}
         Controller structure.
@@ -226,7 +228,7 @@ def tune_baseline(gp: GeneralisedPlant, kind: str = "pd", *, filter_ratio: float
         ``N_f``: derivative filter ``τ = 1/(N_f ω_e)``.
     omega : ndarray, optional
         Frequency grid [rad/s] (default 120 log points over 0.01–100 rad/s plus the dense resonance band of
-        :func:`ridecontrol.robust.design.design_frequency_grid`).
+        :func:`ridecontrol.design.plant.design_frequency_grid`).
     n_starts : int
         Number of Nelder–Mead starts for PD (the first from unit normalised gains, the others
         seeded random); PID starts from the tuned PD with small integral gains.
@@ -283,7 +285,7 @@ def tune_baseline_rms(case: DesignCase, demand_budget: np.ndarray, *, filter_rat
 
     This is the "fair" baseline of the comparison studies: it minimises
     ``(σ_heave/σ_heave,0)² + (σ_pitch/σ_pitch,0)²`` of the linear closed loop in the
-    design sea (:func:`ridecontrol.robust.design.closed_loop_rms`, the wave-induced
+    design sea (:func:`ridecontrol.design.heave_pitch_loop.closed_loop_rms`, the wave-induced
     motion spectrum of the case), subject to the RMS demand of each channel
     ``[F_u, M_u]`` staying within ``demand_budget`` — e.g. the RMS demand of the μ
     controller, so that both use the same actuator effort — and to closed-loop
@@ -292,7 +294,7 @@ def tune_baseline_rms(case: DesignCase, demand_budget: np.ndarray, *, filter_rat
 
     Parameters
     ----------
-    case : ridecontrol.robust.design.DesignCase
+    case : ridecontrol.design.case.DesignCase
         Design case with ``encounter_grid`` and ``motion_density``.
     demand_budget : array_like, shape (2,)
         Largest allowed RMS F_u [N] and M_u [N m].
@@ -313,7 +315,7 @@ def tune_baseline_rms(case: DesignCase, demand_budget: np.ndarray, *, filter_rat
         The controller and its objective (the normalised mean-square motion).
     """
     if case.encounter_grid is None or case.motion_density is None:
-        raise InputError("case", "needs encounter_grid and motion_density (ridecontrol.robust.design.design_case)")
+        raise InputError("case", "needs encounter_grid and motion_density (ridecontrol.design.case.design_case)")
     budget = np.asarray(demand_budget, dtype=float)
     if budget.shape != (2,) or np.any(~np.isfinite(budget)) or np.any(budget <= 0):
         raise InputError("demand_budget", f"expected two RMS demands > 0 (F_u N, M_u N m), got {budget.tolist()}")

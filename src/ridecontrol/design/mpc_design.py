@@ -2,7 +2,7 @@
 
 The MPC is designed on the same information as the μ controller: the
 constant-coefficient model at the design encounter frequency, the wave-induced
-motion band of the design sea (:func:`ridecontrol.robust.design.design_case`)
+motion band of the design sea (:func:`ridecontrol.design.case.design_case`)
 and the design's sensor noise. The motion objective is normalised by the
 design sea's uncontrolled RMS of each output (from the design case's motion
 spectra), so that the MPC never sees the record it will fly.
@@ -16,15 +16,15 @@ import numpy as np
 
 from ..actuators.actuator_set import ActuatorSet
 from ..actuators.servo import Servo
-from ..robust.design import design_case
+from ..optimal.actuation import actuation_model
+from ..optimal.estimator import disturbance_model
+from ..optimal.mpc import MpcController, MpcSettings, block_lengths, mpc_problem, prediction
+from ..optimal.objectives import motion_objective
 from ..simulation.closedloop import LoopSettings
 from ..simulation.plant import LinearPlant
 from ..vessel.vessel import Vessel
 from ..waves.spectra import SeaState
-from .actuation import actuation_model
-from .estimator import disturbance_model
-from .mpc import MpcController, MpcSettings, block_lengths, mpc_problem, prediction
-from .objectives import motion_objective
+from .case import design_case
 
 DISTURBANCE_FLOOR: float = 0.5
 """ε of the band-pass disturbance model (the μ design's default ``disturbance_floor``)."""
@@ -38,7 +38,7 @@ def design_reference_rms(case, x_bow: float) -> np.ndarray:
 
     Parameters
     ----------
-    case : ridecontrol.robust.design.DesignCase
+    case : ridecontrol.design.case.DesignCase
         Design case (``encounter_grid`` and ``motion_density`` = RAO·√S_e).
     x_bow : float
         Bow position [m].
@@ -93,7 +93,8 @@ def design_mpc(vessel: Vessel, speed: float, sea_state: SeaState, *, settings: M
     lengths = block_lengths(settings, loop.control_dt)
     models = {n: actuation_model(plant, actuators, dt=dt, steps=n * steps, time_constant=tau,
                                  rest=loop.rest_angles, x_bow=vessel.x_bow) for n in set(lengths) | {1}}
-    disturbance = disturbance_model(case.band, DISTURBANCE_FLOOR, SENSOR_NOISE, loop.control_dt)
+    disturbance = disturbance_model(case.band.centre, case.band.damping, case.band.amplitude, DISTURBANCE_FLOOR,
+                                    SENSOR_NOISE, loop.control_dt)
     objective = motion_objective(settings.objective, design_reference_rms(case, vessel.x_bow))
     pred = prediction(models, lengths, disturbance, vessel.x_bow)
     problem = mpc_problem(pred, objective, models[1], np.asarray(actuators.limits.rate), settings.command_penalty)

@@ -19,10 +19,10 @@ import xarray as xr
 from ..controller import LinearController, load_controller
 from ..errors import DataFileError
 from ..io import write_netcdf
+from ..optimal.mpc import MpcController, MpcSettings
 from ..simulation.closedloop import LoopSettings
 from ..vessel.vessel import Vessel
 from ..waves.spectra import SeaState
-from .mpc import MpcController, MpcSettings
 from .mpc_design import design_mpc
 
 _FORMAT = "ridecontrol.MpcDesign/1"

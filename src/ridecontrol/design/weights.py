@@ -1,6 +1,6 @@
 """Weights of the WPC ride-control design (paper §4, Fig. 7; SPEC §6), derived from physics.
 
-Three weights shape the generalised plant (``ridecontrol.robust.design``):
+Three weights shape the generalised plant (``ridecontrol.design.plant``):
 
 ``W_d`` — wave-induced motion (output disturbance, the paper's ω = C x₂)
     A diagonal second-order band-pass per dof,
@@ -45,7 +45,7 @@ Three weights shape the generalised plant (``ridecontrol.robust.design``):
     of the band centres, ``φ`` = 0.02 (``static_floor``): below ``φ a`` the control
     effort costs ``1/φ`` = 50 times more, so the controller's zero-frequency gain is
     driven well below the 10 %-of-C33/C55 limit of
-    :func:`ridecontrol.robust.design.static_gain_check`, while the encounter band
+    :func:`ridecontrol.design.static_gain.static_gain_check`, while the encounter band
     (above ``10 a``) sees the weight within 0.5 %. Without it D–K returns a
     controller whose K(0) removes 50 % of C33 and 68 % of C55 (wpc86, 41 kn, SSN 5):
     ``W_p W_d`` is small there, so the K-step leaves the static gain free and it
@@ -447,7 +447,7 @@ def static_control_weight(corner: float, floor: float) -> control.StateSpace:
 
     In series with ``W_r`` it makes zero-frequency control effort ``1/φ`` times dearer, so
     that the H∞ K-step cannot leave the controller's static gain free (the paper's
-    static-stability rule, checked by :func:`ridecontrol.robust.design.static_gain_check`).
+    static-stability rule, checked by :func:`ridecontrol.design.static_gain.static_gain_check`).
     Unlike a washout in series with the controller, it penalises the control signal
     itself, which the K-step cannot undo.
 

@@ -1,7 +1,7 @@
 """Wave-disturbance model and Kalman filter of the MPC: the μ design's output disturbance, made stochastic.
 
 The μ design models the wave-induced heave and pitch as an output disturbance
-``d = W_d(s) w`` with one band-pass per dof (:func:`ridecontrol.robust.weights.band_pass`,
+``d = W_d(s) w`` with one band-pass per dof (:func:`ridecontrol.design.weights.band_pass`,
 centre, damping and floor from the design case). Here ``w`` is white noise whose
 intensity makes each stationary ``d_k`` have the design sea's standard deviation
 ``σ_k = a_k/2``. The measurement is ``y = C x + d + v`` with ``x`` the control-driven
@@ -17,8 +17,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import expm, solve_continuous_lyapunov, solve_discrete_are
-
-from ..robust.weights import DisturbanceBand
 
 
 @dataclass(frozen=True)
@@ -68,14 +66,22 @@ class DisturbanceModel:
         return np.vstack([self.c_motion, acc, acc[0] - x_bow * acc[1]])
 
 
-def disturbance_model(band: DisturbanceBand, floor: float, sensor_noise: tuple[float, float],
-                      dt: float) -> DisturbanceModel:
+def disturbance_model(centre: np.ndarray, damping: np.ndarray, amplitude: np.ndarray, floor: float,
+                      sensor_noise: tuple[float, float], dt: float) -> DisturbanceModel:
     """Build the disturbance model and its Kalman gain from the design case's band.
+
+    The band is passed as its three arrays (the fields of
+    :class:`ridecontrol.design.weights.DisturbanceBand`): ``optimal`` sits below the
+    design in the layers and does not import it.
 
     Parameters
     ----------
-    band : DisturbanceBand
-        Centre, damping and significant amplitude of heave and pitch.
+    centre : ndarray, shape (2,)
+        Peak encounter frequency of heave and pitch [rad/s].
+    damping : ndarray, shape (2,)
+        ζ of each band-pass.
+    amplitude : ndarray, shape (2,)
+        Significant amplitudes 2σ of heave [m] and pitch [rad].
     floor : float
         Low-frequency floor ε of the band-pass (as in the μ design's ``W_d``).
     sensor_noise : (float, float)
@@ -92,7 +98,7 @@ def disturbance_model(band: DisturbanceBand, floor: float, sensor_noise: tuple[f
     b = np.zeros((4, 2))
     c = np.zeros((2, 4))
     for k in range(2):
-        w0, zeta = band.centre[k], band.damping[k]
+        w0, zeta = centre[k], damping[k]
         i = 2 * k
         a[i:i + 2, i:i + 2] = [[0.0, 1.0], [-w0**2, -2.0 * zeta * w0]]
         b[i + 1, k] = 1.0
@@ -100,7 +106,7 @@ def disturbance_model(band: DisturbanceBand, floor: float, sensor_noise: tuple[f
     # Unit-intensity response variance per dof, then scale the noise to σ = a/2.
     unit = solve_continuous_lyapunov(a, -b @ b.T)
     variance = np.diag(c @ unit @ c.T)
-    b = b * (band.amplitude / 2.0 / np.sqrt(variance))[None, :]
+    b = b * (np.asarray(amplitude) / 2.0 / np.sqrt(variance))[None, :]
     phi, process = _discrete_noise(a, b, dt)
     noise = np.diag(np.asarray(sensor_noise, dtype=float) ** 2)
     gain = _kalman_gain(phi, c, process, noise)

@@ -20,7 +20,7 @@ def plot_mu(mu: xr.Dataset, title: str = "", encounter_peak: float | None = None
     ----------
     mu : xarray.Dataset
         ``rs_upper, rs_lower, np_upper, np_lower, rp_upper, rp_lower`` over ``omega``
-        (:func:`ridecontrol.robust.design.mu_analysis`).
+        (:func:`ridecontrol.design.mu_design.mu_analysis`).
     title : str
         Figure title.
     encounter_peak : float, optional

@@ -14,9 +14,9 @@ import xarray as xr
 
 from ..constants import KNOT
 from ..controller import LinearController
+from ..design.mpc_file import load_any_controller
 from ..errors import InputError, RideControlError
 from ..model.dofs import MOTIONS
-from ..optimal.mpc_file import load_any_controller
 from ..study.controllers import DesignPoint
 from ..waves.spectra import SeaState, nato_sea_state
 from .folder import StudyFolder, sha256_of

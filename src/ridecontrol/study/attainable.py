@@ -17,9 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from ..design.mpc_design import design_mpc
 from ..optimal.actuation import OUTPUTS
 from ..optimal.clairvoyant import LimitRun, clairvoyant_limit
-from ..optimal.mpc_design import design_mpc
 from ..optimal.objectives import OBJECTIVES, motion_objective, output_records
 from ..optimal.qp import QPSolver
 from ..progress import log_progress

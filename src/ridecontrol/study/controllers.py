@@ -1,11 +1,11 @@
 """Obtain the controllers a study compares: designed once per design point, cached as files.
 
 A design point is (vessel, speed, sea state, uncertainty). The μ controller is
-designed by D–K iteration (:func:`ridecontrol.robust.design.design_mu_controller`);
+designed by D–K iteration (:func:`ridecontrol.design.mu_design.design_mu_controller`);
 the ``pd`` and ``pid`` baselines are tuned on the same weighted generalised plant
-(:func:`ridecontrol.baseline.tuning.tune_baseline`), and ``pd-rms`` is a PD tuned
+(:func:`ridecontrol.design.baseline_tuning.tune_baseline`), and ``pd-rms`` is a PD tuned
 for the least RMS motion in the design sea with the μ controller's RMS actuator
-demand as its budget (:func:`ridecontrol.baseline.tuning.tune_baseline_rms`) — the
+demand as its budget (:func:`ridecontrol.design.baseline_tuning.tune_baseline_rms`) — the
 like-for-like baseline. Files land in a cache folder and are reused when
 present, so an interrupted or repeated study does not design again.
 
@@ -25,14 +25,15 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..baseline.tuning import tune_baseline, tune_baseline_rms
 from ..constants import KNOT
 from ..controller import LinearController
+from ..design.baseline_tuning import tune_baseline, tune_baseline_rms
+from ..design.case import DesignCase, design_case
+from ..design.heave_pitch_loop import closed_loop_rms
+from ..design.mpc_file import MpcDesign, load_any_controller
+from ..design.mu_design import MuDesign, design_mu_controller
+from ..design.weights import STATIC_FLOOR
 from ..errors import DataFileError
-from ..optimal.mpc_file import MpcDesign, load_any_controller
-from ..robust.design import DesignCase, MuDesign, design_case, design_mu_controller
-from ..robust.interconnect import closed_loop_rms
-from ..robust.weights import STATIC_FLOOR
 from ..vessel.vessel import Vessel
 from ..waves.spectra import SeaState
 from .cache import Entry, cache_key, entry_path, find_entries, prepare_folder, safe_name, write_entry
@@ -79,7 +80,7 @@ class DesignPoint:
 
 
 def design_point_case(vessel: Vessel, point: DesignPoint) -> DesignCase:
-    """The :class:`ridecontrol.robust.design.DesignCase` of a design point.
+    """The :class:`ridecontrol.design.case.DesignCase` of a design point.
 
     Parameters
     ----------
@@ -90,7 +91,7 @@ def design_point_case(vessel: Vessel, point: DesignPoint) -> DesignCase:
 
     Returns
     -------
-    ridecontrol.robust.design.DesignCase
+    ridecontrol.design.case.DesignCase
         The nominal model, weights and frequency grid the controllers of the point are designed on.
     """
     return design_case(vessel, point.speed, point.sea_state.hs, point.sea_state.tp,
@@ -109,7 +110,7 @@ def design_mu(vessel: Vessel, point: DesignPoint) -> MuDesign:
 
     Returns
     -------
-    ridecontrol.robust.design.MuDesign
+    ridecontrol.design.mu_design.MuDesign
         Controller, μ curves, vertex check and D–K history.
     """
     return design_mu_controller(design_point_case(vessel, point), uncertainty=point.uncertainty,

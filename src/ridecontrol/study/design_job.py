@@ -1,8 +1,8 @@
 """One controller design at one speed and sea, as ``ridecontrol design`` runs it.
 
-The μ controller comes from :func:`ridecontrol.robust.design.design_mu_controller`;
+The μ controller comes from :func:`ridecontrol.design.mu_design.design_mu_controller`;
 a PD/PID baseline is tuned on the same weighted generalised plant
-(:func:`ridecontrol.baseline.tune_baseline`) and analysed the same way (μ curves,
+(:func:`ridecontrol.design.baseline_tuning.tune_baseline`) and analysed the same way (μ curves,
 the 2⁸ vertices, the static-gain rule), so that both files carry the same metadata;
 an MPC design file holds only its design point and tuning (its matrices are built
 for each run's loop).
@@ -15,13 +15,15 @@ from dataclasses import dataclass
 
 import xarray as xr
 
-from ..baseline import tune_baseline
 from ..controller import LinearController
-from ..optimal.mpc_file import MpcDesign
-from ..robust.design import (DesignCase, design_case, design_frequency_grid, design_mu_controller,
-                             mu_analysis, mu_peaks, static_gain_check, weighted_generalised_plant)
-from ..robust.interconnect import VertexCheck, vertex_check
-from ..robust.weights import STATIC_FLOOR
+from ..design.baseline_tuning import tune_baseline
+from ..design.case import DesignCase, design_case
+from ..design.heave_pitch_loop import VertexCheck, vertex_check
+from ..design.mpc_file import MpcDesign
+from ..design.mu_design import design_mu_controller, mu_analysis, mu_peaks
+from ..design.plant import design_frequency_grid, weighted_generalised_plant
+from ..design.static_gain import static_gain_check
+from ..design.weights import STATIC_FLOOR
 from ..uncertainty import uncertain_plant
 from ..vessel.vessel import Vessel
 from ..waves.spectra import SeaState
@@ -56,7 +58,7 @@ class DesignSettings:
         Position of the MSI channel [m]; None: the bow (μ only).
     static_floor : float
         Floor φ of the low-frequency control weight (μ and PD/PID;
-        :func:`ridecontrol.robust.weights.static_control_weight`); 1: none.
+        :func:`ridecontrol.design.weights.static_control_weight`); 1: none.
     """
 
     kind: str = "mu"

@@ -103,7 +103,7 @@ def run_controller(vessel: Vessel, scenario: Scenario, controller: LinearControl
         The run.
     """
     actuators = ActuatorSet.default(speed=scenario.speed, layout=vessel.actuator_layout, rho=vessel.rho)
-    if hasattr(controller, "build"):  # an MPC design (ridecontrol.optimal.mpc_file): its matrices depend on the loop
+    if hasattr(controller, "build"):  # an MPC design (ridecontrol.design.mpc_file): its matrices depend on the loop
         controller = controller.build(vessel, scenario.dt, settings)
     # An angle-deciding controller (the MPC) allocates itself.
     alloc = allocator.build(actuators) if isinstance(controller, LinearController) else None

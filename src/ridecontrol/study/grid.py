@@ -26,9 +26,9 @@ from ..actuators.actuator_set import ActuatorSet
 from ..allocation.exact import ExactAllocator
 from ..constants import KNOT
 from ..controller import LinearController
+from ..design.mpc_file import MpcDesign, load_any_controller
 from ..errors import IncompleteRunError
 from ..model.particulars import WPC86_SPEEDS_MS
-from ..optimal.mpc_file import MpcDesign, load_any_controller
 from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario
 from ..vessel.vessel import Vessel, load_vessel

@@ -17,8 +17,8 @@ import xarray as xr
 
 from ..constants import KNOT
 from ..controller import LinearController, load_controller
+from ..design.mpc_file import load_any_controller
 from ..model.particulars import WPC86_DESIGN_SPEED_KN
-from ..optimal.mpc_file import load_any_controller
 from ..simulation.closedloop import ClosedLoopRun, LoopSettings
 from ..simulation.scenario import Scenario
 from ..vessel.vessel import Vessel

@@ -3,7 +3,7 @@
 A work unit carries data, never paths: a module-level function and one
 picklable argument holding everything it needs (the case, the vessel's
 hydrodynamic data, the linear controllers' matrices as :class:`ControllerData`
-and an MPC as its :class:`ridecontrol.optimal.mpc_file.MpcDesign` — design point
+and an MPC as its :class:`ridecontrol.design.mpc_file.MpcDesign` — design point
 and tuning, no solver: the worker builds the MPC and its OSQP problem for the run —
 and the settings). The worker returns a result (a summary Dataset); the caller's
 ``on_result`` stores it in this process, so workers need no shared file system.
@@ -33,8 +33,8 @@ import control
 import numpy as np
 
 from ..controller import DEMANDS, MEASUREMENTS, LinearController
+from ..design.mpc_file import MpcDesign
 from ..errors import InputError
-from ..optimal.mpc_file import MpcDesign
 from ..progress import log_progress, progress_stride
 from .cache import RESULT_FORMAT_VERSION
 

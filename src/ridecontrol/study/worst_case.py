@@ -16,8 +16,8 @@ from pathlib import Path
 import numpy as np
 
 from ..controller import load_controller
+from ..design.plant import DELTA_INPUTS
 from ..model.dofs import CONTROL_INPUTS
-from ..robust.design import DELTA_INPUTS
 from ..robust.freqresp import freqresp
 from ..robust.interconnect import closed_loop
 from ..robust.mu import mussv

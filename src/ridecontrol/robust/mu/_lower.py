@@ -17,7 +17,8 @@ the quality of the search that found Δ.
   ``F = M_cc + α M_cr Q (I − α M_rr Q)^{-1} M_rc``: the smallest α with
   ``α μ_c(F) = 1`` gives ``μ ≥ 1/α`` (μ_c exact for one full or one repeated complex
   block, a power-iteration lower bound otherwise). ``q`` starts from the power
-  iteration on the complexified structure and climbs the gradient of ``1/α``.
+  iteration on the complexified structure (the seeds of :mod:`._lower_seeds`) and
+  climbs the gradient of ``1/α``.
 * Purely real structures — one real scalar ("pivot") is solved for:
   ``det(I − MΔ) = 0`` with the others fixed at ``α q`` needs the scalar
   ``h(α) = F(α, q)`` to be real with ``|α h| ≥ 1``; the smallest such α is found by a

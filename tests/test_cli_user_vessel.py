@@ -15,7 +15,7 @@ import pytest
 import xarray as xr
 from click.testing import CliRunner
 
-from ridecontrol.cli.demo import demo_command, paper_model_note
+from ridecontrol.study.demo import demo_command, paper_model_note
 from ridecontrol.cli.main import _register, cli
 from ridecontrol.constants import KNOT
 from ridecontrol.hydro.mss_import import S175_VESSEL_FILE

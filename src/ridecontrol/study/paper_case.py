@@ -16,29 +16,23 @@ from typing import Any
 import xarray as xr
 
 from ..constants import KNOT
-from ..controller import LinearController, load_controller
+from ..controller import LinearController
 from ..model.particulars import WPC86_DESIGN_SPEED_KN
-from ..optimal.mpc_file import load_any_controller
 from ..simulation.closedloop import ClosedLoopRun, LoopSettings
 from ..simulation.scenario import Scenario
 from ..vessel.vessel import Vessel
 from ..waves.spectra import nato_sea_state
-from .controllers import DesignPoint, cached_controllers
+from .controllers import DesignPoint, cached_controllers, load_all
 from .evaluation import ALLOCATORS, AllocatorChoice, run_controller, summarise, summary_dataset
+from .layout import MPC, MU, MU_GA, PD, PD_RMS, TABLE_RUNS
 
 logger = logging.getLogger(__name__)
 
 PAPER_SEA_STATE: int = 5
 """NATO sea state of the paper's case."""
 
-DESIGNED: tuple[str, ...] = ("mu", "pd", "pd-rms", "mpc")
+DESIGNED: tuple[str, ...] = (MU, PD, PD_RMS, MPC)
 """Controllers of the case, designed at its own speed and sea (and cached)."""
-
-GA_RUN: str = "mu+ga"
-"""Label of the run of the μ controller with the paper's GA + pattern-search allocator."""
-
-TABLE_RUNS: tuple[str, ...] = ("none", "pd", "pd-rms", "mu", "mpc")
-"""Runs of the comparison table, in its column order (all with the exact allocator)."""
 
 
 def paper_design_point(vessel: Vessel) -> DesignPoint:
@@ -135,7 +129,7 @@ def paper_case_specs(controllers: Mapping[str, Any], ga_seed: int | None) -> lis
     controllers : mapping
         Label → controller for every label of :data:`DESIGNED`.
     ga_seed : int or None
-        Seed of the GA run (:data:`GA_RUN`); None leaves that run out.
+        Seed of the GA run (:data:`~ridecontrol.study.layout.MU_GA`); None leaves that run out.
 
     Returns
     -------
@@ -145,7 +139,7 @@ def paper_case_specs(controllers: Mapping[str, Any], ga_seed: int | None) -> lis
     exact = AllocatorChoice(ALLOCATORS["exact"])
     specs = [RunSpec(label, controllers.get(label), exact) for label in TABLE_RUNS]
     if ga_seed is not None:
-        specs.append(RunSpec(GA_RUN, controllers["mu"], AllocatorChoice(ALLOCATORS["ga"], (("seed", ga_seed),))))
+        specs.append(RunSpec(MU_GA, controllers[MU], AllocatorChoice(ALLOCATORS["ga"], (("seed", ga_seed),))))
     return specs
 
 
@@ -194,8 +188,7 @@ def run_paper_case(vessel: Vessel, scenario: Scenario, design_cache: str | Path,
     """
     point = DesignPoint(speed=scenario.speed, sea_state=scenario.sea_state)
     files = cached_controllers(vessel, point, DESIGNED, design_cache)
-    controllers = {label: load_any_controller(path) if label == "mpc" else load_controller(path)
-                   for label, path in files.items()}
+    controllers = load_all(files)
     specs = paper_case_specs(controllers, scenario.seed if ga else None)
     return PaperCase(controllers=controllers, specs=specs,
                      comparison=compare(vessel, scenario, specs, settings, plant=plant))

@@ -30,12 +30,13 @@ from ridecontrol.constants import KNOT
 from ridecontrol.controller import LinearController
 from ridecontrol.report import build_report, render_html
 from ridecontrol.report.sections import controller_rows
+from ridecontrol.study import layout
 from ridecontrol.study.controllers import DesignPoint, store_controller
 from ridecontrol.vessel.vessel import load_vessel
 from ridecontrol.waves.spectra import nato_sea_state
 
 ARTIFACTS = Path(os.environ.get("RIDECONTROL_TEST_ARTIFACTS", Path(__file__).resolve().parents[1] / "test-artifacts"))
-CSV_FILES = ("paper_case.csv", "table4.csv", "robustness.csv")
+CSV_FILES = (layout.PAPER_CASE_CSV, layout.table_names(layout.TABLE4)[1], layout.table_names(layout.ROBUSTNESS)[1])
 
 
 def run_cli(*args: str) -> str:
@@ -56,23 +57,22 @@ def study(tmp_path_factory) -> Path:
     vessel, point = load_vessel("wpc86"), DesignPoint(41.0 * KNOT, nato_sea_state(5))
     key = point.key(vessel)
     files = {kind: store_controller(vessel, point, kind, LinearController(damper, f"{key}-{kind}", "pd", {
-        "tuning": "test damper u = -k s y"}), cache) for kind in ("pd", "pd-rms", "mu")}
+        "tuning": "test damper u = -k s y"}), cache) for kind in layout.BASELINE_KINDS}
     out = root / "out"
     common = ("--duration", "100", "--outdir", str(out), "--design-cache", str(cache))
     said = run_cli("demo", "--no-ga", "--plot-window", "30", "45", *common)
     # The demo writes its report itself (the report fixture below writes it again for the whole folder).
     assert f"wrote {out / 'report.html'}" in said and "<section id=\"comparison\">" in (out / "report.html").read_text()
     run_cli("table4", "--cases", "5:41", "--jobs", "1", *common)
-    write_robustness(out, {k: str(files[k]) for k in ("pd", "pd-rms", "mu")})
+    write_robustness(out, {k: str(files[k]) for k in layout.BASELINE_KINDS})
     return out
 
 
 def write_robustness(out: Path, files: dict[str, str]) -> None:
-    """The files of ``ridecontrol robustness --samples 2`` (as cli/study.py writes them), without its μ-analysis
-    worst case, which alone would take most of this module's time."""
+    """The files of ``ridecontrol robustness --samples 2`` (written by the writer the command uses), without its
+    μ-analysis worst case, which alone would take most of this module's time."""
     from ridecontrol.allocation.exact import ExactAllocator
-    from ridecontrol.io import write_netcdf, write_text
-    from ridecontrol.metrics.tables import to_csv, to_markdown
+    from ridecontrol.io import output_set
     from ridecontrol.simulation.scenario import Scenario
     from ridecontrol.study.evaluation import AllocatorChoice
     from ridecontrol.study.robustness import RobustnessSettings, monte_carlo, spread_rows
@@ -81,10 +81,9 @@ def write_robustness(out: Path, files: dict[str, str]) -> None:
                                                                     seed=1, dt=0.01),
                                   uncertainty=0.2, allocator=AllocatorChoice(ExactAllocator))
     mc = monte_carlo(files, settings, n_samples=2, seed=0, extra_points={"nominal": [0.0] * 8}, n_jobs=1)
-    headers, rows = spread_rows(mc, mc.sel(sample="nominal"))
-    write_netcdf(mc, out / "robustness.nc")
-    write_text(to_csv(headers, rows), out / "robustness.csv")
-    write_text(to_markdown(headers, rows), out / "robustness.md")
+    files = layout.table_files(out, layout.ROBUSTNESS)
+    with output_set(out, planned=files) as outputs:
+        layout.write_table(outputs, files, spread_rows(mc, mc.sel(sample="nominal")), mc)
 
 
 @pytest.fixture(scope="module")

@@ -9,6 +9,7 @@ from pathlib import Path
 import click
 
 from ..report import write_report
+from ..study.layout import REPORT_FILE
 
 
 def default_output(path: Path) -> Path:
@@ -24,7 +25,7 @@ def default_output(path: Path) -> Path:
     pathlib.Path
         The HTML file.
     """
-    return path.with_name(path.stem + "_report.html") if path.is_file() else path / "report.html"
+    return path.with_name(path.stem + "_report.html") if path.is_file() else path / REPORT_FILE
 
 
 @click.command("report")

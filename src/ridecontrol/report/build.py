@@ -8,6 +8,7 @@ from pathlib import Path
 from ..constants import KNOT
 from ..errors import RideControlError
 from ..io import write_text
+from ..study.layout import PAPER_CASE_SUMMARY, ROBUSTNESS, TABLE4, table_names
 from ..vessel.vessel import BUILTIN_VESSELS, builtin_data_path, load_vessel
 from .folder import sha256_of
 from .limits import limits_section
@@ -75,7 +76,8 @@ def provenance_section(data: StudyData, vessel, command: str, when: dt.datetime)
     """
     rows = [("report made by", f"ridecontrol {VERSION}"), ("date (UTC)", when.strftime("%Y-%m-%d %H:%M:%S")),
             ("command", command), ("study", f"{', '.join(data.kinds)} in {data.folder.root}")]
-    sources = {"paper_case_summary.nc": data.summary, "table4.nc": data.grid, "robustness.nc": data.monte_carlo,
+    sources = {PAPER_CASE_SUMMARY: data.summary, table_names(TABLE4)[0]: data.grid,
+               table_names(ROBUSTNESS)[0]: data.monte_carlo,
                **{f"run {k}": ds for k, ds in data.runs.items()}}
     recorded: dict[str, list[str]] = {}
     for name, ds in sources.items():

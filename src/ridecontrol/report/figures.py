@@ -16,6 +16,7 @@ from ..actuators.actuator_set import ActuatorSet
 from ..constants import KNOT
 from ..plots.backend import pyplot
 from ..plots.rao import plot_raos
+from ..study.layout import UNCONTROLLED
 
 
 def png_data_uri(data: bytes) -> str:
@@ -133,7 +134,7 @@ def spread_figure(mc: xr.Dataset, title: str = ""):
     plt = pyplot()
     samples = [str(s) for s in mc["sample"].values]
     random = [s for s in samples if s.startswith("mc")]
-    runs = [str(r) for r in mc["run"].values if str(r) != "none"]
+    runs = [str(r) for r in mc["run"].values if str(r) != UNCONTROLLED]
     metrics = [(m, label) for m, label in SPREAD_METRICS if m in mc]
     fig, axes = plt.subplots(1, max(len(metrics), 1), figsize=(3.6 * max(len(metrics), 1), 3.4), squeeze=False)
     for ax, (metric, label) in zip(axes[0], metrics):

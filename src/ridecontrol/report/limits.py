@@ -15,6 +15,7 @@ import xarray as xr
 from ..actuators.actuator_set import ActuatorSet
 from ..model.particulars import WPC86_ACTUATORS
 from ..model.vessel_types import ActuatorLayout
+from ..study.layout import PAPER_CASE_SUMMARY, TABLE4, UNCONTROLLED, table_names
 from .loading import StudyData
 from .model import Cell, Section, Table, number_cell
 
@@ -104,7 +105,7 @@ def summary_limit_rows(summary: xr.Dataset, prefix: str = "") -> list[list[Cell]
     """
     rows = []
     for run in summary["run"].values:
-        if str(run) == "none":
+        if str(run) == UNCONTROLLED:
             continue
         s = summary.sel(run=run)
         rows.append([Cell(f"{prefix}{run}")] + [number_cell(math.degrees(float(s[m]))) if m in s else Cell("—")
@@ -129,7 +130,8 @@ def limits_section(data: StudyData, vessel=None) -> Section:
     """
     section = Section("limits", "Limits check")
     controlled = {k: ds for k, ds in data.runs.items()
-                  if str(ds.attrs.get("controller_kind", "none")) != "none" and all(n in ds for n in ANGLES)}
+                  if str(ds.attrs.get("controller_kind", UNCONTROLLED)) != UNCONTROLLED
+                  and all(n in ds for n in ANGLES)}
     if controlled:
         layout = vessel.actuator_layout if vessel is not None else WPC86_ACTUATORS
         rows = [run_limit_row(label, ds, layout) for label, ds in controlled.items()]
@@ -139,12 +141,12 @@ def limits_section(data: StudyData, vessel=None) -> Section:
                                     "which an angle or a step's rate went past its limit (0 = within every limit)."))
     elif data.summary is not None:
         section.tables.append(Table("Actuator use (from the summary file)", ["run"] + [t for _, t in SUMMARY_COLUMNS],
-                                    summary_limit_rows(data.summary), "paper_case_summary.nc"))
+                                    summary_limit_rows(data.summary), PAPER_CASE_SUMMARY))
     if data.grid is not None:
         rows = [r for c in data.grid["case"].values
                 for r in summary_limit_rows(data.grid.sel(case=c), prefix=f"{c}: ")]
         section.tables.append(Table("Actuator use per grid case", ["case: run"] + [t for _, t in SUMMARY_COLUMNS],
-                                    rows, "table4.nc", "table4 keeps no time histories, so the time at the stops "
+                                    rows, table_names(TABLE4)[0], "table4 keeps no time histories, so the time at the stops "
                                                        "is not known for its cases."))
     if section.empty:
         section.paragraphs.append("No controlled time history or summary file to check the limits with.")

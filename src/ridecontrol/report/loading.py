@@ -18,19 +18,16 @@ from ..errors import InputError, RideControlError
 from ..model.dofs import MOTIONS
 from ..optimal.mpc_file import load_any_controller
 from ..study.controllers import DesignPoint
+from ..study.grid import DESIGN_SEA_STATE
+from ..study.layout import (ACTUATORS_FIGURE, BASELINE_KINDS, DEMO_RUNS, FOLDER_MARKERS, MOTIONS_FIGURE,
+                            PAPER_CASE_CSV, PAPER_CASE_SUMMARY, ROBUSTNESS, RUNS_FOLDER, SIMULATE_SUFFIXES, TABLE4,
+                            UNCONTROLLED, run_file_name, run_label_of, table_names)
 from ..waves.spectra import SeaState, nato_sea_state
 from .folder import StudyFolder, sha256_of
 from .model import Problem
 
-DEMO_RUNS: tuple[str, ...] = ("none", "pd", "pd-rms", "mu")
-"""Runs every ``ridecontrol demo`` folder holds (``mu_ga`` only with ``--ga``)."""
-
-MARKERS: dict[str, tuple[str, ...]] = {
-    "demo": ("paper_case.csv", "paper_case_summary.nc", "runs"),
-    "table4": ("table4.csv", "table4.nc", "cases"),
-    "robustness": ("robustness.csv", "robustness.nc"),
-}
-"""Study kind → files (any one suffices) that identify its output folder."""
+MARKERS: dict[str, tuple[str, ...]] = FOLDER_MARKERS
+"""Study kind → files (any one suffices) that identify its output folder (:mod:`ridecontrol.study.layout`)."""
 
 
 @dataclass(frozen=True)
@@ -134,17 +131,17 @@ def detect_kinds(path: Path) -> list[str]:
 
 def _load_demo(data: StudyData) -> None:
     folder = data.folder
-    table = folder.csv_table("paper_case.csv")
+    table = folder.csv_table(PAPER_CASE_CSV)
     if table is not None:
-        data.csv_tables["paper_case.csv"] = table
-    data.summary = folder.netcdf("paper_case_summary.nc")
+        data.csv_tables[PAPER_CASE_CSV] = table
+    data.summary = folder.netcdf(PAPER_CASE_SUMMARY)
     for label in DEMO_RUNS:
-        _add_run(data, f"runs/{label}.nc", label, required=True)
-    extra = sorted(p for p in (folder.root / "runs").glob("*.nc") if p.stem not in DEMO_RUNS) \
-        if folder.has("runs") else []
+        _add_run(data, f"{RUNS_FOLDER}/{run_file_name(label)}", label, required=True)
+    extra = sorted(p for p in (folder.root / RUNS_FOLDER).glob("*.nc") if p.stem not in DEMO_RUNS) \
+        if folder.has(RUNS_FOLDER) else []
     for path in extra:
-        _add_run(data, f"runs/{path.name}", path.stem.replace("_", "+"), required=False)
-    for name in ("fig10_motions.png", "fig11_actuators.png"):
+        _add_run(data, f"{RUNS_FOLDER}/{path.name}", run_label_of(path.stem), required=False)
+    for name in (MOTIONS_FIGURE, ACTUATORS_FIGURE):
         _add_png(data, name, required=True)
 
 
@@ -166,19 +163,21 @@ def _add_png(data: StudyData, name: str, required: bool) -> None:
 
 
 def _load_table4(data: StudyData) -> None:
-    table = data.folder.csv_table("table4.csv")
+    nc, csv, _ = table_names(TABLE4)
+    table = data.folder.csv_table(csv)
     if table is not None:
-        data.csv_tables["table4.csv"] = table
-    data.grid = data.folder.netcdf("table4.nc")
+        data.csv_tables[csv] = table
+    data.grid = data.folder.netcdf(nc)
 
 
 def _load_robustness(data: StudyData) -> None:
-    table = data.folder.csv_table("robustness.csv")
+    nc, csv, _ = table_names(ROBUSTNESS)
+    table = data.folder.csv_table(csv)
     if table is not None:
-        data.csv_tables["robustness.csv"] = table
-    mc = data.folder.netcdf("robustness.nc")
+        data.csv_tables[csv] = table
+    mc = data.folder.netcdf(nc)
     if mc is not None and not {"sample", "run"} <= set(mc.dims):
-        data.folder.problems.append(Problem("robustness.nc", "no sample × run dimensions"))
+        data.folder.problems.append(Problem(nc, "no sample × run dimensions"))
         mc = None
     data.monte_carlo = mc
 
@@ -188,17 +187,17 @@ def _load_simulate(data: StudyData) -> None:
     _add_run(data, f"{stem}.nc", "run", required=True)
     if "run" in data.runs:
         data.runs = {_run_label(data.runs["run"]): data.runs["run"]}
-    table = data.folder.csv_table(f"{stem}_metrics.csv")
+    table = data.folder.csv_table(stem + SIMULATE_SUFFIXES["csv"])
     if table is not None:
-        data.csv_tables[f"{stem}_metrics.csv"] = table
-    controlled = any(str(ds.attrs.get("controller", "none")) != "none" for ds in data.runs.values())
-    for suffix in ("motions", "rao") + (("actuators",) if controlled else ()):
-        _add_png(data, f"{stem}_{suffix}.png", required=True)
+        data.csv_tables[stem + SIMULATE_SUFFIXES["csv"]] = table
+    controlled = any(str(ds.attrs.get("controller", UNCONTROLLED)) != UNCONTROLLED for ds in data.runs.values())
+    for role in ("motions", "rao") + (("actuators",) if controlled else ()):
+        _add_png(data, stem + SIMULATE_SUFFIXES[role], required=True)
 
 
 def _run_label(ds: xr.Dataset) -> str:
-    kind = str(ds.attrs.get("controller_kind", "none"))
-    return "uncontrolled" if kind == "none" else kind
+    kind = str(ds.attrs.get("controller_kind", UNCONTROLLED))
+    return "uncontrolled" if kind == UNCONTROLLED else kind
 
 
 LOADERS = {"demo": _load_demo, "table4": _load_table4, "robustness": _load_robustness,
@@ -222,19 +221,19 @@ def controller_names(data: StudyData, vessel) -> list[str]:
         File stems, without duplicates, in the order found.
     """
     names = [str(ds.attrs["controller"]) for ds in data.runs.values()
-             if str(ds.attrs.get("controller", "none")) != "none"]
+             if str(ds.attrs.get("controller", UNCONTROLLED)) != UNCONTROLLED]
     points = []
     if data.monte_carlo is not None and {"speed", "hs", "tp"} <= set(data.monte_carlo.attrs):
         a = data.monte_carlo.attrs
         points.append(DesignPoint(float(a["speed"]), SeaState(float(a["hs"]), float(a["tp"])),
                                   float(a.get("uncertainty", 0.2))))
     if data.grid is not None and "speed_kn" in data.grid.coords:
-        # table4 designs at SSN 5 for each speed of the grid (ridecontrol.cli.study.DESIGN_SEA_STATE).
+        # table4 designs at one sea state for each speed of the grid.
         for kn in sorted(set(float(v) for v in data.grid["speed_kn"].values)):
-            points.append(DesignPoint(kn * KNOT, nato_sea_state(5)))
+            points.append(DesignPoint(kn * KNOT, nato_sea_state(DESIGN_SEA_STATE)))
     if vessel is not None:
         # The cache adds a content key to these names; _controller_file finds the entry by name.
-        names += [f"{p.key(vessel)}-{kind}" for p in points for kind in ("pd", "pd-rms", "mu")]
+        names += [f"{p.key(vessel)}-{kind}" for p in points for kind in BASELINE_KINDS]
     return list(dict.fromkeys(names))
 
 
@@ -315,5 +314,5 @@ def study_vessel_name(data: StudyData) -> str | None:
     return None
 
 
-__all__ = ["DEMO_RUNS", "LOADERS", "MARKERS", "ControllerFile", "StudyData", "controller_names", "detect_kinds",
+__all__ = ["LOADERS", "MARKERS", "ControllerFile", "StudyData", "controller_names", "detect_kinds",
            "find_controllers", "load_study", "study_vessel_name"]

@@ -12,6 +12,7 @@ import numpy as np
 
 from ..actuators.actuator_set import ActuatorSet
 from ..constants import KNOT
+from ..study.layout import MU, PAPER_CASE_CSV, ROBUSTNESS, TABLE4, table_names
 from .figures import layout_sketch, png_data_uri, rao_figure, spread_figure, svg_data_uri
 from .loading import StudyData
 from .model import Cell, Figure, Section, Table, number_cell
@@ -26,9 +27,9 @@ PARTICULARS: tuple[tuple[str, str, float], ...] = (
 """(attribute of the hydrodynamic data file, row title, display factor) of the particulars table."""
 
 CSV_TITLES: dict[str, str] = {
-    "paper_case.csv": "The paper's case: uncontrolled, PD, PD-rms and μ",
-    "table4.csv": "Table 4 analogue: sea states × speeds",
-    "robustness.csv": "Robustness: reductions over the Monte Carlo samples of the coefficient box",
+    PAPER_CASE_CSV: "The paper's case: uncontrolled, PD, PD-rms and μ",
+    table_names(TABLE4)[1]: "Table 4 analogue: sea states × speeds",
+    table_names(ROBUSTNESS)[1]: "Robustness: reductions over the Monte Carlo samples of the coefficient box",
 }
 """Caption of each comparison table the studies write (a simulate run's metrics table is named by its file)."""
 
@@ -148,7 +149,7 @@ def sea_section(data: StudyData) -> Section:
                   number_cell(float(g["tp"].sel(case=c))), number_cell(float(g["speed_kn"].sel(case=c)))]
                  for c in g["case"].values]
         section.tables.append(Table("Table 4 grid cases", ["case", "SSN", "Hs [m]", "Tp [s]", "speed [kn]"], cases,
-                                    "table4.nc"))
+                                    table_names(TABLE4)[0]))
     if section.empty:
         section.paragraphs.append("No file of this folder records the sea and speed.")
     return section
@@ -211,7 +212,7 @@ def controller_rows(name: str, kind: str, order: int, meta: dict) -> list[Cell]:
 
     vertex = Cell(f"{vertices['n_vertices'] - vertices['n_unstable']}/{vertices['n_vertices']} stable") \
         if "n_vertices" in vertices else Cell("—")
-    objective = meta.get("tuning") or ("D–K μ-synthesis, best iterate" if kind == "mu" else "")
+    objective = meta.get("tuning") or ("D–K μ-synthesis, best iterate" if kind == MU else "")
     return [Cell(name), Cell(kind), number_cell(order), peak("rs"), peak("np"), peak("rp"), vertex, Cell(objective)]
 
 
@@ -312,15 +313,15 @@ def spread_section(data: StudyData) -> Section:
     mc = data.monte_carlo
     if mc is None:
         section.paragraphs.append("No Monte Carlo in this folder (`ridecontrol robustness` writes one)."
-                                  if "robustness" not in data.kinds else
-                                  "robustness.nc could not be read (see the problems listed above).")
+                                  if ROBUSTNESS not in data.kinds else
+                                  f"{table_names(ROBUSTNESS)[0]} could not be read (see the problems listed above).")
         return section
     stable = mc["stable"].values if "stable" in mc else np.ones((mc.sizes["sample"], mc.sizes["run"]), bool)
     section.paragraphs.append(f"{int(stable.sum())} of {stable.size} closed loops stable; uncertainty box "
                               f"±{100 * float(mc.attrs.get('uncertainty', float('nan'))):.0f} % on the coefficients; "
                               "reductions against the same perturbed vessel uncontrolled.")
     section.figures.append(Figure("Reductions over the coefficient box", svg_data_uri(spread_figure(mc)),
-                                  "robustness.nc"))
+                                  table_names(ROBUSTNESS)[0]))
     return section
 
 

@@ -27,7 +27,7 @@ from ..allocation.exact import ExactAllocator
 from ..constants import KNOT
 from ..controller import LinearController
 from ..errors import IncompleteRunError
-from ..model.particulars import WPC86_SPEEDS_MS
+from ..model.particulars import PAPER_SPEEDS_KN
 from ..optimal.mpc_file import MpcDesign, load_any_controller
 from ..simulation.closedloop import LoopSettings
 from ..simulation.scenario import Scenario
@@ -38,6 +38,7 @@ from .controllers import DesignPoint, cached_controllers
 from .cache import (Entry, compute_timed, digest, find_entries, options_of, prepare_folder, strip_cache_attrs, timed,
                     unit_inputs)
 from .evaluation import AllocatorChoice, run_controller, summarise, summary_dataset
+from .layout import CASES_FOLDER, LIMITS_FOLDER, MPC, MU, PD, PD_RMS
 from .parallel import UnitController, WorkUnit, built_controllers, controller_data, run_units
 
 
@@ -67,9 +68,8 @@ class GridCase:
         return self.speed_kn * KNOT
 
 
-PAPER_SPEEDS_KN: tuple[float, ...] = tuple(round(v / KNOT, 2) for v in WPC86_SPEEDS_MS if v > 0.0)
-"""The paper's five model speeds at full scale [kn]: 17.8, 22.51, 28.14, 33.77, 41.0 (the shipped data's
-non-zero speeds, :data:`ridecontrol.model.particulars.WPC86_SPEEDS_MS`)."""
+DESIGN_SEA_STATE: int = 5
+"""Controllers of a grid study are designed at SSN 5 for each speed and scheduled on speed only."""
 
 DEFAULT_GRID: tuple[GridCase, ...] = tuple(GridCase(s, v) for s in (3, 4, 5, 6) for v in (PAPER_SPEEDS_KN[2],
                                                                                          PAPER_SPEEDS_KN[4]))
@@ -314,8 +314,8 @@ def run_grid(cases: Sequence[GridCase], controllers_for: Callable[[GridCase], Ma
         If some cases failed (after every other case has finished and been stored).
     """
     vessel = vessel or load_vessel(settings.vessel)
-    folders = (prepare_folder(Path(outdir) / "cases", field="outdir"),
-               prepare_folder(Path(outdir) / "limits", field="outdir") if limit_objectives else Path(outdir))
+    folders = (prepare_folder(Path(outdir) / CASES_FOLDER, field="outdir"),
+               prepare_folder(Path(outdir) / LIMITS_FOLDER, field="outdir") if limit_objectives else Path(outdir))
     plans = [p for c in cases for p in _plans(c, controllers_for(c), vessel, settings, folders, limit_objectives)]
     found = find_entries([p.entry for p in plans], "case")
     todo = {p.unit.label: p for p in plans if p.unit.label not in found}
@@ -338,7 +338,7 @@ def run_grid(cases: Sequence[GridCase], controllers_for: Callable[[GridCase], Ma
 
 #: The controllers every study row compares with the uncontrolled vessel (the MPC is designed on the nominal
 #: model at the same design point as μ).
-STUDY_RUNS: tuple[str, ...] = ("pd", "pd-rms", "mu", "mpc")
+STUDY_RUNS: tuple[str, ...] = (PD, PD_RMS, MU, MPC)
 
 
 def designs_per_speed(vessel: Vessel, design_sea: SeaState,
@@ -364,7 +364,7 @@ def designs_per_speed(vessel: Vessel, design_sea: SeaState,
     def controllers_for(case: GridCase) -> dict[str, Path]:
         if case.speed not in designs:
             point = DesignPoint(speed=case.speed, sea_state=design_sea)
-            designs[case.speed] = cached_controllers(vessel, point, ("mu", "pd", "pd-rms", "mpc"), cache_dir)
+            designs[case.speed] = cached_controllers(vessel, point, (MU, PD, PD_RMS, MPC), cache_dir)
         return {k: designs[case.speed][k] for k in STUDY_RUNS}
 
     return controllers_for

@@ -30,9 +30,9 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
-from ridecontrol.cli.study import DESIGN_SEA_STATE, parse_cases  # noqa: E402
+from ridecontrol.cli.study import parse_cases  # noqa: E402
 from ridecontrol.study.controllers import DesignPoint, cached_controllers  # noqa: E402
-from ridecontrol.study.grid import GridSettings, run_grid  # noqa: E402
+from ridecontrol.study.grid import DESIGN_SEA_STATE, GridSettings, run_grid  # noqa: E402
 from ridecontrol.vessel.vessel import load_vessel  # noqa: E402
 from ridecontrol.waves import nato_sea_state  # noqa: E402
 

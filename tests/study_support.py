@@ -11,10 +11,9 @@ from __future__ import annotations
 import control
 import numpy as np
 
-from ridecontrol.cli.study import DESIGN_SEA_STATE
 from ridecontrol.controller import LinearController
 from ridecontrol.study.controllers import DesignPoint, store_controller
-from ridecontrol.study.grid import GridCase
+from ridecontrol.study.grid import DESIGN_SEA_STATE, GridCase
 from ridecontrol.vessel.vessel import load_vessel
 from ridecontrol.waves import nato_sea_state
 

@@ -23,6 +23,7 @@ EXAMPLES = {
     errors.UnstableSystemError: lambda: errors.UnstableSystemError("closed loop unstable: pole +0.3 rad/s"),
     IncompleteRunError: lambda: IncompleteRunError([("ssn5_41.00kn", "InputError: hs: bad")], total=3),
     errors.MissingDependencyError: lambda: errors.MissingDependencyError("capytaine", "bem", "the BEM solution"),
+    errors.SolverError: lambda: errors.SolverError("clarabel: MaxIterations after 200 iterations"),
 }
 
 

@@ -9,7 +9,8 @@ import pytest
 from click.testing import CliRunner
 
 from ridecontrol.cli.main import _register, cli
-from ridecontrol.cli.study import Terminated, interrupt_handling
+from ridecontrol.cli.study import interrupt_handling
+from ridecontrol.errors import Terminated
 from study_support import seed_design_cache
 
 _register()

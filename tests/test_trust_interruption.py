@@ -24,7 +24,8 @@ import control
 import numpy as np
 import pytest
 
-from ridecontrol.cli.main import EXIT_SIGINT, EXIT_SIGTERM, Terminated
+from ridecontrol.cli.main import EXIT_SIGINT, EXIT_SIGTERM
+from ridecontrol.errors import Terminated
 from ridecontrol.controller import LinearController
 from ridecontrol.io import STAGING_PREFIX
 from trust_support import invoke, snapshot

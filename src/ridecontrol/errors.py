@@ -111,6 +111,26 @@ class IncompleteRunError(RideControlError):
                          f"run the same command again to retry only the failed {unit}s")
 
 
+class SolverError(RideControlError):
+    """A QP solver did not reach an optimal solution."""
+
+
+class Interrupted(KeyboardInterrupt):
+    """SIGINT (Ctrl-C), raised in the main thread by :func:`ridecontrol.io.raise_stop_signal`.
+
+    A subclass, not ``KeyboardInterrupt`` itself: CPython marks the process as
+    ended by an unhandled Ctrl-C (and kills itself with SIGINT at exit, status
+    −2) whenever a plain ``KeyboardInterrupt`` passes through code run by
+    ``exec`` of a string (dataclass creation during a lazy import), even when
+    the CLI catches it later; the marker compares the exact type.
+    """
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised like Ctrl-C (by :func:`ridecontrol.io.raise_stop_signal`) so that every clean-up of an
+    interrupt runs; the command-line tool then exits with 143 instead of 130."""
+
+
 def require_finite(field: str, value: float) -> float:
     """Return ``value`` as float, or raise :class:`InputError` if it is NaN or infinite.
 

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import xarray as xr
 
-from .errors import InputError
+from .errors import InputError, Interrupted, Terminated
 
 STAGING_PREFIX = ".ridecontrol-staging-"
 
@@ -211,6 +211,26 @@ class OutputSet:
             for folder in sorted({t.parent for t in moved}):
                 _fsync(folder)
         return moved
+
+
+STOP_SIGNALS: tuple[signal.Signals, ...] = (signal.SIGINT, signal.SIGTERM)
+"""The signals that stop a run: each raises its exception in the main thread (:func:`raise_stop_signal`)."""
+
+
+def raise_stop_signal(signum: int, frame) -> None:
+    """The one handler of :data:`STOP_SIGNALS`: raise :class:`Terminated` for SIGTERM, :class:`Interrupted` else.
+
+    Both are ``KeyboardInterrupt``, so a stopped run unwinds through the same clean-up as after Ctrl-C
+    (its staging folder is removed) and the caller tells the two apart by the exception's type.
+
+    Parameters
+    ----------
+    signum : int
+        The signal received.
+    frame : frame or None
+        The interrupted frame (unused).
+    """
+    raise Terminated() if signum == signal.SIGTERM else Interrupted()
 
 
 @contextlib.contextmanager

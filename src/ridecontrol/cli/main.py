@@ -24,7 +24,8 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import click
 
-from ..errors import InputError, RideControlError
+from ..errors import InputError, RideControlError, Terminated
+from ..io import STOP_SIGNALS, raise_stop_signal
 from .console import NORMAL, QUIET, VERBOSE, close_progress_bars, configure_logging
 from .demo import demo
 from .design import design
@@ -38,29 +39,6 @@ from .study import robustness, table4
 EXIT_REFUSED = 2
 EXIT_SIGINT = 128 + signal.SIGINT
 EXIT_SIGTERM = 128 + signal.SIGTERM
-
-
-class Terminated(BaseException):
-    """Raised in the main thread when SIGTERM arrives (see :func:`main`), so clean-up runs as for Ctrl-C."""
-
-
-class Interrupted(KeyboardInterrupt):
-    """Raised in the main thread when SIGINT arrives (see :func:`main`).
-
-    A subclass, not ``KeyboardInterrupt`` itself: CPython marks the process as
-    ended by an unhandled Ctrl-C (and kills itself with SIGINT at exit, status
-    −2) whenever a plain ``KeyboardInterrupt`` passes through code run by
-    ``exec`` of a string (dataclass creation during a lazy import), even when
-    the CLI catches it later; the marker compares the exact type.
-    """
-
-
-def _raise_terminated(signum: int, frame) -> None:
-    raise Terminated()
-
-
-def _raise_interrupted(signum: int, frame) -> None:
-    raise Interrupted()
 
 
 class _Group(click.Group):
@@ -77,10 +55,10 @@ class _Group(click.Group):
         except OSError as exc:
             where = f": {exc.filename}" if exc.filename else ""
             _exit_with(f"error: output: {exc.strerror or exc}{where}", EXIT_REFUSED)
+        except Terminated:  # before KeyboardInterrupt, of which it is one
+            _exit_with("terminated (SIGTERM); the run's output set was not written", EXIT_SIGTERM)
         except KeyboardInterrupt:
             _exit_with("interrupted (SIGINT); the run's output set was not written", EXIT_SIGINT)
-        except Terminated:
-            _exit_with("terminated (SIGTERM); the run's output set was not written", EXIT_SIGTERM)
 
 
 def _exit_with(line: str, status: int) -> None:
@@ -135,11 +113,12 @@ def _register() -> None:
 def main() -> None:
     """Entry point of the ``ridecontrol`` console script.
 
-    SIGTERM raises :class:`Terminated` and SIGINT :class:`Interrupted` in the
-    main thread, so that a stopped run unwinds (its staging folder is removed)
-    and exits with 143 / 130.
+    SIGTERM raises :class:`~ridecontrol.errors.Terminated` and SIGINT
+    :class:`~ridecontrol.errors.Interrupted` in the main thread
+    (:func:`ridecontrol.io.raise_stop_signal`), so that a stopped run unwinds
+    (its staging folder is removed) and exits with 143 / 130.
     """
     _register()
-    signal.signal(signal.SIGTERM, _raise_terminated)
-    signal.signal(signal.SIGINT, _raise_interrupted)
+    for signum in STOP_SIGNALS:
+        signal.signal(signum, raise_stop_signal)
     cli()

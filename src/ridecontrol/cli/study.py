@@ -22,27 +22,25 @@ from pathlib import Path
 import click
 
 from ..constants import KNOT
-from ..errors import InputError, require_range
-from ..io import check_output_location, check_output_target, output_set, write_netcdf, write_text
-from ..metrics.tables import to_csv, to_markdown, to_text
+from ..errors import InputError, Terminated, require_range
+from ..io import check_output_location, check_output_target, output_set, raise_stop_signal
+from ..metrics.tables import to_text
+from ..model.particulars import PAPER_SPEEDS_KN, WPC86_DESIGN_SPEED_KN
 from ..simulation.plant import PLANT_KINDS
 from ..simulation.scenario import Scenario
 from ..study.cache import prepare_folder
 from ..study.case_limit import LIMIT_OBJECTIVES
 from ..study.controllers import DesignPoint
 from ..study.evaluation import ALLOCATORS, AllocatorChoice
-from ..study.grid import DEFAULT_GRID, PAPER_SPEEDS_KN, GridCase, GridSettings, designs_per_speed, run_grid
-from ..study.robustness import RobustnessSettings, bound_check, robustness_study, share_rows, spread_rows
+from ..study.grid import DEFAULT_GRID, DESIGN_SEA_STATE, GridCase, GridSettings, designs_per_speed, run_grid
+from ..study.layout import (CASES_FOLDER, LIMITS_FOLDER, ROBUSTNESS, SAMPLES_FOLDER, TABLE4, share_files, table_files,
+                            write_table)
+from ..study.robustness import RobustnessSettings, robustness_study, robustness_verdict, share_rows, spread_rows
 from ..study.tables import grid_rows
-from ..model.particulars import WPC86_DESIGN_SPEED_KN
 from ..vessel.vessel import Vessel, load_vessel
 from ..scaling import FroudeScale
 from ..waves.spectra import nato_sea_state
 from .options import check_duration, check_jobs, check_seed
-
-DESIGN_SEA_STATE = 5
-"""Controllers are designed at SSN 5 for each speed and scheduled on speed only."""
-
 
 def parse_cases(text: str | None) -> tuple[GridCase, ...]:
     """Grid cases from ``"SSN:KN,SSN:KN,..."`` (default: :data:`DEFAULT_GRID`).
@@ -133,10 +131,6 @@ def check_case_speed(vessel: Vessel, case: GridCase, given: bool) -> float:
         raise InputError("cases", message) from None
 
 
-class Terminated(KeyboardInterrupt):
-    """SIGTERM, raised like Ctrl-C so that every clean-up handler of an interrupt runs."""
-
-
 @contextlib.contextmanager
 def interrupt_handling(kept: Path, unit: str) -> Iterator[None]:
     """Treat SIGTERM like SIGINT inside the block; on either, exit 130 (SIGINT) or 143 (SIGTERM) with a resume hint.
@@ -152,10 +146,7 @@ def interrupt_handling(kept: Path, unit: str) -> Iterator[None]:
     ------
     None
     """
-    def on_term(signum, frame):
-        raise Terminated()
-
-    previous = signal.signal(signal.SIGTERM, on_term)
+    previous = signal.signal(signal.SIGTERM, raise_stop_signal)
     try:
         yield
     except KeyboardInterrupt as exc:
@@ -253,21 +244,19 @@ def table4(vessel_name, cases, outdir, duration, seed, allocator_name, jobs, sch
                         seed=seed)
     design_sea = nato_sea_state(DESIGN_SEA_STATE)
     out = Path(outdir)
-    names = [out / f"table4.{ext}" for ext in ("nc", "csv", "md")]
+    names = table_files(out, TABLE4)
 
     settings = GridSettings(vessel=vessel_name, duration=duration, seed=seed,
                             allocator=AllocatorChoice(ALLOCATORS[allocator_name]), plant=plant_kind)
-    _prepare_outdir(out, names, "cases")
-    with interrupt_handling(out / "cases", "case"), output_set(out, planned=names) as outputs:
+    _prepare_outdir(out, names, CASES_FOLDER)
+    with interrupt_handling(out / CASES_FOLDER, "case"), output_set(out, planned=names) as outputs:
         result = run_grid(grid_cases, designs_per_speed(vessel, design_sea, design_cache), settings, out,
                           n_jobs=jobs, scheduler=scheduler, vessel=vessel,
                           limit_objectives=LIMIT_OBJECTIVES if limit else ())
-        headers, rows = grid_rows(result)
-        write_netcdf(result, outputs.path(names[0]))
-        write_text(to_csv(headers, rows), outputs.path(names[1]))
-        write_text(to_markdown(headers, rows), outputs.path(names[2]))
-    click.echo(to_text(headers, rows))
-    click.echo(f"wrote {out}/table4.md, table4.csv, table4.nc")
+        table = grid_rows(result)
+        write_table(outputs, names, table, result)
+    click.echo(to_text(*table))
+    click.echo(f"wrote {out}/{names[2].name}, {names[1].name}, {names[0].name}")
 
 
 @click.command("robustness")
@@ -299,41 +288,34 @@ def robustness(vessel_name, samples, seed, wave_seed, uncertainty, duration, spe
     speed = check_speed_kn(vessel, speed_kn)
     sea = nato_sea_state(sea_state)
     out = Path(outdir)
-    names = [out / f"robustness.{ext}" for ext in ("nc", "csv", "md")]
-    names += [out / f"robustness-shares.{ext}" for ext in ("csv", "md")] if limit else []
+    names = table_files(out, ROBUSTNESS) + (share_files(out) if limit else [])
     point = DesignPoint(speed=speed, sea_state=sea, uncertainty=uncertainty)
-    _prepare_outdir(out, names, "samples")
-    with interrupt_handling(out / "samples", "sample"), output_set(out, planned=names) as outputs:
+    _prepare_outdir(out, names, SAMPLES_FOLDER)
+    with interrupt_handling(out / SAMPLES_FOLDER, "sample"), output_set(out, planned=names) as outputs:
         scenario = Scenario(sea, speed, duration=duration, seed=wave_seed, dt=0.01)
         settings = RobustnessSettings(vessel=vessel_name, scenario=scenario, uncertainty=uncertainty,
                                       allocator=AllocatorChoice(ALLOCATORS["exact"]), plant=plant_kind)
         mc, _ = robustness_study(vessel, point, settings, design_cache, samples, seed, n_jobs=jobs,
-                                 scheduler=scheduler, cache_dir=out / "samples",
-                                 limit_objectives=LIMIT_OBJECTIVES if limit else (), limit_cache_dir=out / "limits")
-        headers, rows = spread_rows(mc, mc.sel(sample="nominal"))
-        write_netcdf(mc, outputs.path(names[0]))
-        write_text(to_csv(headers, rows), outputs.path(names[1]))
-        write_text(to_markdown(headers, rows), outputs.path(names[2]))
+                                 scheduler=scheduler, cache_dir=out / SAMPLES_FOLDER,
+                                 limit_objectives=LIMIT_OBJECTIVES if limit else (),
+                                 limit_cache_dir=out / LIMITS_FOLDER)
+        table = spread_rows(mc, mc.sel(sample="nominal"))
+        write_table(outputs, names[:3], table, mc)
         if limit:
-            share_headers, shares = share_rows(mc)
-            write_text(to_csv(share_headers, shares), outputs.path(names[3]))
-            write_text(to_markdown(share_headers, shares), outputs.path(names[4]))
-    click.echo(to_text(headers, rows))
-    loops = mc["stable"].sel(run=[r for r in mc["run"].values if not str(r).startswith("limit-")])
-    n_unstable = int((~loops).sum())
-    excess = float(mc["limit_violation"].max())  # the limits' replays included
-    beats = 0
+            shares = share_rows(mc)
+            write_table(outputs, names[3:], shares)
+    click.echo(to_text(*table))
+    verdict = robustness_verdict(mc, with_limits=limit)
     if limit:
         click.echo("\nshare of the attainable reduction, (none - controller) / (none - limit of that figure):")
-        click.echo(to_text(share_headers, shares))
-        beats, checked, smallest = bound_check(mc)
-        click.echo(f"bound check: {beats} of {checked} (record, run, limit) beat the limit on its own objective "
-                   f"(smallest margin J - J_limit {smallest:+.3g})")
-    click.echo(f"closed loops unstable: {n_unstable} of {loops.size}; largest angle or rate limit excess "
-               f"{excess:.2g} rad; wrote {out}/robustness.md" + (", robustness-shares.md" if limit else ""))
-    if n_unstable or beats:
+        click.echo(to_text(*shares))
+        click.echo(f"bound check: {verdict.beats} of {verdict.checked} (record, run, limit) beat the limit on its own "
+                   f"objective (smallest margin J - J_limit {verdict.smallest_margin:+.3g})")
+    click.echo(f"closed loops unstable: {verdict.n_unstable} of {verdict.n_loops}; largest angle or rate limit excess "
+               f"{verdict.excess:.2g} rad; wrote {out}/{names[2].name}" + (f", {names[4].name}" if limit else ""))
+    if verdict.failed:
         raise SystemExit(1)
 
 
-__all__ = ["Terminated", "check_case_speed", "check_speed_kn", "interrupt_handling", "parse_cases", "robustness",
+__all__ = ["check_case_speed", "check_speed_kn", "interrupt_handling", "parse_cases", "robustness",
            "table4"]

@@ -20,14 +20,10 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from ..errors import InputError, RideControlError
+from ..errors import InputError, SolverError
 
 _INF = 1e20
 """Bounds at or beyond this magnitude are treated as infinite."""
-
-
-class SolverError(RideControlError):
-    """A QP solver did not reach an optimal solution."""
 
 
 @dataclass(frozen=True)

@@ -581,6 +581,63 @@ def bound_check(mc: xr.Dataset) -> tuple[int, int, float]:
     return int(np.sum(checked < 0.0)), int(checked.size), float(checked.min()) if checked.size else float("nan")
 
 
+@dataclass(frozen=True)
+class RobustnessVerdict:
+    """Whether a robustness study passed: every closed loop stable and, with limits, no limit beaten.
+
+    Parameters
+    ----------
+    n_unstable : int
+        Closed loops (sample × controller run, the limits' replays left out) that were unstable.
+    n_loops : int
+        Closed loops checked.
+    excess : float
+        Largest angle or rate limit excess of any run, the limits' replays included [rad].
+    beats : int
+        Records on which a run beat a limit on the limit's own objective (0 without limits).
+    checked : int
+        Bound checks made (0 without limits).
+    smallest_margin : float
+        Smallest ``J - J_limit`` of the bound checks (NaN without limits).
+    """
+
+    n_unstable: int
+    n_loops: int
+    excess: float
+    beats: int = 0
+    checked: int = 0
+    smallest_margin: float = float("nan")
+
+    @property
+    def failed(self) -> bool:
+        """True when a loop was unstable or a limit was beaten (the command then exits with 1)."""
+        return bool(self.n_unstable or self.beats)
+
+
+def robustness_verdict(mc: xr.Dataset, with_limits: bool) -> RobustnessVerdict:
+    """The verdict of a robustness study from its Monte Carlo dataset.
+
+    Parameters
+    ----------
+    mc : xarray.Dataset
+        From :func:`robustness_study` (``stable``, ``limit_violation``; ``bound_margin`` with limits).
+    with_limits : bool
+        Whether the study solved the clairvoyant limits (then the bound check counts).
+
+    Returns
+    -------
+    RobustnessVerdict
+        Unstable loops, the largest limit excess and the bound check.
+    """
+    loops = mc["stable"].sel(run=[r for r in mc["run"].values if not str(r).startswith("limit-")])
+    verdict = RobustnessVerdict(n_unstable=int((~loops).sum()), n_loops=int(loops.size),
+                                excess=float(mc["limit_violation"].max()))
+    if not with_limits:
+        return verdict
+    beats, checked, smallest = bound_check(mc)
+    return RobustnessVerdict(verdict.n_unstable, verdict.n_loops, verdict.excess, beats, checked, smallest)
+
+
 def _normalised_square(mc: xr.Dataset, figure: str) -> np.ndarray:
     """(figure / figure of the uncontrolled run)² over (sample, run): the objective J of a single-output limit."""
     values = mc[figure].values

@@ -25,11 +25,12 @@ from ..simulation.results import to_model_scale
 from ..simulation.scenario import Scenario, design_coefficients
 from ..study.controllers import DesignPoint, cached_controllers
 from ..study.evaluation import ALLOCATORS, AllocatorChoice, run_controller
+from ..study.layout import simulate_files
+from ..study.tables import metrics_rows
 from ..vessel.vessel import load_vessel
 from .console import hide_progress_bars
 from .options import (check_control_rate, check_duration, check_seed, check_time_step, output_file_path,
                       resolve_sea_input, sea_options)
-from .report import metrics_rows
 
 DEFAULT_CACHE = ".ridecontrol/controllers"
 
@@ -75,8 +76,8 @@ def simulate(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model
                                       controller_kind, controller_file, design_cache)
     require_range("plot_window", plot_window, 0.0, None, low_inclusive=False, unit="s")
     out = output_file_path("output", output)
-    files = output_files(out, closed_loop=controller_kind not in (None, "none") or controller_file is not None)
-    every = output_files(out, closed_loop=True)
+    files = simulate_files(out, closed_loop=controller_kind not in (None, "none") or controller_file is not None)
+    every = simulate_files(out, closed_loop=True)
     with output_set(out.parent, every.values()) as outputs:
         if controller_kind == "mpc" and controller_file is None:  # an MPC is built for this loop, not cached
             controller = design_mpc(vessel, scenario.speed, scenario.sea_state, dt=scenario.dt, loop=settings)
@@ -108,29 +109,6 @@ def simulate(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model
         solve = np.array(controller.solve_seconds) * 1e3
         click.echo(f"MPC QP solves: median {np.median(solve):.3f} ms, 99th percentile {np.percentile(solve, 99):.3f} ms")
     click.echo(f"wrote {out}")
-
-
-def output_files(out: Path, closed_loop: bool) -> dict[str, Path]:
-    """The files of one ``simulate`` run: NetCDF, metrics CSV and Markdown, figures.
-
-    Parameters
-    ----------
-    out : pathlib.Path
-        The NetCDF result (``--output``).
-    closed_loop : bool
-        Whether the run has a controller (then the actuator figure is written too).
-
-    Returns
-    -------
-    dict
-        Role → path.
-    """
-    files = {"netcdf": out, "csv": out.with_name(out.stem + "_metrics.csv"),
-             "md": out.with_name(out.stem + "_metrics.md"), "motions": out.with_name(out.stem + "_motions.png"),
-             "rao": out.with_name(out.stem + "_rao.png")}
-    if closed_loop:
-        files["actuators"] = out.with_name(out.stem + "_actuators.png")
-    return files
 
 
 def _checked_run(vessel, sea, duration: float, dt: float, seed: int, spectrum: str, control_rate: float,

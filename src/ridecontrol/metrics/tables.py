@@ -7,9 +7,32 @@ import io
 import math
 from collections.abc import Sequence
 
-DISPLAY_FACTORS: dict[str, float] = {"m": 1.0, "m/s": 1.0, "m/s²": 1.0, "%": 1.0,
-                                     "deg": math.degrees(1.0), "deg/s": math.degrees(1.0), "deg/s²": math.degrees(1.0)}
+DISPLAY_FACTORS: dict[str, float] = {"m": 1.0, "m/s": 1.0, "m/s²": 1.0, "m/s^2": 1.0, "%": 1.0,
+                                     "deg": math.degrees(1.0), "deg/s": math.degrees(1.0), "deg/s²": math.degrees(1.0),
+                                     "deg/s^2": math.degrees(1.0)}
 """Factor from the SI value (m…, rad…) to the unit shown: angles are degrees at the user interface."""
+
+DISPLAY_UNITS: dict[str, str] = {"rad": "deg", "rad/s": "deg/s", "rad/s^2": "deg/s^2"}
+"""SI unit of a stored value → the unit shown, where they differ (angles: degrees)."""
+
+
+def display_unit(units: str) -> tuple[str, float]:
+    """Unit shown to the user (degrees for angles) and the factor from SI.
+
+    Parameters
+    ----------
+    units : str
+        SI units of the stored value.
+
+    Returns
+    -------
+    (str, float)
+        Display unit and multiplication factor (1 for a unit shown as stored).
+    """
+    if units not in DISPLAY_UNITS:
+        return units, 1.0
+    shown = DISPLAY_UNITS[units]
+    return shown, DISPLAY_FACTORS[shown]
 
 
 def column(name: str, title: str, unit: str) -> tuple[str, str, float]:

@@ -1,10 +1,13 @@
-"""Comparison tables of study results: values and % reductions vs uncontrolled and vs PD."""
+"""Comparison tables of study results (values and % reductions vs uncontrolled and vs PD) and the metrics table
+of one run."""
 
 from __future__ import annotations
 
 import xarray as xr
 
-from ..metrics.tables import DISPLAY_FACTORS, column
+from ..metrics.tables import DISPLAY_FACTORS, column, display_unit
+from ..scaling import FroudeScale
+from ..simulation.results import froude_factor
 from .evaluation import attainable_share, reduction
 
 SHARE_RUNS: tuple[tuple[str, str], ...] = (("pd-rms", "PD-rms"), ("mu", "μ"), ("mpc", "MPC"))
@@ -155,3 +158,42 @@ def _lead(val, controller: str, baseline: str) -> str:
         ref = val(m, "none")
         leads.append(reduction(val(m, controller), ref) - reduction(val(m, baseline), ref))
     return "/".join(f"{x:.1f}" for x in leads)
+
+
+def metrics_rows(stats: xr.Dataset, predicted: dict[str, float] | None,
+                 scale: FroudeScale) -> tuple[list[str], list[list]]:
+    """Table of RMS (simulated and frequency-domain), significant and peak values, then MSI.
+
+    Parameters
+    ----------
+    stats : xarray.Dataset
+        From :func:`ridecontrol.metrics.summary.motion_statistics` (full scale).
+    predicted : dict or None
+        Frequency-domain RMS by quantity (full scale); None (closed loop) leaves its columns out.
+    scale : FroudeScale
+        Scale at which values are shown (MSI is always full scale).
+
+    Returns
+    -------
+    headers, rows
+        The table.
+    """
+    with_prediction = predicted is not None
+    headers = ["quantity", "unit", "RMS sim"] + (["RMS freq-domain", "diff %"] if with_prediction else []) + \
+        ["significant (4σ)", "peak"]
+    rows: list[list] = []
+    for q in stats["quantity"].values:
+        units = str(stats["units"].sel(quantity=q).values)
+        unit, factor = display_unit(units)
+        factor *= froude_factor(units, scale.ratio)
+        sim = stats["value"].sel(quantity=q)
+        rms_sim = float(sim.sel(statistic="rms")) * factor
+        row = [str(q), unit, rms_sim]
+        if with_prediction:
+            rms_fd = predicted[q] * factor if q in predicted else float("nan")
+            row += [rms_fd, 100.0 * (rms_sim - rms_fd) / rms_fd if rms_fd else float("nan")]
+        rows.append(row + [float(sim.sel(statistic="significant")) * factor, float(sim.sel(statistic="peak")) * factor])
+    blanks = [""] * (len(headers) - 3)
+    for point in stats["point"].values:
+        rows.append([f"MSI {point} (full scale, 2 h)", "%", float(stats["msi"].sel(point=point))] + blanks)
+    return headers, rows

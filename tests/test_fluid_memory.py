@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from ridecontrol import load_vessel
+from ridecontrol.constants import KNOT
 from ridecontrol.simulation.scenario import memory_plant
 from ridecontrol.vessel.appendages import foil_damping_matrix, foil_heave_damping, foil_wave_excitation
 from ridecontrol.vessel.radiation import (COUPLINGS, cached_fit_radiation, fit_coupling, passivity_margin,
@@ -181,7 +182,7 @@ def test_cli_plant_option_flies_the_chosen_plant(tmp_path, plant):
         assert ds.attrs["plant"] == plant
         heave = float(ds["heave"].std())
     vessel = load_vessel("wpc86")
-    scenario = Scenario(nato_sea_state(6), 41 * 0.5144444444444445)
+    scenario = Scenario(nato_sea_state(6), 41 * KNOT)
     coeffs = design_coefficients(vessel, scenario)
     memory = predicted_rms(vessel, scenario.wave_spectrum(), scenario.speed)["heave"]
     constant = predicted_rms(vessel, scenario.wave_spectrum(), scenario.speed, coeffs)["heave"]

@@ -16,6 +16,7 @@ import numpy as np
 
 from ..actuators.actuator_set import ActuatorSet
 from ..actuators.servo import Servo
+from ..constants import KNOT
 from ..robust.design import design_case
 from ..simulation.closedloop import LoopSettings
 from ..simulation.plant import LinearPlant
@@ -100,5 +101,5 @@ def design_mpc(vessel: Vessel, speed: float, sea_state: SeaState, *, settings: M
     metadata = {"objective": settings.objective, "horizon_s": settings.horizon, "block": settings.block,
                 "command_penalty": settings.command_penalty, "blocks": len(lengths), "speed_ms": speed,
                 "hs_m": sea_state.hs, "tp_s": sea_state.tp, "control_dt": loop.control_dt, "dt": dt}
-    label = name or f"{vessel.name}-{speed / 0.5144444444444445:.2f}kn-mpc"
+    label = name or f"{vessel.name}-{speed / KNOT:.2f}kn-mpc"
     return MpcController(label, actuators, models[1], problem, disturbance, metadata)

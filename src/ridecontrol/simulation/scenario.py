@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..constants import KNOT
 from ..errors import InputError, require_range
 from .plant import PLANT_KINDS, LinearPlant
 from ..model.statespace import HeavePitchCoefficients
@@ -82,7 +83,7 @@ class Scenario:
         """Scenario as NetCDF global attributes."""
         return {"hs": self.sea_state.hs, "tp": self.sea_state.tp,
                 "sea_state": -1 if self.sea_state.number is None else int(self.sea_state.number),
-                "speed": self.speed, "speed_kn": self.speed / 0.5144444444444445, "duration": self.duration,
+                "speed": self.speed, "speed_kn": self.speed / KNOT, "duration": self.duration,
                 "dt": self.dt, "seed": int(self.seed), "spectrum": self.spectrum,
                 "random_amplitudes": int(self.random_amplitudes), "wave_direction": float(np.pi)}
 

@@ -33,7 +33,7 @@ import control
 import numpy as np
 
 from ..controller import DEMANDS, MEASUREMENTS, LinearController
-from ..errors import InputError
+from ..errors import InputError, MissingDependencyError
 from ..optimal.mpc_file import MpcDesign
 from ..progress import log_progress, progress_stride
 from .cache import RESULT_FORMAT_VERSION
@@ -289,13 +289,13 @@ def _dask_outcomes(units: Sequence[WorkUnit], scheduler: str) -> Iterator[tuple[
 
 
 def _distributed():
-    """Dask's ``distributed`` module, or one InputError naming the extra that installs it."""
+    """Dask's ``distributed`` module, or one MissingDependencyError naming the extra that installs it."""
     # distributed is the optional ``cluster`` extra and slow to import: only a --scheduler run needs it.
     try:
         import distributed  # optional (cluster extra), slow to import
-    except ImportError:
-        raise InputError("scheduler", "running on a Dask cluster needs Dask's distributed package: "
-                                      "pip install 'ridecontrol[cluster]'") from None
+    except ImportError as exc:
+        raise MissingDependencyError("distributed", "cluster", "running a study on a Dask cluster (--scheduler)") \
+            from exc
     return distributed
 
 

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import logging
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -247,18 +248,34 @@ def _design(vessel: Vessel, point: DesignPoint, kinds: list[str]) -> dict[str, t
     start = time.perf_counter()
     design = design_mu(vessel, point)
     out["mu"] = (design.controller, time.perf_counter() - start)
-    for kind in (k for k in kinds if k in ("pd", "pid")):
+    for kind in (k for k in BASELINE_TUNERS if k in kinds):
         start = time.perf_counter()
-        tuned = tune_baseline(design.generalised_plant, kind, name=f"{point.key(vessel)}-{kind}")
-        out[kind] = (tuned.controller, time.perf_counter() - start)
-    if "pd-rms" in kinds:
-        start = time.perf_counter()
-        case = design.case
-        budget = closed_loop_rms(case.coefficients, design.controller.system, case.encounter_grid,
-                                 case.motion_density)["demand"]
-        tuned = tune_baseline_rms(case, budget, name=f"{point.key(vessel)}-pd-rms")
-        out["pd-rms"] = (tuned.controller, time.perf_counter() - start)
+        controller = BASELINE_TUNERS[kind](design, f"{point.key(vessel)}-{kind}")
+        out[kind] = (controller, time.perf_counter() - start)
     return {k: out[k] for k in kinds}
+
+
+def _tuned_pd(design: MuDesign, name: str) -> LinearController:
+    """PD tuned on the μ design's weighted nominal objective."""
+    return tune_baseline(design.generalised_plant, "pd", name=name).controller
+
+
+def _tuned_pid(design: MuDesign, name: str) -> LinearController:
+    """PID tuned on the μ design's weighted nominal objective."""
+    return tune_baseline(design.generalised_plant, "pid", name=name).controller
+
+
+def _tuned_pd_rms(design: MuDesign, name: str) -> LinearController:
+    """PD tuned for the least RMS motion with the μ controller's RMS actuator demand as its budget."""
+    case = design.case
+    budget = closed_loop_rms(case.coefficients, design.controller.system, case.encounter_grid,
+                             case.motion_density)["demand"]
+    return tune_baseline_rms(case, budget, name=name).controller
+
+
+BASELINE_TUNERS: dict[str, Callable[[MuDesign, str], LinearController]] = {
+    "pd": _tuned_pd, "pid": _tuned_pid, "pd-rms": _tuned_pd_rms}
+"""Baseline kind → its tuning on a point's μ design (design, file name), in the order they are tuned."""
 
 
 def load_all(paths: dict[str, Path]) -> dict[str, LinearController]:

@@ -11,6 +11,7 @@ for each run's loop).
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import xarray as xr
@@ -27,10 +28,6 @@ from ..vessel.vessel import Vessel
 from ..waves.spectra import SeaState
 
 logger = logging.getLogger(__name__)
-
-CONTROLLER_KINDS: tuple[str, ...] = ("mu", "pd", "pid", "mpc")
-"""What ``ridecontrol design`` designs: D–K μ-synthesis, the PD/PID baselines, the MPC."""
-
 
 @dataclass(frozen=True)
 class DesignSettings:
@@ -131,12 +128,14 @@ def design_controller(vessel: Vessel, speed: float, sea_state: SeaState, spectru
                 "%.3f rad/s", d["vessel"], d["speed_ms"], d["hs_m"], d["tp_s"], d["spectrum"],
                 d["design_encounter_omega_rad_s"])
     name = f"{d['vessel']}-{d['speed_ms']:.2f}ms-{settings.kind}"
-    if settings.kind == "mpc":
-        return DesignJob(case, MpcDesign(name=name, speed=d["speed_ms"],
-                                         sea_state=SeaState(hs=d["hs_m"], tp=d["tp_s"], number=d["sea_state"])))
-    if settings.kind == "mu":
-        return _mu_job(vessel, case, settings, name)
-    return _baseline_job(case, settings, name)
+    return DESIGN_JOBS[settings.kind](vessel, case, settings, name)
+
+
+def _mpc_job(vessel: Vessel, case: DesignCase, settings: DesignSettings, name: str) -> DesignJob:
+    """An MPC design file: its design point and tuning only (the matrices are built for each run's loop)."""
+    d = case.description
+    return DesignJob(case, MpcDesign(name=name, speed=d["speed_ms"],
+                                     sea_state=SeaState(hs=d["hs_m"], tp=d["tp_s"], number=d["sea_state"])))
 
 
 def _mu_job(vessel: Vessel, case: DesignCase, settings: DesignSettings, name: str) -> DesignJob:
@@ -152,7 +151,7 @@ def _mu_job(vessel: Vessel, case: DesignCase, settings: DesignSettings, name: st
     return DesignJob(case, res.controller, res.mu, res.vertices)
 
 
-def _baseline_job(case: DesignCase, settings: DesignSettings, name: str) -> DesignJob:
+def _baseline_job(vessel: Vessel, case: DesignCase, settings: DesignSettings, name: str) -> DesignJob:
     """A PD/PID baseline tuned on the weighted nominal objective, analysed as the μ design is."""
     factor = (settings.authority_factor, settings.authority_factor)
     gp = weighted_generalised_plant(case, uncertainty=settings.uncertainty,
@@ -171,3 +170,11 @@ def _baseline_job(case: DesignCase, settings: DesignSettings, name: str) -> Desi
                                  "worst_spectral_abscissa": vertices.worst}}
     controller = LinearController(system, name=tuned.controller.name, kind=settings.kind, metadata=metadata)
     return DesignJob(case, controller, mu, vertices)
+
+
+DESIGN_JOBS: dict[str, Callable[[Vessel, DesignCase, DesignSettings, str], DesignJob]] = {
+    "mu": _mu_job, "pd": _baseline_job, "pid": _baseline_job, "mpc": _mpc_job}
+"""Controller kind → its design (vessel, case, settings, file name): the one dispatch on the kind of a design."""
+
+CONTROLLER_KINDS: tuple[str, ...] = tuple(DESIGN_JOBS)
+"""What ``ridecontrol design`` designs: D–K μ-synthesis, the PD/PID baselines, the MPC."""

@@ -168,9 +168,27 @@ def foil_group_dampers(speed: float, layout: ActuatorLayout, rho: float) -> tupl
     """
     if speed <= 0.0:
         return ()
-    act = ActuatorSet.default(speed=speed, layout=layout, rho=rho)
-    slope = act.tfoil.lift.slope(0.0)
-    return tuple((foil_heave_damping(speed, n, act.tfoil.area, slope, rho), x, z) for n, x, z in layout.tfoil_groups)
+    return actuator_group_dampers(ActuatorSet.default(speed=speed, layout=layout, rho=rho), layout)
+
+
+def actuator_group_dampers(actuators: ActuatorSet, layout: ActuatorLayout) -> tuple[tuple[float, float, float], ...]:
+    """``(b, x, z)`` of each group of T-foils of an actuator set held still (:func:`foil_group_dampers`).
+
+    Parameters
+    ----------
+    actuators : ActuatorSet
+        The foils at their speed and water density (e.g. a vessel-at-speed's, built once).
+    layout : ActuatorLayout
+        The foils' groups (the layout ``actuators`` was built from).
+
+    Returns
+    -------
+    tuple of (float, float, float)
+        b [N s/m] and the group's x, z [m].
+    """
+    slope = actuators.tfoil.lift.slope(0.0)
+    return tuple((foil_heave_damping(actuators.speed, n, actuators.tfoil.area, slope, actuators.rho), x, z)
+                 for n, x, z in layout.tfoil_groups)
 
 
 def _group_sum(terms: list[np.ndarray], shape: tuple[int, ...], dtype: type = float) -> np.ndarray:
@@ -205,9 +223,27 @@ def passive_foil_matrices(speed: float, layout: ActuatorLayout, rho: float) -> t
         B_kj [N s/m, N s, N m s] (:func:`foil_damping_matrix` of each group) and
         C_kj [N/m, N, N m] (:func:`foil_stiffness_matrix` of each group).
     """
-    dampers = [(b, x) for b, x, _ in foil_group_dampers(speed, layout, rho) if b]
-    return (_group_sum([foil_damping_matrix(b, x) for b, x in dampers], (2, 2)),
-            _group_sum([foil_stiffness_matrix(b, speed, x) for b, x in dampers], (2, 2)))
+    return damper_matrices(foil_group_dampers(speed, layout, rho), speed)
+
+
+def damper_matrices(dampers: tuple[tuple[float, float, float], ...], speed: float) -> tuple[np.ndarray, np.ndarray]:
+    """Damping and restoring matrices of groups of foils held still, from their ``(b, x, z)``.
+
+    Parameters
+    ----------
+    dampers : tuple of (float, float, float)
+        :func:`foil_group_dampers` (or :func:`actuator_group_dampers`) of the foils.
+    speed : float
+        Forward speed U [m/s] of the dampers.
+
+    Returns
+    -------
+    tuple of (ndarray, ndarray), each shape (2, 2)
+        B_kj and C_kj as in :func:`passive_foil_matrices`.
+    """
+    lifting = [(b, x) for b, x, _ in dampers if b]
+    return (_group_sum([foil_damping_matrix(b, x) for b, x in lifting], (2, 2)),
+            _group_sum([foil_stiffness_matrix(b, speed, x) for b, x in lifting], (2, 2)))
 
 
 def passive_foil_excitation(omega: np.ndarray, speed: float, layout: ActuatorLayout, rho: float,
@@ -232,6 +268,25 @@ def passive_foil_excitation(omega: np.ndarray, speed: float, layout: ActuatorLay
     ndarray, complex, shape (n, 2)
         ``[F3, F5]`` (:func:`foil_wave_excitation` of each group).
     """
+    return damper_excitation(omega, foil_group_dampers(speed, layout, rho), g)
+
+
+def damper_excitation(omega: np.ndarray, dampers: tuple[tuple[float, float, float], ...], g: float) -> np.ndarray:
+    """Lift of groups of foils held still from the incident wave, per unit amplitude, from their ``(b, x, z)``.
+
+    Parameters
+    ----------
+    omega : array_like
+        Wave frequencies [rad/s].
+    dampers : tuple of (float, float, float)
+        :func:`foil_group_dampers` (or :func:`actuator_group_dampers`) of the foils.
+    g : float
+        Gravity [m/s²].
+
+    Returns
+    -------
+    ndarray, complex, shape (n, 2)
+        ``[F3, F5]`` as in :func:`passive_foil_excitation`.
+    """
     n = np.atleast_1d(omega).size
-    return _group_sum([foil_wave_excitation(omega, b, x, z, g) for b, x, z in foil_group_dampers(speed, layout, rho)
-                       if b], (n, 2), complex)
+    return _group_sum([foil_wave_excitation(omega, b, x, z, g) for b, x, z in dampers if b], (n, 2), complex)

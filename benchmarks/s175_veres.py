@@ -26,7 +26,7 @@ import numpy as np
 from ridecontrol.hydro.forward_speed import stf_radiation
 from ridecontrol.hydro.mss_import import (FSD_HEAVE, FSD_PITCH, MssHeavePitch, find_in_ancestors, heave_pitch_from_mss,
                                           radiation_at_encounter, rao_errors, read_mss_vessel, stf_coupling_errors)
-from ridecontrol.model.statespace import motion_impedance
+from ridecontrol.model.coefficients import motion_impedance
 from ridecontrol.vessel.vessel import Vessel, load_vessel
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -15,7 +15,8 @@ from ridecontrol.robust.freqresp import freqresp
 from ridecontrol.robust.weights import DisturbanceBand, actuator_authority, design_weights
 from ridecontrol.uncertainty import parameter_box, uncertain_plant
 from ridecontrol.model.dofs import CONTROL_INPUTS, MOTIONS
-from ridecontrol.model.statespace import HeavePitchCoefficients, vessel_statespace
+from ridecontrol.model.coefficients import HeavePitchCoefficients
+from ridecontrol.model.statespace import vessel_statespace
 
 
 def wpc_like_coefficients() -> HeavePitchCoefficients:

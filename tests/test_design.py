@@ -20,7 +20,8 @@ from ridecontrol.robust.interconnect import closed_loop, closed_loop_rms, vertex
 from ridecontrol.robust.weights import (DisturbanceBand, actuator_authority, band_pass, design_weights,
                                         disturbance_band, helmbold_lift_slope, inscribed_force_moment_box)
 from ridecontrol.uncertainty import parameter_box, uncertain_plant
-from ridecontrol.model.statespace import HeavePitchCoefficients, vessel_statespace
+from ridecontrol.model.coefficients import HeavePitchCoefficients
+from ridecontrol.model.statespace import vessel_statespace
 
 MASS = 740e3
 LWL = 85.66

@@ -224,7 +224,7 @@ def test_static_gain_check_reads_k0_against_stiffness() -> None:
     """K(0) of a first-order controller is D − C A⁻¹ B; the check divides its diagonal by C33/C55
     (exact to 1e-12) and passes only if both |fractions| < 10 %."""
     from ridecontrol.robust.design import static_gain_check
-    from ridecontrol.model.statespace import HeavePitchCoefficients
+    from ridecontrol.model.coefficients import HeavePitchCoefficients
 
     coeffs = HeavePitchCoefficients(mass_matrix=np.eye(2), added_mass=np.zeros((2, 2)), damping=np.eye(2),
                                     stiffness=np.diag([1.0e6, 1.0e8]), encounter_omega=1.0, speed=10.0)

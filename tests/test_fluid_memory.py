@@ -10,7 +10,7 @@ from ridecontrol.simulation.scenario import memory_plant
 from ridecontrol.vessel.appendages import foil_damping_matrix, foil_heave_damping, foil_wave_excitation
 from ridecontrol.vessel.radiation import (COUPLINGS, cached_fit_radiation, fit_coupling, passivity_margin,
                                           relative_errors)
-from ridecontrol.model.statespace import motion_impedance
+from ridecontrol.model.coefficients import motion_impedance
 
 
 @pytest.fixture(scope="module")

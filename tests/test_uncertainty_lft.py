@@ -7,7 +7,7 @@ import pytest
 
 from ridecontrol.errors import InputError
 from ridecontrol.uncertainty import COEFFICIENT_NAMES, parameter_box, uncertain_plant
-from ridecontrol.model.statespace import HeavePitchCoefficients, frequency_response, state_space_matrices
+from ridecontrol.model.coefficients import HeavePitchCoefficients, frequency_response, state_space_matrices
 
 
 def random_coefficients(seed: int) -> HeavePitchCoefficients:

@@ -5,8 +5,8 @@ import pytest
 
 from ridecontrol.errors import DataFileError, InputError
 from ridecontrol.hydro.dataset import validate_hydro_dataset
-from ridecontrol.model.statespace import (HeavePitchCoefficients, frequency_response, coupled_natural_frequencies,
-                                           state_space_matrices)
+from ridecontrol.model.coefficients import (HeavePitchCoefficients, frequency_response, coupled_natural_frequencies,
+                                            state_space_matrices)
 from ridecontrol.vessel.checks import check_vessel_data, foil_damping_by_speed
 from ridecontrol.vessel.vessel import Vessel
 

@@ -27,7 +27,8 @@ from scipy.optimize import OptimizeResult, minimize
 from ..controller import LinearController
 from ..errors import InputError
 from ..model.dofs import CONTROL_INPUTS, MOTIONS
-from ..model.statespace import HeavePitchCoefficients, vessel_statespace
+from ..model.coefficients import HeavePitchCoefficients
+from ..model.statespace import vessel_statespace
 from ..robust.design import DesignCase, GeneralisedPlant, design_frequency_grid
 from ..robust.freqresp import freqresp
 from ..robust.interconnect import closed_loop_matrix, closed_loop_rms, spectral_abscissa

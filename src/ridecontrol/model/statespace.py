@@ -1,8 +1,9 @@
 """The constant-coefficient vessel (paper eq. 5) as a python-control ``StateSpace`` with named signals.
 
 This is the one module of :mod:`ridecontrol.model` that loads python-control. The
-coefficient container and its matrices live in :mod:`ridecontrol.model.coefficients`
-and are importable from here as well.
+coefficient container and its matrices live in :mod:`ridecontrol.model.coefficients`:
+import them from there (one import path, and no python-control for code that only
+needs the coefficients).
 """
 
 from __future__ import annotations
@@ -10,12 +11,10 @@ from __future__ import annotations
 import control
 import numpy as np
 
-from .coefficients import (HeavePitchCoefficients, coupled_natural_frequencies, frequency_response, motion_impedance,
-                           state_space_matrices)
-from .dofs import CONTROL_INPUTS, DOFS, MOTIONS, STATE_NAMES, WAVE_INPUTS
+from .coefficients import HeavePitchCoefficients, state_space_matrices
+from .dofs import CONTROL_INPUTS, MOTIONS, STATE_NAMES, WAVE_INPUTS
 
-__all__ = ["DOFS", "STATE_NAMES", "HeavePitchCoefficients", "state_space_matrices", "vessel_statespace",
-           "frequency_response", "motion_impedance", "coupled_natural_frequencies"]
+__all__ = ["vessel_statespace"]
 
 
 def vessel_statespace(coeffs: HeavePitchCoefficients) -> control.StateSpace:

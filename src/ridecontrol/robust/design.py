@@ -40,7 +40,8 @@ from ..constants import GRAVITY, RHO_SEAWATER
 from ..controller import LinearController
 from ..errors import UnstableSystemError, require_range
 from ..model.dofs import CONTROL_INPUTS, MOTIONS
-from ..model.statespace import HeavePitchCoefficients, vessel_statespace
+from ..model.coefficients import HeavePitchCoefficients
+from ..model.statespace import vessel_statespace
 from ..uncertainty.lft import COEFFICIENT_NAMES, N_DELTA, ParameterBox, UncertainPlant, parameter_box, uncertain_plant
 from ..vessel.vessel import Vessel
 from ..waves import SeaState, encounter_frequency, encounter_jacobian, encounter_peak_frequency, make_spectrum

@@ -15,7 +15,8 @@ import numpy as np
 
 from ..errors import InputError, UnstableSystemError
 from ..model.dofs import CONTROL_INPUTS, MOTIONS, WAVE_INPUTS
-from ..model.statespace import HeavePitchCoefficients, vessel_statespace
+from ..model.coefficients import HeavePitchCoefficients
+from ..model.statespace import vessel_statespace
 from ..uncertainty.lft import UncertainPlant
 from .freqresp import freqresp
 

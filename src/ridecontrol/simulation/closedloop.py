@@ -30,7 +30,7 @@ from ..actuators.servo import Servo, scalar_servo_step
 from ..allocation.base import Allocator
 from ..controller import LinearController
 from ..errors import InputError, UnstableSystemError
-from ..model.statespace import HeavePitchCoefficients
+from ..model.coefficients import HeavePitchCoefficients
 from ..progress import log_progress, progress_stride
 from ..robust.interconnect import closed_loop_matrix
 from ..vessel.vessel import Vessel

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.statespace import HeavePitchCoefficients
+from ..model.coefficients import HeavePitchCoefficients
 from ..vessel.vessel import Vessel
 from ..waves.encounter import encounter_frequency
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import xarray as xr
 
-from ..model.statespace import HeavePitchCoefficients
+from ..model.coefficients import HeavePitchCoefficients
 from ..vessel.vessel import Vessel
 from .plant import LinearPlant
 from .response import wave_response

@@ -19,7 +19,7 @@ from scipy.linalg import expm
 from scipy.signal import lfilter
 
 from ..model.dofs import MOTIONS, STATE_NAMES
-from ..model.statespace import HeavePitchCoefficients, state_space_matrices
+from ..model.coefficients import HeavePitchCoefficients, state_space_matrices
 from ..vessel.radiation import RadiationModel
 
 PLANT_KINDS: tuple[str, ...] = ("memory", "constant")

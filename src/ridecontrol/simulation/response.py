@@ -13,7 +13,7 @@ import numpy as np
 import xarray as xr
 
 from ..errors import InputError
-from ..model.statespace import HeavePitchCoefficients
+from ..model.coefficients import HeavePitchCoefficients
 from ..vessel.vessel import Vessel
 from .plant import LinearPlant, first_order_hold, propagate_linear
 from .results import motion_dataset

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import xarray as xr
 
-from ..model.statespace import HeavePitchCoefficients
+from ..model.coefficients import HeavePitchCoefficients
 from ..scaling import FROUDE_POWER
 from ..vessel.vessel import Vessel
 from .quantities import quantities_of

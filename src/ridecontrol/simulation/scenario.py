@@ -12,7 +12,7 @@ import numpy as np
 
 from ..errors import InputError, require_range
 from .plant import PLANT_KINDS, LinearPlant
-from ..model.statespace import HeavePitchCoefficients
+from ..model.coefficients import HeavePitchCoefficients
 from ..vessel.vessel import Vessel
 from ..waves.encounter import encounter_peak_frequency
 from ..waves.realisation import WaveComponents, random_phase_components, synthesise

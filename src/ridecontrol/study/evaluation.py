@@ -17,7 +17,7 @@ from ..actuators.servo import Servo
 from ..allocation import ExactAllocator, GeneticPatternAllocator, PseudoInverseAllocator
 from ..controller import LinearController
 from ..metrics.summary import BASE_QUANTITIES, motion_statistics
-from ..model.statespace import HeavePitchCoefficients
+from ..model.coefficients import HeavePitchCoefficients
 from ..simulation.closedloop import ClosedLoopRun, LoopSettings, limits_of_record, simulate_closed_loop
 from ..simulation.quantities import quantities_of
 from ..simulation.results import MOTION_VARIABLES

@@ -30,7 +30,7 @@ from ridecontrol.waves import nato_sea_state  # noqa: E402
 def main() -> None:
     """Print the nominal γ of each objective, padded and not."""
     vessel, sea = load_vessel("wpc86"), nato_sea_state(5)
-    case = design_case(vessel, 41 * KNOT, sea.hs, sea.tp, sea_state_number=5)
+    case = design_case(vessel.at(41 * KNOT), sea.hs, sea.tp, sea_state_number=5)
     for objective in OBJECTIVES:
         P = weighted_generalised_plant(case, objective=objective, x_point=float(vessel.x_bow),
                                        performance_scale=1.0).nominal

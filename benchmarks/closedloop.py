@@ -46,7 +46,8 @@ def main() -> None:
     print(f"{'allocator':10s} {'wall s':>8s} {'alloc s':>8s} {'per call':>10s} {'energy kJ':>10s} "
           f"{'RMS heave m':>12s} {'RMS pitch deg':>14s}  target")
     for name in names:
-        run = run_controller(vessel, scenario, mu, AllocatorChoice(ALLOCATORS[name]), plant=args.plant)
+        run = run_controller(vessel.at(scenario.speed), scenario, mu, AllocatorChoice(ALLOCATORS[name]),
+                             plant=args.plant)
         s = summarise(run.dataset, 30.0)
         calls = run.dataset.attrs["allocation_calls"]
         per_call = run.allocation_seconds / calls

@@ -47,7 +47,7 @@ from ridecontrol.waves import nato_sea_state  # noqa: E402
 
 def _case():
     sea = nato_sea_state(5)
-    return design_case(load_vessel("wpc86"), knots_to_ms(41.0), sea.hs, sea.tp, sea_state_number=5)
+    return design_case(load_vessel("wpc86").at(knots_to_ms(41.0)), sea.hs, sea.tp, sea_state_number=5)
 
 
 def _design(case, uncertainty: float, real: str, static_floor: float):

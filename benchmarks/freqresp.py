@@ -77,7 +77,7 @@ def best_time(evaluate: Callable[[control.StateSpace, np.ndarray], np.ndarray], 
 def cases() -> list[tuple[str, control.StateSpace, np.ndarray]]:
     """The systems and grids timed (module docstring)."""
     sea = nato_sea_state(5)
-    case = design_case(load_vessel("wpc86"), knots_to_ms(41.0), sea.hs, sea.tp, sea_state_number=5)
+    case = design_case(load_vessel("wpc86").at(knots_to_ms(41.0)), sea.hs, sea.tp, sea_state_number=5)
     gp = weighted_generalised_plant(case)
     grid = design_frequency_grid(case.coefficients, case.band)
     N = closed_loop(gp.P, hinf_synthesis(gp.P, 2, 2).K, 2, 2)

@@ -46,11 +46,11 @@ def worst_pole(plant: LinearPlant, system) -> float:
 
 def vertex_plants(vessel, speed: float, n_vertices: int):
     """Memory plants at the first ``n_vertices`` vertices of the ±20 % box (scales of the hull data)."""
-    nominal = design_coefficients(vessel, Scenario(nato_sea_state(5), speed))
+    nominal = design_coefficients(vessel.at(speed), Scenario(nato_sea_state(5), speed))
     box = parameter_box(nominal, 0.2)
     for delta in box.vertices()[:n_vertices]:
         true = box.coefficients(delta)
-        yield memory_plant(vessel, speed, true.added_mass / nominal.added_mass, true.damping / nominal.damping)
+        yield memory_plant(vessel.at(speed), true.added_mass / nominal.added_mass, true.damping / nominal.damping)
 
 
 def main() -> None:
@@ -61,7 +61,7 @@ def main() -> None:
     logging.basicConfig(level=logging.INFO, format="%(message)s")  # the design cache's messages
     vessel = load_vessel("wpc86")
     speeds = [float(u) for u in vessel.hydro["forward_speed"].values if u > 0]
-    nominal_plants = {u: memory_plant(vessel, u) for u in speeds}
+    nominal_plants = {u: memory_plant(vessel.at(u)) for u in speeds}
     print(f"{'controller':28s} " + " ".join(f"{u:>8.2f}" for u in speeds) + f" {'vertices':>9s} {'worst':>9s}")
     for kn in (28.14, 41.0):
         speed = kn * KNOT
@@ -79,11 +79,11 @@ def main() -> None:
                   + f" {n_stable:4d}/{len(vertices):<4d} {max(vertices):9.4f}")
         print(f"  ({len(plants)} vertex plants refitted in {fit_seconds:.1f} s)")
     print("μ designed on the paper's literal constant-coefficient LFT (no static-stiffness split), 41 kn:")
-    case = design_case(vessel, 41.0 * KNOT, 3.25, 9.7, sea_state_number=5, static_stiffness=False)
+    case = design_case(vessel.at(41.0 * KNOT), 3.25, 9.7, sea_state_number=5, static_stiffness=False)
     paper = design_mu_controller(case, name="paper-lft-mu").controller.system
     print(f"  largest closed-loop pole on the constant plant it was designed on: "
           f"{worst_pole(LinearPlant.from_coefficients(case.coefficients), paper):+.4f} 1/s; on the memory plant: "
-          f"{worst_pole(memory_plant(vessel, 41.0 * KNOT), paper):+.4f} 1/s")
+          f"{worst_pole(memory_plant(vessel.at(41.0 * KNOT)), paper):+.4f} 1/s")
 
 
 if __name__ == "__main__":

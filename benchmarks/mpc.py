@@ -43,7 +43,7 @@ def main() -> None:
     settings = LoopSettings(heave_noise=0.01 if args.noise else 0.0,
                             pitch_noise=math.radians(0.05) if args.noise else 0.0, noise_seed=args.seed)
     mpc = design_mpc(vessel, speed, sea, dt=scenario.dt, loop=settings)
-    run = run_controller(vessel, scenario, mpc, AllocatorChoice(ALLOCATORS["exact"]), settings)
+    run = run_controller(vessel.at(scenario.speed), scenario, mpc, AllocatorChoice(ALLOCATORS["exact"]), settings)
     wall = np.array(mpc.solve_seconds) * 1e3
     cpu = np.array(mpc.solve_cpu_seconds) * 1e3
     summary = summarise(run.dataset, 30.0)

@@ -48,17 +48,18 @@ def main() -> None:
     vessel = load_vessel(args.vessel)
     scenario = Scenario(nato_sea_state(5), speed=21.093 if vessel.speed_range[1] >= 21.093 else vessel.speed_range[1],
                         duration=3600.0, seed=1, dt=0.01)
-    coeffs = design_coefficients(vessel, scenario)
-    t_waves = best_time(lambda: wave_forcing(vessel, scenario), args.repeat)
-    simulate_open_loop(vessel, scenario, coeffs)  # fills the radiation-fit cache
+    coeffs = design_coefficients(vessel.at(scenario.speed), scenario)
+    t_waves = best_time(lambda: wave_forcing(vessel.at(scenario.speed), scenario), args.repeat)
+    simulate_open_loop(vessel.at(scenario.speed), scenario, coeffs)  # fills the radiation-fit cache
     print(f"vessel {vessel.name}, SSN 5, {scenario.speed:.3f} m/s, 3600 s at dt = 0.01 s "
           f"({scenario.n_samples} steps), best of {args.repeat}")
     print(f"  wave synthesis (elevation + force): {t_waves:7.3f} s")
     for plant, target in (("memory", 1.0), ("constant", 5.0)):
-        t_sim = best_time(lambda: simulate_open_loop(vessel, scenario, coeffs, plant=plant), args.repeat)
+        t_sim = best_time(lambda: simulate_open_loop(vessel.at(scenario.speed), scenario, coeffs, plant=plant),
+                          args.repeat)
         print(f"  simulate_open_loop, {plant:8s} plant: {t_sim:7.3f} s   target <= {target:g} s: "
               f"{'PASS' if t_sim <= target else 'FAIL'}")
-    result = simulate_open_loop(vessel, scenario, coeffs)
+    result = simulate_open_loop(vessel.at(scenario.speed), scenario, coeffs)
     t_stats = best_time(lambda: motion_statistics(result), args.repeat)
     print(f"  motion statistics + MSI:            {t_stats:7.3f} s")
     print_accuracy(vessel)
@@ -73,10 +74,11 @@ def print_accuracy(vessel) -> None:
             for speed in (14.475, 21.093):
                 sea = nato_sea_state(number)
                 scenario = Scenario(sea, speed, duration=3600.0, seed=11, dt=0.01)
-                coeffs = design_coefficients(vessel, scenario)
-                ds = simulate_open_loop(vessel, scenario, coeffs, plant=plant)
+                coeffs = design_coefficients(vessel.at(scenario.speed), scenario)
+                ds = simulate_open_loop(vessel.at(scenario.speed), scenario, coeffs, plant=plant)
                 stats = motion_statistics(ds)
-                pred = predicted_rms(vessel, scenario.wave_spectrum(), speed, coeffs if plant == "constant" else None)
+                pred = predicted_rms(vessel.at(speed), scenario.wave_spectrum(),
+                                     coeffs if plant == "constant" else None)
                 got = {q: float(stats["value"].sel(quantity=q, statistic="rms"))
                        for q in ("heave", "pitch", "vertical_acceleration_bow")}
                 err = {q: 100 * (got[q] / pred[q] - 1) for q in got}
@@ -88,7 +90,7 @@ def print_accuracy(vessel) -> None:
                       f"Hs {hs:.3f} m ({100 * (hs / sea.hs - 1):+.2f} %)")
     for plant, w in worst.items():
         print(f"  worst |error| {plant}: {w:.2f} % ({'PASS' if w <= 3 else 'FAIL'})")
-    pred = predicted_rms(vessel, Scenario(nato_sea_state(6), 21.093).wave_spectrum(), 21.093)
+    pred = predicted_rms(vessel.at(21.093), Scenario(nato_sea_state(6), 21.093).wave_spectrum())
     bow = pred["vertical_acceleration_bow"]
     print(f"SSN 6, 41 kn, uncontrolled RMS bow vertical acceleration (frequency-dependent): {bow:.2f} m/s² = "
           f"{bow / 9.81:.3f} g (target < 0.7 g: {'PASS' if bow < 0.7 * 9.81 else 'FAIL'})")

@@ -49,9 +49,9 @@ def print_fits(vessel) -> float:
           f"{'passive':>8s} {'A_inf':>10s} {'B_inf':>10s} {'c':>10s} {'K L2 % (band)':>14s}")
     worst = 0.0
     for speed in vessel.hydro["forward_speed"].values:
-        we, added, damping = vessel.radiation_data(float(speed))
+        we, added, damping = vessel.at(float(speed)).radiation_data()
         t0 = time.perf_counter()
-        model = vessel.radiation_model(float(speed))
+        model = vessel.at(float(speed)).radiation_model
         for (k, j), fit in zip(COUPLINGS, model.fits):
             err_a, err_b = relative_errors(fit, we, added[:, k, j], damping[:, k, j])
             worst = max(worst, err_a, err_b)
@@ -73,7 +73,7 @@ def print_modes(vessel) -> float:
     print("modes of the uncontrolled fluid-memory plant: |λ| rad/s / ζ / weight in the heave-pitch response")
     lowest = 1.0
     for speed in vessel.hydro["forward_speed"].values:
-        plant = memory_plant(vessel, float(speed))
+        plant = memory_plant(vessel.at(float(speed)))
         lam, vecs = np.linalg.eig(plant.a)
         left = np.linalg.inv(vecs)
         c = np.eye(plant.n_states)[2:4]
@@ -98,8 +98,8 @@ def plot_fits(vessel, folder: Path) -> None:
 
     folder.mkdir(parents=True, exist_ok=True)
     for speed in vessel.hydro["forward_speed"].values:
-        we, added, damping = vessel.radiation_data(float(speed))
-        model = vessel.radiation_model(float(speed))
+        we, added, damping = vessel.at(float(speed)).radiation_data()
+        model = vessel.at(float(speed)).radiation_model
         w = np.geomspace(we.min() / 3, we.max() * 3, 400)
         a_fit, b_fit = model.coefficients(w)
         fig, axes = plt.subplots(2, 4, figsize=(14, 6), sharex=True)

@@ -5,7 +5,7 @@ Prints, in one run:
 1. the evidence for the conventions the import assumes (origin of the matrices,
    encounter vs wave frequencies, the point the RAOs refer to);
 2. per stored speed, the worst heave and pitch RAO amplitude difference between
-   ridecontrol's frequency-domain RAOs (``Vessel.raos``, frequency-dependent
+   ridecontrol's frequency-domain RAOs (``VesselAtSpeed.raos``, frequency-dependent
    path, built-in ``s175`` without foil damping) and VERES's motion RAOs (head
    seas), relative to each curve's peak (tolerance 3 %);
 3. per stored speed, our STF forward-speed terms on VERES's zero-speed A, B
@@ -92,13 +92,13 @@ def print_raos(data: MssHeavePitch) -> list[tuple[float, float, float]]:
     """Section 2: ridecontrol's RAOs vs VERES's at every speed; returns (U, heave error, pitch error)."""
     base = load_vessel("s175")
     vessel = Vessel(base.name, base.hydro, include_foil_damping=False)
-    print("\n2. Heave and pitch RAOs, ridecontrol (Vessel.raos, frequency-dependent) vs VERES motionRAO, head seas")
+    print("\n2. Heave and pitch RAOs, ridecontrol (VesselAtSpeed.raos, frequency-dependent) vs VERES motionRAO, head seas")
     print("   | U [m/s] | U [kn] | heave worst [% of peak] | at w [rad/s] | pitch worst [% of peak] | at w [rad/s] "
           "| complex heave / pitch [% of peak] | local heave / pitch where amp >= 10 % of peak [%] |")
     print("   |---|---|---|---|---|---|---|---|")
     out = []
     for i, u in enumerate(data.speeds):
-        r = vessel.raos(data.motion_omega, float(u))
+        r = vessel.at(float(u)).raos(data.motion_omega)
         ours = np.stack([r["heave_rao"].values, r["pitch_rao"].values], axis=1)
         ref = data.motion[i]
         err = rao_errors(ours, ref)

@@ -15,7 +15,7 @@ from ridecontrol.vessel.vessel import Vessel
 
 @pytest.fixture(scope="module")
 def case(synthetic_hydro):
-    return design_case(Vessel("synthetic", synthetic_hydro), 21.0, 3.25, 9.7, sea_state_number=5)
+    return design_case(Vessel("synthetic", synthetic_hydro).at(21.0), 3.25, 9.7, sea_state_number=5)
 
 
 def test_rms_pd_keeps_its_budget_is_stable_and_improves_with_budget(case):

@@ -39,7 +39,7 @@ def run(vessel, actuators, controller, duration=120.0, seed=2, **settings):
     scenario = Scenario(nato_sea_state(5), SPEED, duration=duration, seed=seed, dt=0.01)
     # The analytic fixture's A(ω), B(ω) are not causal (no fluid-memory fit): the loop mechanics are tested on the
     # constant plant here, and on the wpc86 fluid-memory plant below.
-    return simulate_closed_loop(vessel, scenario, controller, ExactAllocator(actuators=actuators),
+    return simulate_closed_loop(vessel.at(scenario.speed), scenario, controller, ExactAllocator(actuators=actuators),
                                 Servo.for_actuators(actuators), settings=LoopSettings(**settings),
                                 plant="constant").dataset
 
@@ -49,7 +49,7 @@ def test_zero_gain_controller_reproduces_open_loop(vessel, actuators):
     zero = LinearController(control.ss([], [], [], np.zeros((2, 2))), "zero", "pd")
     closed = run(vessel, actuators, zero)
     scenario = Scenario(nato_sea_state(5), SPEED, duration=120.0, seed=2, dt=0.01)
-    open_ = simulate_closed_loop(vessel, scenario, None, None, None, plant="constant").dataset
+    open_ = simulate_closed_loop(vessel.at(scenario.speed), scenario, None, None, None, plant="constant").dataset
     np.testing.assert_allclose(closed["heave"], open_["heave"], rtol=0, atol=1e-12)
     np.testing.assert_allclose(closed["pitch"], open_["pitch"], rtol=0, atol=1e-14)
     assert float(np.abs(closed["achieved_force"]).max()) < 1e-6
@@ -72,7 +72,7 @@ def test_moderate_pd_reduces_motions_and_forces_follow_demand(vessel, actuators)
     # encounter period).
     ds = run(vessel, actuators, pd_controller(0.0, 1e5, 0.0, 1e7), duration=600.0)
     scenario = Scenario(nato_sea_state(5), SPEED, duration=600.0, seed=2, dt=0.01)
-    open_ = simulate_closed_loop(vessel, scenario, None, None, None, plant="constant").dataset
+    open_ = simulate_closed_loop(vessel.at(scenario.speed), scenario, None, None, None, plant="constant").dataset
     assert float(ds["pitch"].std()) < float(open_["pitch"].std())
     assert float(ds["heave"].std()) < float(open_["heave"].std())
     assert np.corrcoef(ds["demanded_moment"], ds["achieved_moment"])[0, 1] > 0.9
@@ -127,8 +127,9 @@ def test_zero_gain_controller_reproduces_open_loop_on_the_memory_plant():
     act = ActuatorSet.default(speed=21.093, layout=wpc.actuator_layout)
     zero = LinearController(control.ss([], [], [], np.zeros((2, 2))), "zero", "pd")
     scenario = Scenario(nato_sea_state(5), 21.093, duration=60.0, seed=2, dt=0.01)
-    closed = simulate_closed_loop(wpc, scenario, zero, ExactAllocator(actuators=act), Servo.for_actuators(act)).dataset
-    open_ = simulate_closed_loop(wpc, scenario, None, None, None).dataset
+    closed = simulate_closed_loop(wpc.at(scenario.speed), scenario, zero, ExactAllocator(actuators=act),
+                                  Servo.for_actuators(act)).dataset
+    open_ = simulate_closed_loop(wpc.at(scenario.speed), scenario, None, None, None).dataset
     assert closed.attrs["plant"] == "memory"
     np.testing.assert_allclose(closed["heave"], open_["heave"], rtol=0, atol=1e-12)
     np.testing.assert_allclose(closed["pitch"], open_["pitch"], rtol=0, atol=1e-14)
@@ -150,4 +151,5 @@ def test_record_carries_the_limits_it_was_flown_against(vessel):
     assert summarise(ds)["limit_violation"] == 0.0
     assert summarise(ds, actuators=ActuatorSet.default(speed=SPEED))["limit_violation"] > np.radians(0.1) * 0.01
     scenario = Scenario(nato_sea_state(5), SPEED, duration=60.0, seed=2, dt=0.01)
-    assert limits_of_record(simulate_closed_loop(vessel, scenario, None, None, None, plant="constant").dataset) is None
+    open_ = simulate_closed_loop(vessel.at(scenario.speed), scenario, None, None, None, plant="constant")
+    assert limits_of_record(open_.dataset) is None

@@ -322,7 +322,7 @@ def test_wpc86_design_robust_stability_and_vertices() -> None:
     from ridecontrol.robust.design import design_case
 
     vessel = ridecontrol.load_vessel("wpc86")
-    case = design_case(vessel, 21.09, 3.25, 9.7, sea_state_number=5)
+    case = design_case(vessel.at(21.09), 3.25, 9.7, sea_state_number=5)
     res = design_mu_controller(case, uncertainty=0.2)
     peaks = res.peaks()
     assert peaks["rs_lower"] <= peaks["rs_upper"] * (1 + 1e-9) < 1.0

@@ -33,12 +33,12 @@ def _plant_response(plant, encounter_omega):
 def test_cummins_model_at_a_frequency_equals_frequency_domain_model_with_its_a_and_b(vessel, speed):
     # Identity: the state-space Cummins plant at ω_e has the response [−ω²(M + A(ω)) − iωB(ω) + C]⁻¹ with A(ω), B(ω)
     # those of its radiation system (A∞ − c/ω² + Im K/ω, B∞ + Re K), to rounding (1e-8 relative).
-    plant = memory_plant(vessel, speed)
-    radiation = vessel.radiation_model(speed)
+    plant = memory_plant(vessel.at(speed))
+    radiation = vessel.at(speed).radiation_model
     we = np.array([0.3, 0.8, 1.7, 4.0])
     a, b = radiation.coefficients(we)
-    z = motion_impedance(we, vessel.mass_matrix + a, b + vessel.appendage_damping(speed),
-                         vessel.stiffness + vessel.appendage_stiffness(speed))
+    z = motion_impedance(we, vessel.mass_matrix + a, b + vessel.at(speed).appendage_damping,
+                         vessel.stiffness + vessel.at(speed).appendage_stiffness)
     expected = np.linalg.inv(z)
     np.testing.assert_allclose(_plant_response(plant, we), expected, rtol=1e-8, atol=1e-8 * np.abs(expected).max())
 
@@ -48,9 +48,10 @@ def test_cummins_model_reproduces_the_data_response(vessel, speed):
     # With the data's A(ω_e), B(ω_e) the frequency-domain model differs from the plant only by the fit error:
     # max |ΔH| ≤ 3 % of max |H| over the data band.
     omega = np.linspace(*vessel.omega_range, 60)
-    we = vessel.radiation_data(speed, omega)[0]
-    data = vessel._frequency_dependent_response(omega, speed)
-    got = _plant_response(memory_plant(vessel, speed), we)
+    at_speed = vessel.at(speed)
+    we = at_speed.radiation_data(omega)[0]
+    data = at_speed._frequency_dependent_response(omega)
+    got = _plant_response(memory_plant(at_speed), we)
     assert np.max(np.abs(got - data)) <= 0.03 * np.max(np.abs(data))
 
 
@@ -58,8 +59,8 @@ def test_every_coupling_fit_within_3_percent_stable_and_diagonals_passive(vessel
     # Issue 9 acceptance: every coupling at every speed within 3 % of its peak for A and for B, all poles in the
     # open left half plane with damping ratio ≥ 0.05, B_fit(ω) ≥ 0 over three decades either side of the data on 33 and 55.
     for speed in vessel.hydro["forward_speed"].values:
-        we, added, damping = vessel.radiation_data(float(speed))
-        model = vessel.radiation_model(float(speed))
+        we, added, damping = vessel.at(float(speed)).radiation_data()
+        model = vessel.at(float(speed)).radiation_model
         for (k, j), fit in zip(COUPLINGS, model.fits):
             err_a, err_b = relative_errors(fit, we, added[:, k, j], damping[:, k, j])
             assert max(err_a, err_b) <= 0.03, (speed, k, j)
@@ -87,7 +88,7 @@ def test_vector_fit_recovers_a_known_rational_system():
 def test_retardation_function_is_the_cosine_transform_of_the_fitted_damping(vessel):
     # K(t) = (2/π) ∫ (B(ω) − B∞) cos ωt dω for a causal, stable memory part (the fit's own B, integrated to
     # 100 rad/s where it has decayed like 1/ω²): relative L2 error over 0–20 s below 2 %.
-    fit = vessel.radiation_model(21.093).fit_of(0, 0)
+    fit = vessel.at(21.093).radiation_model.fit_of(0, 0)
     t = np.linspace(0.0, 20.0, 81)
     w = np.linspace(1e-4, 100.0, 100001)
     b = fit.coefficients(w)[1] - fit.damping_inf
@@ -98,7 +99,7 @@ def test_retardation_function_is_the_cosine_transform_of_the_fitted_damping(vess
 
 def test_radiation_fit_cache_is_keyed_on_the_data(vessel, tmp_path):
     # The second call reads the file of the first (equal fits); changed data give another key (another file).
-    we, a, b = vessel.radiation_data(21.093)
+    we, a, b = vessel.at(21.093).radiation_data()
     first = cached_fit_radiation(we, a, b, 21.093, directory=tmp_path)
     files = sorted(tmp_path.iterdir())
     again = cached_fit_radiation(we, a, b, 21.093, directory=tmp_path)
@@ -113,7 +114,7 @@ def test_radiation_fit_cache_is_keyed_on_the_data(vessel, tmp_path):
 def test_uncontrolled_memory_plant_is_stable_at_every_speed(vessel):
     # Every stored speed: all eigenvalues of the uncontrolled fluid-memory plant in the open left half plane.
     for speed in vessel.hydro["forward_speed"].values:
-        assert memory_plant(vessel, float(speed)).is_stable(), speed
+        assert memory_plant(vessel.at(float(speed))).is_stable(), speed
 
 
 def test_foil_in_still_water_at_zero_pitch_gives_the_old_damping(vessel):
@@ -125,10 +126,11 @@ def test_foil_in_still_water_at_zero_pitch_gives_the_old_damping(vessel):
 
     act = ActuatorSet.default(speed=speed, layout=vessel.actuator_layout, rho=vessel.rho)
     b = foil_heave_damping(speed, act.tfoil.count, act.tfoil.area, act.tfoil.lift.slope(0.0), vessel.rho)
-    force = -vessel.appendage_damping(speed) @ [heave_velocity, 0.0] - vessel.appendage_stiffness(speed) @ [0.0, 0.0]
+    at_speed = vessel.at(speed)
+    force = -at_speed.appendage_damping @ [heave_velocity, 0.0] - at_speed.appendage_stiffness @ [0.0, 0.0]
     x_t = vessel.actuator_layout.tfoil_x
     np.testing.assert_allclose(force, [-b * heave_velocity, x_t * b * heave_velocity], rtol=1e-12)
-    np.testing.assert_allclose(vessel.appendage_damping(speed), foil_damping_matrix(b, x_t), rtol=1e-12)
+    np.testing.assert_allclose(vessel.at(speed).appendage_damping, foil_damping_matrix(b, x_t), rtol=1e-12)
 
 
 def test_orbital_lift_of_a_foil_held_still_in_a_long_wave_follows_the_upward_velocity():
@@ -151,12 +153,12 @@ def test_orbital_lift_of_a_foil_held_still_in_a_long_wave_follows_the_upward_vel
 
 
 def test_foil_wave_force_is_part_of_the_vessel_excitation(vessel):
-    # Vessel.excitation = hull data + foil orbital lift; without foils it is the hull data alone (exact).
+    # VesselAtSpeed.excitation = hull data + foil orbital lift; without foils it is the hull data alone (exact).
     omega = np.array([0.4, 0.8, 1.6])
     bare = replace(vessel, include_foil_damping=False)
-    np.testing.assert_allclose(vessel.excitation(omega, 21.093) - bare.excitation(omega, 21.093),
-                               vessel.appendage_excitation(omega, 21.093), rtol=1e-12)
-    assert np.all(np.abs(vessel.appendage_excitation(omega, 21.093)[:, 0]) > 0)
+    np.testing.assert_allclose(vessel.at(21.093).excitation(omega) - bare.at(21.093).excitation(omega),
+                               vessel.at(21.093).appendage_excitation(omega), rtol=1e-12)
+    assert np.all(np.abs(vessel.at(21.093).appendage_excitation(omega)[:, 0]) > 0)
 
 
 @pytest.mark.parametrize("plant", ["memory", "constant"])
@@ -182,9 +184,9 @@ def test_cli_plant_option_flies_the_chosen_plant(tmp_path, plant):
         heave = float(ds["heave"].std())
     vessel = load_vessel("wpc86")
     scenario = Scenario(nato_sea_state(6), 41 * 0.5144444444444445)
-    coeffs = design_coefficients(vessel, scenario)
-    memory = predicted_rms(vessel, scenario.wave_spectrum(), scenario.speed)["heave"]
-    constant = predicted_rms(vessel, scenario.wave_spectrum(), scenario.speed, coeffs)["heave"]
+    coeffs = design_coefficients(vessel.at(scenario.speed), scenario)
+    memory = predicted_rms(vessel.at(scenario.speed), scenario.wave_spectrum())["heave"]
+    constant = predicted_rms(vessel.at(scenario.speed), scenario.wave_spectrum(), coeffs)["heave"]
     mine, other = (memory, constant) if plant == "memory" else (constant, memory)
     assert heave == pytest.approx(mine, rel=0.05)
     assert abs(heave / other - 1) > 0.05
@@ -194,9 +196,9 @@ def test_speed_between_stored_speeds_is_fitted_within_3_percent(vessel, recwarn)
     # Between stored speeds the coefficients are blended at fixed encounter frequency, which keeps them causal:
     # the fit reproduces the blend within 3 % of each peak, is stable, and raises no fit warning.
     for speed in (5.0, 20.0):
-        we, added, damping = vessel.radiation_data(speed, within_data=True)
-        model = vessel.radiation_model(speed)
+        we, added, damping = vessel.at(speed).radiation_data(within_data=True)
+        model = vessel.at(speed).radiation_model
         for (k, j), fit in zip(COUPLINGS, model.fits):
             assert max(relative_errors(fit, we, added[:, k, j], damping[:, k, j])) <= 0.03, (speed, k, j)
-        assert memory_plant(vessel, speed).is_stable()
+        assert memory_plant(vessel.at(speed)).is_stable()
     assert not [w for w in recwarn if issubclass(w.category, RuntimeWarning)]

@@ -45,7 +45,7 @@ def test_capytaine_datasets_become_a_vessel(capytaine_results):
     np.testing.assert_allclose(ds["encounter_omega"].sel(forward_speed=1.0),
                                np.ravel(src["encounter_omega"].values), rtol=1e-12)
     vessel = Vessel("box", ds, include_foil_damping=False)
-    assert vessel.coefficients(0.5, 1.0).added_mass.shape == (2, 2)
+    assert vessel.at(0.5).coefficients(1.0).added_mass.shape == (2, 2)
 
 
 def test_missing_head_seas_is_refused(capytaine_results):

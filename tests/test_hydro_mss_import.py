@@ -186,12 +186,12 @@ def test_s175_vessel_file_must_describe_the_imported_ship(tmp_path, old, new, fi
 
 @needs_data
 def test_s175_raos_reproduce_veres_motion_raos(s175):
-    # Vessel.raos (frequency-dependent path, no foil damping: VERES has no foils) vs VERES's head-sea motion RAOs:
+    # VesselAtSpeed.raos (frequency-dependent path, no foil damping: VERES has no foils) vs VERES's head-sea motion RAOs:
     # heave and pitch amplitude within 3 % of each curve's peak at every stored speed.
     base = load_vessel("s175")
     vessel = Vessel(base.name, base.hydro, include_foil_damping=False)
     for i, u in enumerate(s175.speeds):
-        r = vessel.raos(s175.motion_omega, float(u))
+        r = vessel.at(float(u)).raos(s175.motion_omega)
         ours = np.stack([r["heave_rao"].values, r["pitch_rao"].values], axis=1)
         err = rao_errors(ours, s175.motion[i])
         assert np.all(err <= RAO_TOLERANCE), f"U = {u} m/s: heave {err[0]:.4f}, pitch {err[1]:.4f} of peak"
@@ -231,7 +231,7 @@ def test_s175_long_wave_limits_in_our_axes():
     # up-slope of a wave travelling towards −x: X5/(ka) = +i within 5 % and 0.05 rad.
     vessel = Vessel("s175", load_vessel("s175").hydro, include_foil_damping=False)
     w = vessel.omega_range[0]
-    r = vessel.raos([w], 0.0)
+    r = vessel.at(0.0).raos([w])
     x3 = complex(r["heave_rao"].values[0])
     x5 = complex(r["pitch_rao"].values[0]) / (w**2 / vessel.g)
     assert abs(abs(x3) - 1.0) < 0.01 and abs(np.angle(x3)) < 0.01

@@ -34,13 +34,13 @@ def scenario():
 
 
 def _pieces(vessel, scenario, plant=None):
-    plant = plant if plant is not None else flown_plant(vessel, scenario)
+    plant = plant if plant is not None else flown_plant(vessel.at(scenario.speed), scenario)
     actuators = ActuatorSet.default(speed=scenario.speed, layout=vessel.actuator_layout, rho=vessel.rho)
     loop = LoopSettings()
     model = actuation_model(plant, actuators, dt=scenario.dt, steps=loop.steps_per_control(scenario.dt),
                             time_constant=Servo.for_actuators(actuators).time_constant, rest=loop.rest_angles,
                             x_bow=vessel.x_bow)
-    forcing = wave_forcing(vessel, scenario)
+    forcing = wave_forcing(vessel.at(scenario.speed), scenario)
     wave = wave_outputs(plant, forcing, scenario.dt, vessel.x_bow)
     mask = (forcing.time >= 5.0).astype(float)
     reference = np.sqrt(np.mean(wave[mask > 0] ** 2, axis=0))
@@ -81,7 +81,7 @@ def test_osqp_and_clarabel_agree_on_the_limit(vessel, scenario):
 def test_limit_without_actuators_equals_the_uncontrolled_vessel(vessel, scenario):
     """With B_u = 0 the limit's outputs equal the uncontrolled ones (max difference ≤ 1e-12 of their size)
     and its objective is the uncontrolled one, 1 (normalised), to 1e-9."""
-    plant = flown_plant(vessel, scenario)
+    plant = flown_plant(vessel.at(scenario.speed), scenario)
     idle = LinearPlant(a=plant.a, b_wave=plant.b_wave, b_control=np.zeros_like(plant.b_control))
     model, wave, mask, ref = _pieces(vessel, scenario, idle)
     sol = solve_limit(model, wave, motion_objective("pitch", ref), mask, ClarabelSolver())
@@ -108,7 +108,7 @@ def test_limit_does_not_care_about_the_plant_order(vessel, scenario):
     model, wave, mask, ref = _pieces(vessel, scenario)
     goal = motion_objective("pitch", ref)
     base = solve_limit(model, wave, goal, mask, ClarabelSolver(tolerance=1e-10))
-    model2, wave2, _, _ = _pieces(vessel, scenario, _augmented(flown_plant(vessel, scenario)))
+    model2, wave2, _, _ = _pieces(vessel, scenario, _augmented(flown_plant(vessel.at(scenario.speed), scenario)))
     assert model2.n_plant == model.n_plant + 3
     big = solve_limit(model2, wave2, goal, mask, ClarabelSolver(tolerance=1e-10))
     assert big.objective == pytest.approx(base.objective, rel=1e-6)
@@ -130,8 +130,9 @@ def test_replay_through_the_simulator_matches_the_limit(vessel, scenario):
     """Replayed through the closed-loop simulator: achieved angles equal the planned ones to 1e-7 rad (the
     servo never saturates), no angle or rate limit is exceeded, and with one lift-correction pass the
     objective is within 1 % of the QP's (RMS within 0.5 %); without it, pitch within 3 %."""
-    run = clairvoyant_limit(vessel, scenario, "pitch", ClarabelSolver(), start_time=5.0)
-    linear = clairvoyant_limit(vessel, scenario, "pitch", ClarabelSolver(), start_time=5.0, lift_passes=0)
+    run = clairvoyant_limit(vessel.at(scenario.speed), scenario, "pitch", ClarabelSolver(), start_time=5.0)
+    linear = clairvoyant_limit(vessel.at(scenario.speed), scenario, "pitch", ClarabelSolver(), start_time=5.0,
+                               lift_passes=0)
     assert linear.replayed_objective == pytest.approx(linear.solution.objective, rel=0.03)
     ds = run.dataset
     for name in ("fin", "flap", "tab"):

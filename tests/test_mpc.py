@@ -36,7 +36,7 @@ def vessel():
 @pytest.fixture(scope="module")
 def case(vessel):
     sea = nato_sea_state(5)
-    return design_case(vessel, SPEED, sea.hs, sea.tp, sea_state_number=5)
+    return design_case(vessel.at(SPEED), sea.hs, sea.tp, sea_state_number=5)
 
 
 def _unit_model(vessel, plant):
@@ -171,8 +171,8 @@ def test_mpc_in_the_loop_respects_every_limit_and_reduces_pitch(vessel):
     scenario = Scenario(sea, SPEED, duration=60.0, seed=2)
     settings = LoopSettings(heave_noise=0.01, pitch_noise=np.radians(0.05), noise_seed=2)
     mpc = design_mpc(vessel, SPEED, sea)
-    run = run_controller(vessel, scenario, mpc, AllocatorChoice(ALLOCATORS["exact"]), settings)
-    none = run_controller(vessel, scenario, None, AllocatorChoice(ALLOCATORS["exact"]), settings)
+    run = run_controller(vessel.at(scenario.speed), scenario, mpc, AllocatorChoice(ALLOCATORS["exact"]), settings)
+    none = run_controller(vessel.at(scenario.speed), scenario, None, AllocatorChoice(ALLOCATORS["exact"]), settings)
     s, s0 = summarise(run.dataset, 10.0), summarise(none.dataset, 10.0)
     assert s["limit_violation"] == 0.0
     assert float(run.dataset["tab_angle"].min()) >= 0.0

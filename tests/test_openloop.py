@@ -38,9 +38,9 @@ def test_simulated_rms_matches_frequency_domain_synthetic(synthetic_hydro, numbe
     # predict (3 %).
     vessel = Vessel("synthetic", synthetic_hydro)
     scenario = Scenario(nato_sea_state(number), speed, duration=3600.0, seed=3, dt=0.05)
-    coeffs = design_coefficients(vessel, scenario)
-    stats = motion_statistics(simulate_open_loop(vessel, scenario, coeffs, plant="constant"))
-    pred = predicted_rms(vessel, scenario.wave_spectrum(), speed, coeffs)
+    coeffs = design_coefficients(vessel.at(scenario.speed), scenario)
+    stats = motion_statistics(simulate_open_loop(vessel.at(scenario.speed), scenario, coeffs, plant="constant"))
+    pred = predicted_rms(vessel.at(speed), scenario.wave_spectrum(), coeffs)
     for q in ("heave", "pitch", "heave_acceleration", "pitch_acceleration"):
         assert float(stats["value"].sel(quantity=q, statistic="rms")) == pytest.approx(pred[q], rel=0.03), q
 
@@ -51,12 +51,12 @@ def test_memory_fit_of_non_causal_data_is_reported(synthetic_hydro, tmp_path, mo
     monkeypatch.setenv("RIDECONTROL_CACHE", str(tmp_path))
     vessel = Vessel("synthetic", synthetic_hydro)
     with pytest.warns(RuntimeWarning, match="Kramers"):
-        vessel.radiation_model(10.0)
+        vessel.at(10.0).radiation_model
 
 
 def test_same_seed_identical_result(synthetic_hydro):
     vessel = Vessel("synthetic", synthetic_hydro)
     scenario = Scenario(nato_sea_state(5), 21.1, duration=300.0, seed=5, dt=0.05)
-    a = simulate_open_loop(vessel, scenario)
-    b = simulate_open_loop(vessel, scenario)
+    a = simulate_open_loop(vessel.at(scenario.speed), scenario)
+    b = simulate_open_loop(vessel.at(scenario.speed), scenario)
     assert a.identical(b)

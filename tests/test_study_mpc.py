@@ -107,7 +107,7 @@ def test_no_controller_of_the_study_beats_the_limit_on_its_objective():
     exact, loop = AllocatorChoice(ExactAllocator), LoopSettings()
     controllers = {"none": None, "pd": damper("pd", 1.0), "mu": damper("mu", 3.0),
                    "mpc": MpcDesign(name="mpc", speed=scenario.speed, sea_state=nato_sea_state(5))}
-    runs = {k: run_controller(vessel, scenario, c, exact, loop) for k, c in controllers.items()}
+    runs = {k: run_controller(vessel.at(scenario.speed), scenario, c, exact, loop) for k, c in controllers.items()}
     result = limits_for_runs(vessel, scenario, runs, ClarabelSolver(), settings=loop, start_time=5.0)
     margin = result.summary["bound_margin"].sel(run=list(controllers))
     assert float(margin.min()) >= 0.0, margin.values

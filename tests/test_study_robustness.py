@@ -119,14 +119,14 @@ def test_sample_plant_is_the_perturbed_vessel_and_limit_keys_keep_table4s(synthe
     vessel = load_vessel(synthetic_hydro_file)
     settings = _short_settings(synthetic_hydro_file)
     sc = settings.scenario
-    nominal = design_coefficients(vessel, sc)
-    plant = plant_object(*perturbed_plant(vessel, sc, "constant", 0.2, np.zeros(8)))
+    nominal = design_coefficients(vessel.at(sc.speed), sc)
+    plant = plant_object(*perturbed_plant(vessel.at(sc.speed), sc, "constant", 0.2, np.zeros(8)))
     np.testing.assert_array_equal(plant.a, LinearPlant.from_coefficients(nominal).a)
-    _, true = perturbed_plant(vessel, sc, "constant", 0.2, np.eye(8)[0])
+    _, true = perturbed_plant(vessel.at(sc.speed), sc, "constant", 0.2, np.eye(8)[0])
     assert true.added_mass[0, 0] == pytest.approx(1.2 * nominal.added_mass[0, 0], rel=1e-12)
-    memory, none = perturbed_plant(vessel, sc, "memory", 0.2, np.zeros(8))
+    memory, none = perturbed_plant(vessel.at(sc.speed), sc, "memory", 0.2, np.zeros(8))
     assert none is None
-    np.testing.assert_allclose(memory.a, memory_plant(vessel, sc.speed).a, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(memory.a, memory_plant(vessel.at(sc.speed)).a, rtol=1e-9, atol=1e-12)
     table4 = LimitWork("ssn5_41.00kn", vessel, sc, "pitch", settings.loop, 5.0, "memory")
     assert table4.inputs()["result"] == "table4-limit" and "delta" not in table4.inputs()
     keys = {cache_key(LimitWork("mc000", vessel, sc, "pitch", settings.loop, 5.0, "memory", delta=tuple(d),

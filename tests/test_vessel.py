@@ -18,7 +18,7 @@ def vessel(synthetic_hydro):
 
 def test_state_space_matches_equation_of_motion(vessel):
     # ẋ = A x + B F must reproduce A1 q̈ + B1 q̇ + C1 q = F for an arbitrary state and force (1e-12).
-    c = vessel.coefficients(21.1, 1.5)
+    c = vessel.at(21.1).coefficients(1.5)
     a, bw, bu = state_space_matrices(c)
     rng = np.random.default_rng(0)
     x, f = rng.normal(size=4), rng.normal(size=2) * 1e6
@@ -31,7 +31,7 @@ def test_state_space_matches_equation_of_motion(vessel):
 
 def test_frequency_response_is_the_state_space_transfer(vessel):
     # H(ω) = [−ω²A1 − iωB1 + C1]⁻¹ equals C (−iωI − A)⁻¹ B in the e^{−iωt} convention (1e-10).
-    c = vessel.coefficients(10.0, 1.0)
+    c = vessel.at(10.0).coefficients(1.0)
     a, bw, _ = state_space_matrices(c)
     for w in (0.3, 1.0, 2.5):
         ss = np.linalg.solve(-1j * w * np.eye(4) - a, bw)[2:]
@@ -40,7 +40,7 @@ def test_frequency_response_is_the_state_space_transfer(vessel):
 
 def test_long_wave_limits_of_raos(vessel):
     # Long waves: the ship follows the surface, heave RAO → 1 and pitch RAO/(k a) → 1 (within 5 % at ω = 0.18).
-    rao = vessel.raos(np.array([0.18]), 0.0)
+    rao = vessel.at(0.0).raos(np.array([0.18]))
     k = 0.18**2 / 9.81
     assert abs(rao["heave_rao"].values[0]) == pytest.approx(1.0, rel=0.05)
     assert abs(rao["pitch_rao"].values[0]) / k == pytest.approx(1.0, rel=0.05)
@@ -62,7 +62,7 @@ def test_perturbed_scales_only_added_mass_and_damping():
 
 def test_speed_outside_data_is_an_input_error(vessel):
     with pytest.raises(InputError, match=r"speed.*outside the allowed range \[0, 21.1\]"):
-        vessel.coefficients(30.0, 1.0)
+        vessel.at(30.0).coefficients(1.0)
 
 
 def test_positions_from_attributes(vessel):
@@ -75,7 +75,7 @@ def test_stored_speed_accepts_its_whole_encounter_range(vessel, synthetic_hydro)
     # At a stored speed the coefficients come from that speed's own grid: its lowest encounter frequency is valid
     # and the value equals the stored one (1e-12).
     low = float(synthetic_hydro["encounter_omega"].sel(forward_speed=0.0).values[0])
-    c = vessel.coefficients(0.0, low)
+    c = vessel.at(0.0).coefficients(low)
     stored = synthetic_hydro["added_mass"].sel(forward_speed=0.0).isel(omega=0)
     assert c.added_mass[0, 0] == pytest.approx(float(stored.sel(radiating_dof="Heave", influenced_dof="Heave")),
                                               rel=1e-12)
@@ -105,5 +105,5 @@ def test_foil_damping_of_the_check_is_the_vessels(synthetic_hydro, vessel):
     """The stability check adds exactly the damping the Vessel adds (zero at rest, the foils' above)."""
     damping = foil_damping_by_speed(synthetic_hydro)
     for speed, matrix in damping.items():
-        np.testing.assert_array_equal(matrix, vessel.appendage_damping(speed))
+        np.testing.assert_array_equal(matrix, vessel.at(speed).appendage_damping)
     assert not np.any(damping[0.0]) and damping[max(damping)][0, 0] > 0.0

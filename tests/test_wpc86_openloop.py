@@ -23,9 +23,9 @@ def test_one_hour_rms_within_3_percent_of_frequency_domain(vessel, number, speed
     # Issue 2: simulated RMS heave and pitch over one hour at 100 Hz within 3 % of the RAO × spectrum prediction
     # of the same constant-coefficient model (the paper's eq. 5 plant).
     scenario = Scenario(nato_sea_state(number), speed, duration=3600.0, seed=11, dt=0.01)
-    coeffs = design_coefficients(vessel, scenario)
-    stats = motion_statistics(simulate_open_loop(vessel, scenario, coeffs, plant="constant"))
-    pred = predicted_rms(vessel, scenario.wave_spectrum(), speed, coeffs)
+    coeffs = design_coefficients(vessel.at(scenario.speed), scenario)
+    stats = motion_statistics(simulate_open_loop(vessel.at(scenario.speed), scenario, coeffs, plant="constant"))
+    pred = predicted_rms(vessel.at(speed), scenario.wave_spectrum(), coeffs)
     for q in ("heave", "pitch"):
         assert float(stats["value"].sel(quantity=q, statistic="rms")) == pytest.approx(pred[q], rel=0.03), q
 
@@ -36,8 +36,8 @@ def test_memory_plant_one_hour_rms_within_3_percent_of_frequency_dependent_predi
     # Issue 9: the fluid-memory plant's one-hour RMS heave, pitch and bow vertical acceleration within 3 % of the
     # frequency-domain prediction with the data's A(ω_e), B(ω_e) and the same foil force law.
     scenario = Scenario(nato_sea_state(number), speed, duration=3600.0, seed=11, dt=0.01)
-    stats = motion_statistics(simulate_open_loop(vessel, scenario))
-    pred = predicted_rms(vessel, scenario.wave_spectrum(), speed)
+    stats = motion_statistics(simulate_open_loop(vessel.at(scenario.speed), scenario))
+    pred = predicted_rms(vessel.at(speed), scenario.wave_spectrum())
     for q in ("heave", "pitch", "vertical_acceleration_bow"):
         assert float(stats["value"].sel(quantity=q, statistic="rms")) == pytest.approx(pred[q], rel=0.03), q
 
@@ -46,14 +46,14 @@ def test_ssn6_41kn_uncontrolled_bow_acceleration_below_0_7_g(vessel):
     # Issue 9 sanity figure: with frequency-dependent coefficients the uncontrolled RMS bow vertical acceleration
     # at SSN 6, 41 kn is below 0.7 g (the frozen coefficients predicted 1.34 g).
     scenario = Scenario(nato_sea_state(6), 21.093)
-    pred = predicted_rms(vessel, scenario.wave_spectrum(), 21.093)
+    pred = predicted_rms(vessel.at(21.093), scenario.wave_spectrum())
     assert pred["vertical_acceleration_bow"] < 0.7 * 9.81
 
 
 def test_wave_record_reproduces_hs_on_the_vessel_band(vessel):
     # Issue 2: 4·std of the one-hour elevation record within 3 % of the requested Hs.
     scenario = Scenario(nato_sea_state(5), 21.093, duration=3600.0, seed=5, dt=0.01)
-    ds = simulate_open_loop(vessel, scenario)
+    ds = simulate_open_loop(vessel.at(scenario.speed), scenario)
     assert 4 * float(ds["wave_elevation"].std()) == pytest.approx(3.25, rel=0.03)
 
 
@@ -73,11 +73,11 @@ def test_foil_lift_adds_damping_and_pitch_stiffness_only(vessel):
     from dataclasses import replace
 
     bare = replace(vessel, include_foil_damping=False)
-    a, b = vessel.coefficients(21.093, 1.5), bare.coefficients(21.093, 1.5)
+    a, b = vessel.at(21.093).coefficients(1.5), bare.at(21.093).coefficients(1.5)
     np.testing.assert_array_equal(a.added_mass, b.added_mass)
-    np.testing.assert_allclose(a.damping - b.damping, vessel.appendage_damping(21.093), rtol=1e-9)
-    damper = vessel.appendage_damping(21.093)[0, 0]
+    np.testing.assert_allclose(a.damping - b.damping, vessel.at(21.093).appendage_damping, rtol=1e-9)
+    damper = vessel.at(21.093).appendage_damping[0, 0]
     x_t = vessel.actuator_layout.tfoil_x
     np.testing.assert_allclose(a.stiffness - b.stiffness, [[0, damper * 21.093], [0, -x_t * damper * 21.093]],
                                rtol=1e-9)
-    np.testing.assert_array_equal(vessel.appendage_damping(0.0), np.zeros((2, 2)))
+    np.testing.assert_array_equal(vessel.at(0.0).appendage_damping, np.zeros((2, 2)))

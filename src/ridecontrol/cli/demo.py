@@ -8,7 +8,7 @@ from pathlib import Path
 
 import click
 
-from ..actuators.actuator_set import ActuatorLimits, ActuatorSet
+from ..actuators.actuator_set import ActuatorLimits
 from ..constants import KNOT, PAPER_MODEL_SCALE
 from ..errors import InputError, require_range
 from ..io import check_output_location, output_set, save_figure, write_netcdf, write_text
@@ -77,8 +77,7 @@ def demo(vessel_name, outdir, duration, seed, ga, design_cache, plot_window, pla
     click.echo(to_text(headers, rows))
     click.echo("pd: tuned on the μ design's weighted H∞ objective; pd-rms: tuned for the least RMS motion in this "
                "sea with the μ controller's RMS actuator demand as budget.")
-    click.echo(limits_summary(result.summary, ActuatorSet.default(speed=speed, layout=vessel.actuator_layout,
-                                                                  rho=vessel.rho).limits))
+    click.echo(limits_summary(result.summary, vessel.at(speed).actuators.limits))
     if ga:
         click.echo(allocator_summary(result))
     click.echo(f"wrote {out}/paper_case.md, paper_case.csv, fig10_motions.png, fig11_actuators.png, runs/*.nc "

@@ -82,17 +82,18 @@ def simulate(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model
             controller = design_mpc(vessel, scenario.speed, scenario.sea_state, dt=scenario.dt, loop=settings)
         else:
             controller = _controller(vessel, scenario, controller_kind, controller_file, design_cache)
-        coeffs = design_coefficients(vessel, scenario)
-        run = run_controller(vessel, scenario, controller, AllocatorChoice(ALLOCATORS[allocator_name]), settings,
-                             coefficients=coeffs, plant=plant_kind)
+        vessel_at_speed = vessel.at(scenario.speed)
+        coeffs = design_coefficients(vessel_at_speed, scenario)
+        run = run_controller(vessel_at_speed, scenario, controller, AllocatorChoice(ALLOCATORS[allocator_name]),
+                             settings, coefficients=coeffs, plant=plant_kind)
         result = run.dataset
         # The frequency-domain prediction of the plant flown: data A(ω), B(ω) for memory, frozen ones for constant.
-        predicted = (predicted_rms(vessel, scenario.wave_spectrum(), scenario.speed,
+        predicted = (predicted_rms(vessel_at_speed, scenario.wave_spectrum(),
                                    coeffs if plant_kind == "constant" else None) if controller is None else None)
         headers, rows = metrics_rows(motion_statistics(result), predicted, sea.scale)
         scaled = to_model_scale(result, sea.scale.ratio)
         title = _title(scenario, sea.scale)
-        _write_outputs(outputs, files, vessel, scenario, coeffs, scaled, (headers, rows),
+        _write_outputs(outputs, files, vessel_at_speed, scenario, coeffs, scaled, (headers, rows),
                        "uncontrolled" if controller is None else controller.name,
                        (0.0, min(duration, plot_window)), title)
         if "actuators" not in files:  # an older closed-loop run's figure must not outlive its set
@@ -156,7 +157,7 @@ def _checked_run(vessel, sea, duration: float, dt: float, seed: int, spectrum: s
     return scenario, settings
 
 
-def _write_outputs(outputs, files: dict[str, Path], vessel, scenario: Scenario, coeffs, scaled, table,
+def _write_outputs(outputs, files: dict[str, Path], vessel_at_speed, scenario: Scenario, coeffs, scaled, table,
                    label: str, window: tuple[float, float], title: str) -> None:
     """Write the run's files into the staging folder of ``outputs``."""
     headers, rows = table
@@ -168,10 +169,10 @@ def _write_outputs(outputs, files: dict[str, Path], vessel, scenario: Scenario, 
     if "actuators" in files:
         save_figure(plot_panels({label: scaled}, ACTUATOR_PANELS, window=window, title=title),
                     outputs.path(files["actuators"]))
-    grid = np.linspace(*vessel.omega_range, 200)
-    raos = {"frequency-dependent": vessel.raos(grid, scenario.speed),
-            "constant coefficients": vessel.raos(grid, scenario.speed, coefficients=coeffs)}
-    save_figure(plot_raos(raos, lwl=vessel.lwl, title=title), outputs.path(files["rao"]))
+    grid = np.linspace(*vessel_at_speed.vessel.omega_range, 200)
+    raos = {"frequency-dependent": vessel_at_speed.raos(grid),
+            "constant coefficients": vessel_at_speed.raos(grid, coefficients=coeffs)}
+    save_figure(plot_raos(raos, lwl=vessel_at_speed.vessel.lwl, title=title), outputs.path(files["rao"]))
 
 
 def _controller(vessel, scenario: Scenario, kind: str | None, path: str | None, cache: str):

@@ -100,7 +100,7 @@ def check_speed_kn(vessel: Vessel, speed_kn: float, field: str = "speed_kn") -> 
         The speed [m/s].
     """
     try:
-        return vessel.check_speed(speed_kn * KNOT, field=field)
+        return vessel.at(speed_kn * KNOT, field=field).speed
     except InputError:
         raise InputError(field, f"{speed_kn:g} kn is outside {_speed_range_kn(vessel)}") from None
 
@@ -123,7 +123,7 @@ def check_case_speed(vessel: Vessel, case: GridCase, given: bool) -> float:
         The speed [m/s].
     """
     try:
-        return vessel.check_speed(case.speed, field="cases")
+        return vessel.at(case.speed, field="cases").speed
     except InputError:
         message = f"{case.case_id}: {case.speed_kn:g} kn is outside {_speed_range_kn(vessel)}"
         if not given:

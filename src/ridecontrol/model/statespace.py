@@ -23,7 +23,7 @@ def vessel_statespace(coeffs: HeavePitchCoefficients) -> control.StateSpace:
     Parameters
     ----------
     coeffs : HeavePitchCoefficients
-        Constant coefficients, e.g. from :meth:`ridecontrol.vessel.vessel.Vessel.coefficients`.
+        Constant coefficients, e.g. from :meth:`ridecontrol.vessel.vessel.VesselAtSpeed.coefficients`.
 
     Returns
     -------

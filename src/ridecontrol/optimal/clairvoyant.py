@@ -21,8 +21,8 @@ from ..actuators.actuator_set import ActuatorSet
 from ..actuators.servo import Servo
 from ..simulation.closedloop import LoopSettings, simulate_closed_loop
 from ..simulation.plant import FirstOrderHold, LinearPlant, propagate_linear, zero_order_hold
-from ..simulation.scenario import Scenario, flown_plant, wave_forcing
-from ..vessel.vessel import Vessel
+from ..simulation.scenario import Scenario, check_scenario_speed, flown_plant, wave_forcing
+from ..vessel.vessel import VesselAtSpeed
 from .actuation import actuation_model
 from .limit import LimitSolution, motion_outputs, solve_limit, solve_limit_windowed, wave_outputs
 from .objectives import MotionObjective, motion_objective, output_records
@@ -66,7 +66,7 @@ class LimitRun:
     linearisation_error: float
 
 
-def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver: QPSolver, *,
+def clairvoyant_limit(vessel_at_speed: VesselAtSpeed, scenario: Scenario, objective: str, solver: QPSolver, *,
                       settings: LoopSettings = LoopSettings(), start_time: float = 30.0,
                       plant: LinearPlant | None = None, plant_kind: str | LinearPlant = "memory",
                       window: tuple[float, float] | None = None,
@@ -75,8 +75,8 @@ def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver
 
     Parameters
     ----------
-    vessel : Vessel
-        The vessel.
+    vessel_at_speed : VesselAtSpeed
+        The vessel at the scenario's speed (``vessel.at(scenario.speed)``), with its actuators.
     scenario : Scenario
         Sea, speed, record, seed and integration step.
     objective : str
@@ -109,14 +109,16 @@ def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver
     LimitRun
         The limit.
     """
+    x_bow = vessel_at_speed.vessel.x_bow
     if plant is None:
-        plant = plant_kind if isinstance(plant_kind, LinearPlant) else flown_plant(vessel, scenario, plant_kind)
-    actuators = ActuatorSet.default(speed=scenario.speed, layout=vessel.actuator_layout, rho=vessel.rho)
+        plant = plant_kind if isinstance(plant_kind, LinearPlant) else flown_plant(vessel_at_speed, scenario,
+                                                                                   plant_kind)
+    actuators = check_scenario_speed(vessel_at_speed, scenario).actuators
     servo = Servo.for_actuators(actuators)
     model = actuation_model(plant, actuators, dt=scenario.dt, steps=settings.steps_per_control(scenario.dt),
-                            time_constant=servo.time_constant, rest=settings.rest_angles, x_bow=vessel.x_bow)
-    forcing = wave_forcing(vessel, scenario)
-    wave = wave_outputs(plant, forcing, scenario.dt, vessel.x_bow)
+                            time_constant=servo.time_constant, rest=settings.rest_angles, x_bow=x_bow)
+    forcing = wave_forcing(vessel_at_speed, scenario)
+    wave = wave_outputs(plant, forcing, scenario.dt, x_bow)
     mask = (forcing.time >= start_time).astype(float)
     reference = np.sqrt(np.mean(wave[mask > 0] ** 2, axis=0))
     goal = motion_objective(objective, reference)
@@ -128,10 +130,10 @@ def clairvoyant_limit(vessel: Vessel, scenario: Scenario, objective: str, solver
     for _ in range(lift_passes):
         # The full lift curves' departure from the linear model along the last solution, as a known input.
         residual = _lift_residual(actuators, model, solution.achieved_angles, settings.rest_angles)
-        solution = solve(wave + force_response(plant, residual, scenario.dt, vessel.x_bow))
+        solution = solve(wave + force_response(plant, residual, scenario.dt, x_bow))
         seconds, cpu = seconds + solution.seconds, cpu + solution.cpu_seconds
     solution = dataclasses.replace(solution, seconds=seconds, cpu_seconds=cpu)
-    run = simulate_closed_loop(vessel, scenario, schedule_controller(f"limit-{objective}"),
+    run = simulate_closed_loop(vessel_at_speed, scenario, schedule_controller(f"limit-{objective}"),
                                ScheduleAllocator(actuators, solution.commands), Servo.for_actuators(actuators),
                                settings=settings, plant=plant_kind)
     ds = run.dataset

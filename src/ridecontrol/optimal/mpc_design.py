@@ -14,7 +14,6 @@ import math
 
 import numpy as np
 
-from ..actuators.actuator_set import ActuatorSet
 from ..actuators.servo import Servo
 from ..robust.design import design_case
 from ..simulation.closedloop import LoopSettings
@@ -85,9 +84,10 @@ def design_mpc(vessel: Vessel, speed: float, sea_state: SeaState, *, settings: M
     MpcController
         The controller (reset, ready to fly).
     """
-    case = design_case(vessel, speed, sea_state.hs, sea_state.tp, sea_state_number=sea_state.number)
+    vessel_at_speed = vessel.at(speed)
+    case = design_case(vessel_at_speed, sea_state.hs, sea_state.tp, sea_state_number=sea_state.number)
     plant = plant if plant is not None else LinearPlant.from_coefficients(case.coefficients)
-    actuators = ActuatorSet.default(speed=speed, layout=vessel.actuator_layout, rho=vessel.rho)
+    actuators = vessel_at_speed.actuators
     tau = Servo.for_actuators(actuators).time_constant
     steps = loop.steps_per_control(dt)
     lengths = block_lengths(settings, loop.control_dt)

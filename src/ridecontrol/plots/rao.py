@@ -14,7 +14,7 @@ def plot_raos(raos: dict[str, xr.Dataset], lwl: float | None = None, title: str 
     Parameters
     ----------
     raos : dict
-        Label → Dataset from :meth:`ridecontrol.vessel.vessel.Vessel.raos`.
+        Label → Dataset from :meth:`ridecontrol.vessel.vessel.VesselAtSpeed.raos`.
     lwl : float, optional
         Waterline length [m]; if given a top axis shows λ/L.
     title : str

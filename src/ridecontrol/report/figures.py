@@ -151,15 +151,13 @@ def spread_figure(mc: xr.Dataset, title: str = ""):
     return fig
 
 
-def rao_figure(vessel, speed: float, title: str = ""):
+def rao_figure(vessel_at_speed, title: str = ""):
     """Heave and pitch RAOs of the vessel at one speed (frequency-dependent coefficients).
 
     Parameters
     ----------
-    vessel : ridecontrol.vessel.vessel.Vessel
-        The vessel.
-    speed : float
-        Ship speed [m/s].
+    vessel_at_speed : ridecontrol.vessel.vessel.VesselAtSpeed
+        The vessel at its ship speed.
     title : str
         Passed to :func:`ridecontrol.plots.rao.plot_raos`.
 
@@ -168,8 +166,10 @@ def rao_figure(vessel, speed: float, title: str = ""):
     matplotlib.figure.Figure
         The RAOs over the vessel's frequency range, labelled with the speed in knots.
     """
+    vessel = vessel_at_speed.vessel
     grid = np.linspace(*vessel.omega_range, 200)
-    return plot_raos({f"{speed / KNOT:.1f} kn": vessel.raos(grid, speed)}, lwl=vessel.lwl, title=title)
+    return plot_raos({f"{vessel_at_speed.speed / KNOT:.1f} kn": vessel_at_speed.raos(grid)}, lwl=vessel.lwl,
+                     title=title)
 
 
 __all__ = ["SPREAD_METRICS", "layout_sketch", "png_data_uri", "rao_figure", "spread_figure",

@@ -176,7 +176,7 @@ def rao_section(data: StudyData, vessel, speed: float | None) -> Section:
     for name in written:
         section.figures.append(Figure("Heave and pitch RAOs", png_data_uri(data.pngs[name]), name))
     if not written and vessel is not None and speed is not None:
-        fig = rao_figure(vessel, speed, title=f"{vessel.name}, {speed / KNOT:.1f} kn, head seas")
+        fig = rao_figure(vessel.at(speed), title=f"{vessel.name}, {speed / KNOT:.1f} kn, head seas")
         section.figures.append(Figure("Heave and pitch RAOs (frequency-dependent coefficients)", svg_data_uri(fig),
                                       "computed from the vessel's hydrodynamic data"))
     if section.empty:

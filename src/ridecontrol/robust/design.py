@@ -36,14 +36,13 @@ import numpy as np
 import xarray as xr
 
 from ..actuators.actuator_set import actuator_geometry
-from ..constants import GRAVITY, RHO_SEAWATER
 from ..controller import LinearController
 from ..errors import UnstableSystemError, require_range
 from ..model.dofs import CONTROL_INPUTS, MOTIONS
 from ..model.coefficients import HeavePitchCoefficients
 from ..model.statespace import vessel_statespace
 from ..uncertainty.lft import COEFFICIENT_NAMES, N_DELTA, ParameterBox, UncertainPlant, parameter_box, uncertain_plant
-from ..vessel.vessel import Vessel
+from ..vessel.vessel import VesselAtSpeed
 from ..waves import SeaState, encounter_frequency, encounter_jacobian, encounter_peak_frequency, make_spectrum
 from .freqresp import freqresp
 from .hinf import hinf_synthesis
@@ -110,23 +109,21 @@ class DesignCase:
     motion_density: np.ndarray | None = None
 
 
-def design_case(vessel: Vessel, speed: float, hs: float, tp: float, *, spectrum: str = "ittc",
+def design_case(vessel_at_speed: VesselAtSpeed, hs: float, tp: float, *, spectrum: str = "ittc",
                 design_omega: float | None = None, sea_state_number: int | None = None,
                 static_stiffness: bool = True) -> DesignCase:
-    """Design case of a :class:`ridecontrol.vessel.vessel.Vessel` in a head sea.
+    """Design case of a vessel at a speed (:class:`ridecontrol.vessel.vessel.VesselAtSpeed`) in a head sea.
 
     The constant coefficients are taken at ``design_omega`` (default: the peak of the
     encounter spectrum, as the paper does), with the fluid-memory fit's static
-    stiffness moved into C (``Vessel.coefficients(..., static_stiffness=True)``);
+    stiffness moved into C (``VesselAtSpeed.coefficients(..., static_stiffness=True)``);
     the motion spectra use the same constant-coefficient model the controller
     is designed on.
 
     Parameters
     ----------
-    vessel : ridecontrol.vessel.vessel.Vessel
-        Vessel model (hydrodynamic data, mass, actuator layout).
-    speed : float
-        Forward speed [m/s], inside the vessel's data.
+    vessel_at_speed : ridecontrol.vessel.vessel.VesselAtSpeed
+        Vessel model (hydrodynamic data, mass, actuator layout) at its forward speed.
     hs, tp : float
         Significant wave height [m] and modal period [s].
     spectrum : str
@@ -144,33 +141,33 @@ def design_case(vessel: Vessel, speed: float, hs: float, tp: float, *, spectrum:
     DesignCase
         The case.
     """
-    vessel.check_speed(speed)
+    vessel, speed = vessel_at_speed.vessel, vessel_at_speed.speed
     sea = SeaState(hs=hs, tp=tp, number=sea_state_number)
     spec = make_spectrum(spectrum, sea)
-    g = float(getattr(vessel, "g", GRAVITY))
+    g = vessel.g
     we_peak = encounter_peak_frequency(spec, speed, sea.peak_frequency, g)
     w_design = we_peak if design_omega is None else _positive("design_omega", design_omega)
     # Static stiffness of the fluid-memory fit in C (impedance at w_design unchanged): a design on the
     # frozen A(w_design) alone misses the low-frequency pitch-stiffness loss and diverges on the real plant.
-    coeffs = vessel.coefficients(speed, w_design, static_stiffness=static_stiffness)
+    coeffs = vessel_at_speed.coefficients(w_design, static_stiffness=static_stiffness)
     lo, hi = vessel.omega_range
     omega = np.linspace(max(lo, 0.25 * sea.peak_frequency), min(hi, 4.0 * sea.peak_frequency), 600)
-    rao = vessel.raos(omega, speed, coefficients=coeffs)
+    rao = vessel_at_speed.raos(omega, coefficients=coeffs)
     we = encounter_frequency(omega, speed, g)
     s_wave = spec(omega)
     rao_vec = np.stack([rao[f"{m}_rao"].values for m in MOTIONS], axis=1)
     s_enc = s_wave / encounter_jacobian(omega, speed, g)
     motion_spectrum = np.abs(rao_vec) ** 2 * s_enc[:, None]
     band = disturbance_band(we, motion_spectrum)
-    layout = vessel.actuator_layout
+    layout = vessel_at_speed.actuator_layout
     tfoil, tab = actuator_geometry(layout)
     authority = actuator_authority(speed, layout.tfoil_x, layout.tab_x, n_tfoils=layout.n_tfoils,
-                                   n_tabs=layout.n_tabs, rho=float(getattr(vessel, "rho", RHO_SEAWATER)),
+                                   n_tabs=layout.n_tabs, rho=vessel.rho,
                                    fin_area=tfoil.area, fin_span=tfoil.span,
                                    fin_max_angle=math.radians(min(-tfoil.fin_angle_deg[0], tfoil.fin_angle_deg[1])),
                                    tab_span=tab.span, tab_chord=tab.chord, tab_max_angle=math.radians(tab.angle_deg[1]),
                                    rate_limit=math.radians(tfoil.fin_rate_deg_s))
-    description = {"vessel": str(getattr(vessel, "name", "vessel")), "speed_ms": float(speed),
+    description = {"vessel": vessel.name, "speed_ms": float(speed),
                    "hs_m": float(hs), "tp_s": float(tp), "sea_state": sea_state_number,
                    "spectrum": spectrum, "design_encounter_omega_rad_s": float(w_design),
                    "encounter_peak_rad_s": float(we_peak)}

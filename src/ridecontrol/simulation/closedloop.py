@@ -33,7 +33,7 @@ from ..errors import InputError, UnstableSystemError
 from ..model.coefficients import HeavePitchCoefficients
 from ..progress import log_progress, progress_stride
 from ..robust.interconnect import closed_loop_matrix
-from ..vessel.vessel import Vessel
+from ..vessel.vessel import VesselAtSpeed
 from .plant import MEASURED_STATES, LinearPlant, first_order_hold, propagate_linear
 from .quantities import quantities_of
 from .response import wave_response
@@ -174,7 +174,7 @@ class ClosedLoopRun:
     allocation_seconds: float
 
 
-def simulate_closed_loop(vessel: Vessel, scenario: Scenario, controller: LinearController | None,
+def simulate_closed_loop(vessel_at_speed: VesselAtSpeed, scenario: Scenario, controller: LinearController | None,
                          allocator: Allocator | None, servo: Servo | None, *,
                          settings: LoopSettings = LoopSettings(),
                          coefficients: HeavePitchCoefficients | None = None,
@@ -186,8 +186,8 @@ def simulate_closed_loop(vessel: Vessel, scenario: Scenario, controller: LinearC
 
     Parameters
     ----------
-    vessel : Vessel
-        The vessel whose actuators the controller moves.
+    vessel_at_speed : VesselAtSpeed
+        The vessel at the scenario's speed (``vessel.at(scenario.speed)``) whose actuators the controller moves.
     scenario : Scenario
         Sea, speed, duration, seed, integration step.
     controller : LinearController, angle-deciding controller or None
@@ -223,7 +223,7 @@ def simulate_closed_loop(vessel: Vessel, scenario: Scenario, controller: LinearC
         (cumulative servo energy of the achieved moves).
     """
     start = time.perf_counter()
-    response = wave_response(vessel, scenario, plant, coefficients, true_coefficients)
+    response = wave_response(vessel_at_speed, scenario, plant, coefficients, true_coefficients)
     wave_states = response.outputs
     if controller is None:
         control_states, log, label = np.zeros_like(wave_states), _idle_log(wave_states.shape[0]), "none"

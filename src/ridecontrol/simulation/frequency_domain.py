@@ -10,11 +10,11 @@ from __future__ import annotations
 import numpy as np
 
 from ..model.coefficients import HeavePitchCoefficients
-from ..vessel.vessel import Vessel
+from ..vessel.vessel import VesselAtSpeed
 from ..waves.encounter import encounter_frequency
 
 
-def predicted_rms(vessel: Vessel, spectrum, speed: float, coefficients: HeavePitchCoefficients | None = None,
+def predicted_rms(vessel_at_speed: VesselAtSpeed, spectrum, coefficients: HeavePitchCoefficients | None = None,
                   n_omega: int = 4000) -> dict[str, float]:
     """RMS of heave, pitch, their rates and accelerations from the vessel's RAOs.
 
@@ -28,12 +28,10 @@ def predicted_rms(vessel: Vessel, spectrum, speed: float, coefficients: HeavePit
 
     Parameters
     ----------
-    vessel : Vessel
-        The vessel.
+    vessel_at_speed : VesselAtSpeed
+        The vessel at its forward speed.
     spectrum : callable
         Wave spectrum S(ω).
-    speed : float
-        Forward speed [m/s].
     coefficients : HeavePitchCoefficients, optional
         Constant coefficients (as in the constant plant); None: frequency-dependent.
     n_omega : int
@@ -46,9 +44,10 @@ def predicted_rms(vessel: Vessel, spectrum, speed: float, coefficients: HeavePit
         ``heave_acceleration``, ``pitch_acceleration``, ``wave_elevation``, and
         ``vertical_acceleration_bow`` / ``_cg`` / ``_stern`` [m/s²].
     """
+    vessel = vessel_at_speed.vessel
     w = np.linspace(*vessel.omega_range, n_omega)
-    we = encounter_frequency(w, speed, vessel.g)
-    rao = vessel.raos(w, speed, coefficients=coefficients)
+    we = encounter_frequency(w, vessel_at_speed.speed, vessel.g)
+    rao = vessel_at_speed.raos(w, coefficients=coefficients)
     s = spectrum(w)
     heave, pitch = rao["heave_rao"].values, rao["pitch_rao"].values
 

@@ -5,13 +5,13 @@ from __future__ import annotations
 import xarray as xr
 
 from ..model.coefficients import HeavePitchCoefficients
-from ..vessel.vessel import Vessel
+from ..vessel.vessel import VesselAtSpeed
 from .plant import LinearPlant
 from .response import wave_response
 from .scenario import Scenario
 
 
-def simulate_open_loop(vessel: Vessel, scenario: Scenario,
+def simulate_open_loop(vessel_at_speed: VesselAtSpeed, scenario: Scenario,
                        coefficients: HeavePitchCoefficients | None = None,
                        plant: str | LinearPlant = "memory") -> xr.Dataset:
     """Simulate the uncontrolled vessel in irregular head seas.
@@ -21,8 +21,9 @@ def simulate_open_loop(vessel: Vessel, scenario: Scenario,
 
     Parameters
     ----------
-    vessel : Vessel
-        The vessel; its fixed foils (when included) are held at rest.
+    vessel_at_speed : VesselAtSpeed
+        The vessel at the scenario's speed (``vessel.at(scenario.speed)``); its fixed foils
+        (when included) are held at rest.
     scenario : Scenario
         Sea, speed, duration, seed, time step.
     coefficients : HeavePitchCoefficients, optional
@@ -37,5 +38,5 @@ def simulate_open_loop(vessel: Vessel, scenario: Scenario,
     xarray.Dataset
         Time histories (see :func:`ridecontrol.simulation.results.motion_dataset`).
     """
-    response = wave_response(vessel, scenario, plant, coefficients)
+    response = wave_response(vessel_at_speed, scenario, plant, coefficients)
     return response.dataset(response.outputs, controller="none")

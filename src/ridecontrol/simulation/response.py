@@ -14,10 +14,10 @@ import xarray as xr
 
 from ..errors import InputError
 from ..model.coefficients import HeavePitchCoefficients
-from ..vessel.vessel import Vessel
+from ..vessel.vessel import VesselAtSpeed
 from .plant import LinearPlant, first_order_hold, propagate_linear
 from .results import motion_dataset
-from .scenario import Scenario, WaveForcing, design_coefficients, flown_plant, wave_forcing
+from .scenario import Scenario, WaveForcing, check_scenario_speed, design_coefficients, flown_plant, wave_forcing
 
 
 @dataclass(frozen=True)
@@ -26,8 +26,8 @@ class WaveResponse:
 
     Parameters
     ----------
-    vessel : Vessel
-        The vessel flown.
+    vessel_at_speed : VesselAtSpeed
+        The vessel flown, at the scenario's speed.
     scenario : Scenario
         Its sea, speed and record.
     plant : LinearPlant
@@ -42,7 +42,7 @@ class WaveResponse:
         Samples of ``plant.motion_output() @ x`` driven by the waves, from rest.
     """
 
-    vessel: Vessel
+    vessel_at_speed: VesselAtSpeed
     scenario: Scenario
     plant: LinearPlant
     kind: str
@@ -68,19 +68,19 @@ class WaveResponse:
             See :func:`ridecontrol.simulation.results.motion_dataset`.
         """
         acc = self.plant.accelerations_from_output(outputs, self.forcing.force, control_force)
-        return motion_dataset(self.vessel, self.scenario, self.coefficients, self.forcing, outputs[:, :4], acc,
-                              controller=controller, plant=self.kind)
+        return motion_dataset(self.vessel_at_speed.vessel, self.scenario, self.coefficients, self.forcing,
+                              outputs[:, :4], acc, controller=controller, plant=self.kind)
 
 
-def wave_response(vessel: Vessel, scenario: Scenario, plant: str | LinearPlant = "memory",
+def wave_response(vessel_at_speed: VesselAtSpeed, scenario: Scenario, plant: str | LinearPlant = "memory",
                   coefficients: HeavePitchCoefficients | None = None,
                   true_coefficients: HeavePitchCoefficients | None = None) -> WaveResponse:
     """Build the run's plant and forcing and integrate the response to the waves (exact first-order hold).
 
     Parameters
     ----------
-    vessel : Vessel
-        Its data give the plant (by name) and the wave excitation.
+    vessel_at_speed : VesselAtSpeed
+        The vessel at the scenario's speed: its data give the plant (by name) and the wave excitation.
     scenario : Scenario
         The sea and record whose forcing is synthesised; its speed and step.
     plant : str or LinearPlant
@@ -96,14 +96,17 @@ def wave_response(vessel: Vessel, scenario: Scenario, plant: str | LinearPlant =
     WaveResponse
         The plant, forcing and wave-driven outputs.
     """
-    nominal = coefficients if coefficients is not None else design_coefficients(vessel, scenario)
+    check_scenario_speed(vessel_at_speed, scenario)
+    nominal = coefficients if coefficients is not None else design_coefficients(vessel_at_speed, scenario)
     kind = plant if isinstance(plant, str) else "custom"
     if true_coefficients is not None and kind != "constant":
         raise InputError("true_coefficients", "perturbed coefficients define a constant plant: pass "
                                               "plant='constant', or a perturbed plant object")
     if isinstance(plant, str):
-        plant = flown_plant(vessel, scenario, plant, true_coefficients if true_coefficients is not None else nominal)
-    forcing = wave_forcing(vessel, scenario)
+        plant = flown_plant(vessel_at_speed, scenario, plant,
+                            true_coefficients if true_coefficients is not None else nominal)
+    forcing = wave_forcing(vessel_at_speed, scenario)
     outputs = propagate_linear(first_order_hold(plant.a, plant.b_wave, scenario.dt), forcing.force,
                                np.zeros(plant.n_states), output=plant.motion_output())
-    return WaveResponse(vessel=vessel, scenario=scenario, plant=plant, kind=kind, coefficients=nominal, forcing=forcing, outputs=outputs)
+    return WaveResponse(vessel_at_speed=vessel_at_speed, scenario=scenario, plant=plant, kind=kind,
+                        coefficients=nominal, forcing=forcing, outputs=outputs)

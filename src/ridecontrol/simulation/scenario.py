@@ -13,7 +13,7 @@ import numpy as np
 from ..errors import InputError, require_range
 from .plant import PLANT_KINDS, LinearPlant
 from ..model.coefficients import HeavePitchCoefficients
-from ..vessel.vessel import Vessel
+from ..vessel.vessel import VesselAtSpeed
 from ..waves.encounter import encounter_peak_frequency
 from ..waves.realisation import WaveComponents, random_phase_components, synthesise
 from ..waves.spectra import SeaState, make_spectrum
@@ -112,15 +112,36 @@ class WaveForcing:
     excitation: np.ndarray
 
 
-def wave_forcing(vessel: Vessel, scenario: Scenario) -> WaveForcing:
+def check_scenario_speed(vessel_at_speed: VesselAtSpeed, scenario: Scenario) -> VesselAtSpeed:
+    """Raise :class:`InputError` unless the vessel is at the scenario's speed.
+
+    Parameters
+    ----------
+    vessel_at_speed : VesselAtSpeed
+        The vessel at a speed.
+    scenario : Scenario
+        The run whose speed it must be.
+
+    Returns
+    -------
+    VesselAtSpeed
+        ``vessel_at_speed``.
+    """
+    if vessel_at_speed.speed != float(scenario.speed):
+        raise InputError("speed", f"the vessel is at {vessel_at_speed.speed:g} m/s, the scenario at "
+                                  f"{scenario.speed:g} m/s: build it with vessel.at(scenario.speed)")
+    return vessel_at_speed
+
+
+def wave_forcing(vessel_at_speed: VesselAtSpeed, scenario: Scenario) -> WaveForcing:
     """Seeded wave elevation and excitation time series for a scenario.
 
     Components are limited to the wave-frequency range of the vessel's data.
 
     Parameters
     ----------
-    vessel : Vessel
-        The vessel (provides excitation per unit amplitude).
+    vessel_at_speed : VesselAtSpeed
+        The vessel at the scenario's speed (provides excitation per unit amplitude).
     scenario : Scenario
         Sea, speed, record length, step and seed of the realisation.
 
@@ -129,11 +150,11 @@ def wave_forcing(vessel: Vessel, scenario: Scenario) -> WaveForcing:
     WaveForcing
         The sampled forcing.
     """
-    vessel.check_speed(scenario.speed)
+    vessel = check_scenario_speed(vessel_at_speed, scenario).vessel
     w_lo, w_hi = vessel.omega_range
     comps = random_phase_components(scenario.wave_spectrum(), scenario.speed, scenario.duration, scenario.seed,
                                     w_lo, w_hi, random_amplitudes=scenario.random_amplitudes, g=vessel.g)
-    exc = vessel.excitation(comps.omega, scenario.speed)
+    exc = vessel_at_speed.excitation(comps.omega)
     n = scenario.n_samples
     elevation = synthesise(comps, None, scenario.dt, n)
     force = synthesise(comps, exc, scenario.dt, n)
@@ -141,13 +162,13 @@ def wave_forcing(vessel: Vessel, scenario: Scenario) -> WaveForcing:
                        components=comps, excitation=exc)
 
 
-def design_coefficients(vessel: Vessel, scenario: Scenario) -> HeavePitchCoefficients:
+def design_coefficients(vessel_at_speed: VesselAtSpeed, scenario: Scenario) -> HeavePitchCoefficients:
     """Constant coefficients of the scenario's design encounter frequency.
 
     Parameters
     ----------
-    vessel : Vessel
-        Whose hydrodynamic data are frozen.
+    vessel_at_speed : VesselAtSpeed
+        The vessel at the scenario's speed, whose hydrodynamic data are frozen.
     scenario : Scenario
         Its speed and :meth:`Scenario.encounter_omega_for_design` fix the coefficients.
 
@@ -156,19 +177,17 @@ def design_coefficients(vessel: Vessel, scenario: Scenario) -> HeavePitchCoeffic
     HeavePitchCoefficients
         Coefficients at ``scenario.encounter_omega_for_design()``.
     """
-    return vessel.coefficients(scenario.speed, scenario.encounter_omega_for_design())
+    return check_scenario_speed(vessel_at_speed, scenario).coefficients(scenario.encounter_omega_for_design())
 
 
-def memory_plant(vessel: Vessel, speed: float, added_mass_scale: np.ndarray | None = None,
+def memory_plant(vessel_at_speed: VesselAtSpeed, added_mass_scale: np.ndarray | None = None,
                  damping_scale: np.ndarray | None = None) -> LinearPlant:
     """The fluid-memory plant of a vessel at a speed (Cummins' equation, fixed foils included).
 
     Parameters
     ----------
-    vessel : Vessel
-        The vessel.
-    speed : float
-        Forward speed [m/s].
+    vessel_at_speed : VesselAtSpeed
+        The vessel at its speed.
     added_mass_scale, damping_scale : ndarray, shape (2, 2), optional
         Factors on the data's A_kj(ω), B_kj(ω) (robustness studies); the fit is then redone.
 
@@ -177,21 +196,21 @@ def memory_plant(vessel: Vessel, speed: float, added_mass_scale: np.ndarray | No
     LinearPlant
         The plant.
     """
-    radiation = vessel.radiation_model(speed, added_mass_scale, damping_scale)
-    return LinearPlant.fluid_memory(vessel.mass_matrix, vessel.stiffness + vessel.appendage_stiffness(speed),
-                                    radiation, vessel.appendage_damping(speed))
+    radiation = vessel_at_speed.perturbed_radiation_model(added_mass_scale, damping_scale)
+    return LinearPlant.fluid_memory(vessel_at_speed.vessel.mass_matrix, vessel_at_speed.restoring,
+                                    radiation, vessel_at_speed.appendage_damping)
 
 
-def flown_plant(vessel: Vessel, scenario: Scenario, kind: str = "memory",
+def flown_plant(vessel_at_speed: VesselAtSpeed, scenario: Scenario, kind: str = "memory",
                 coefficients: HeavePitchCoefficients | None = None) -> LinearPlant:
     """The time-domain plant of a run: ``"memory"`` (Cummins) or ``"constant"`` (paper eq. 5).
 
     Parameters
     ----------
-    vessel : Vessel
-        Whose data the plant is built from.
+    vessel_at_speed : VesselAtSpeed
+        The vessel at the scenario's speed, whose data the plant is built from.
     scenario : Scenario
-        Its speed; its design frequency for the constant plant.
+        Its design frequency for the constant plant.
     kind : str
         One of :data:`ridecontrol.simulation.plant.PLANT_KINDS`.
     coefficients : HeavePitchCoefficients, optional
@@ -205,6 +224,6 @@ def flown_plant(vessel: Vessel, scenario: Scenario, kind: str = "memory",
     if kind not in PLANT_KINDS:
         raise InputError("plant", f"must be one of {', '.join(PLANT_KINDS)}, got {kind!r}")
     if kind == "memory":
-        return memory_plant(vessel, scenario.speed)
+        return memory_plant(check_scenario_speed(vessel_at_speed, scenario))
     return LinearPlant.from_coefficients(coefficients if coefficients is not None
-                                         else design_coefficients(vessel, scenario))
+                                         else design_coefficients(vessel_at_speed, scenario))

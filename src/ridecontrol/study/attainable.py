@@ -91,16 +91,18 @@ def attainable_comparison(vessel: Vessel, scenario: Scenario, controllers: dict,
         Runs, limits and the summary.
     """
     total = 1 + len(controllers) + len(objectives)
-    runs = {"none": run_controller(vessel, scenario, None, allocator, settings)}
+    vessel_at_speed = vessel.at(scenario.speed)
+    runs = {"none": run_controller(vessel_at_speed, scenario, None, allocator, settings)}
     log_progress(logger, "attainable", 1, total)
     for label, controller in controllers.items():
         logger.info("flying %s", label)
-        runs[label] = run_controller(vessel, scenario, controller, allocator, settings)
+        runs[label] = run_controller(vessel_at_speed, scenario, controller, allocator, settings)
         log_progress(logger, "attainable", len(runs), total)
     limits = {}
     for name in objectives:
         logger.info("limit: %s", name)
-        limits[name] = clairvoyant_limit(vessel, scenario, name, solver, settings=settings, start_time=start_time)
+        limits[name] = clairvoyant_limit(vessel_at_speed, scenario, name, solver, settings=settings,
+                                         start_time=start_time)
         log_progress(logger, "attainable", len(runs) + len(limits), total)
     return AttainableComparison(runs, limits, _summary(runs, limits, start_time))
 
@@ -135,8 +137,9 @@ def limits_for_runs(vessel: Vessel, scenario: Scenario, runs: dict[str, ClosedLo
     AttainableComparison
         Runs, limits and the summary.
     """
-    limits = {name: clairvoyant_limit(vessel, scenario, name, solver, settings=settings, start_time=start_time,
-                                      plant_kind=plant_kind) for name in objectives}
+    vessel_at_speed = vessel.at(scenario.speed)
+    limits = {name: clairvoyant_limit(vessel_at_speed, scenario, name, solver, settings=settings,
+                                      start_time=start_time, plant_kind=plant_kind) for name in objectives}
     return AttainableComparison(dict(runs), limits, _summary(runs, limits, start_time))
 
 

@@ -95,9 +95,10 @@ class LimitWork:
             Summary over ``run`` = [``limit-<objective>``] with the QP's and the replay's objective in
             its attributes.
         """
+        vessel_at_speed = self.vessel.at(self.scenario.speed)
         plant = self.plant if self.delta is None else plant_object(
-            *perturbed_plant(self.vessel, self.scenario, self.plant, self.uncertainty, self.delta))
-        limit = clairvoyant_limit(self.vessel, self.scenario, self.objective, self.solver, settings=self.loop,
+            *perturbed_plant(vessel_at_speed, self.scenario, self.plant, self.uncertainty, self.delta))
+        limit = clairvoyant_limit(vessel_at_speed, self.scenario, self.objective, self.solver, settings=self.loop,
                                   start_time=self.start_time, plant_kind=plant)
         attrs = {"case_id": self.case_id, "limit_objective": self.objective,
                  "limit_qp_objective": float(limit.solution.objective),

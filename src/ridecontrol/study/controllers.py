@@ -93,7 +93,7 @@ def design_point_case(vessel: Vessel, point: DesignPoint) -> DesignCase:
     ridecontrol.robust.design.DesignCase
         The nominal model, weights and frequency grid the controllers of the point are designed on.
     """
-    return design_case(vessel, point.speed, point.sea_state.hs, point.sea_state.tp,
+    return design_case(vessel.at(point.speed), point.sea_state.hs, point.sea_state.tp,
                        sea_state_number=point.sea_state.number)
 
 

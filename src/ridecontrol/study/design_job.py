@@ -124,7 +124,7 @@ def design_controller(vessel: Vessel, speed: float, sea_state: SeaState, spectru
     DesignJob
         The design and its analysis.
     """
-    case = design_case(vessel, speed, sea_state.hs, sea_state.tp, spectrum=spectrum,
+    case = design_case(vessel.at(speed), sea_state.hs, sea_state.tp, spectrum=spectrum,
                        sea_state_number=sea_state.number)
     d = case.description
     logger.info("design case: %s at %.2f m/s, Hs %.2f m, Tp %.2f s (%s); coefficients at encounter frequency "

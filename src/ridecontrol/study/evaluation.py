@@ -21,8 +21,8 @@ from ..model.coefficients import HeavePitchCoefficients
 from ..simulation.closedloop import ClosedLoopRun, LoopSettings, limits_of_record, simulate_closed_loop
 from ..simulation.quantities import quantities_of
 from ..simulation.results import MOTION_VARIABLES
-from ..simulation.scenario import Scenario
-from ..vessel.vessel import Vessel
+from ..simulation.scenario import Scenario, check_scenario_speed
+from ..vessel.vessel import VesselAtSpeed
 
 SUMMARY_METRICS: dict[str, tuple[str, str]] = {
     # the RMS of each motion quantity, in the units of the simulation record
@@ -73,7 +73,7 @@ class AllocatorChoice:
         return self.factory.__name__
 
 
-def run_controller(vessel: Vessel, scenario: Scenario, controller: LinearController | None,
+def run_controller(vessel_at_speed: VesselAtSpeed, scenario: Scenario, controller: LinearController | None,
                    allocator: AllocatorChoice, settings: LoopSettings = LoopSettings(),
                    true_coefficients: HeavePitchCoefficients | None = None,
                    coefficients: HeavePitchCoefficients | None = None,
@@ -82,8 +82,8 @@ def run_controller(vessel: Vessel, scenario: Scenario, controller: LinearControl
 
     Parameters
     ----------
-    vessel : Vessel
-        The vessel.
+    vessel_at_speed : VesselAtSpeed
+        The vessel at the scenario's speed (``vessel.at(scenario.speed)``); its actuators are flown.
     scenario : Scenario
         The sea and speed.
     controller : LinearController, MpcController, MpcDesign or None
@@ -102,13 +102,13 @@ def run_controller(vessel: Vessel, scenario: Scenario, controller: LinearControl
     ClosedLoopRun
         The run.
     """
-    actuators = ActuatorSet.default(speed=scenario.speed, layout=vessel.actuator_layout, rho=vessel.rho)
+    actuators = check_scenario_speed(vessel_at_speed, scenario).actuators
     if hasattr(controller, "build"):  # an MPC design (ridecontrol.optimal.mpc_file): its matrices depend on the loop
-        controller = controller.build(vessel, scenario.dt, settings)
+        controller = controller.build(vessel_at_speed.vessel, scenario.dt, settings)
     # An angle-deciding controller (the MPC) allocates itself.
     alloc = allocator.build(actuators) if isinstance(controller, LinearController) else None
     servo = Servo.for_actuators(actuators) if controller is not None else None
-    return simulate_closed_loop(vessel, scenario, controller, alloc, servo, settings=settings,
+    return simulate_closed_loop(vessel_at_speed, scenario, controller, alloc, servo, settings=settings,
                                 coefficients=coefficients, true_coefficients=true_coefficients, plant=plant)
 
 

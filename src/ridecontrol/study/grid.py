@@ -22,7 +22,6 @@ from pathlib import Path
 
 import xarray as xr
 
-from ..actuators.actuator_set import ActuatorSet
 from ..allocation.exact import ExactAllocator
 from ..constants import KNOT
 from ..controller import LinearController
@@ -136,11 +135,12 @@ def evaluate_case(case: GridCase, controllers: Mapping[str, ControllerSource], s
     scenario = case_scenario(case, settings)
     sea = scenario.sea_state
     # The limit check is against the vessel's own actuators (summarise's default is wpc86's).
-    actuators = ActuatorSet.default(speed=scenario.speed, layout=vessel.actuator_layout, rho=vessel.rho)
-    rows = {"none": summarise(run_controller(vessel, scenario, None, settings.allocator, plant=settings.plant).dataset,
-                              settings.start_time, actuators)}
+    vessel_at_speed = vessel.at(scenario.speed)
+    actuators = vessel_at_speed.actuators
+    uncontrolled = run_controller(vessel_at_speed, scenario, None, settings.allocator, plant=settings.plant)
+    rows = {"none": summarise(uncontrolled.dataset, settings.start_time, actuators)}
     for label, source in controllers.items():
-        run = run_controller(vessel, scenario, as_controller(source), settings.allocator, settings.loop,
+        run = run_controller(vessel_at_speed, scenario, as_controller(source), settings.allocator, settings.loop,
                              plant=settings.plant)
         rows[label] = summarise(run.dataset, settings.start_time, actuators)
     attrs = {"case_id": case.case_id, "sea_state": case.sea_state, "hs": sea.hs, "tp": sea.tp,

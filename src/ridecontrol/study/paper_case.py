@@ -118,9 +118,10 @@ def compare(vessel: Vessel, scenario: Scenario, specs: list[RunSpec], settings: 
         Runs and summary.
     """
     runs, rows = {}, {}
+    vessel_at_speed = vessel.at(scenario.speed)
     for spec in specs:
         logger.info("running %s (%s)", spec.label, spec.allocator.label if spec.controller else "actuators idle")
-        run = run_controller(vessel, scenario, spec.controller, spec.allocator, settings, plant=plant)
+        run = run_controller(vessel_at_speed, scenario, spec.controller, spec.allocator, settings, plant=plant)
         runs[spec.label] = run
         rows[spec.label] = summarise(run.dataset, start_time)
     attrs = {**scenario.attrs(), "start_time": start_time, "control_dt": settings.control_dt, "plant": plant}

@@ -18,17 +18,17 @@ from ..model.coefficients import HeavePitchCoefficients
 from ..simulation.plant import LinearPlant
 from ..simulation.scenario import Scenario, design_coefficients, memory_plant
 from ..uncertainty.lft import parameter_box
-from ..vessel.vessel import Vessel
+from ..vessel.vessel import VesselAtSpeed
 
 
-def perturbed_plant(vessel: Vessel, scenario: Scenario, kind: str, uncertainty: float,
+def perturbed_plant(vessel_at_speed: VesselAtSpeed, scenario: Scenario, kind: str, uncertainty: float,
                     delta: Sequence[float]) -> tuple[str | LinearPlant, HeavePitchCoefficients | None]:
     """The plant of a sample as the simulator takes it: (``"constant"``, perturbed coefficients) or (memory plant, None).
 
     Parameters
     ----------
-    vessel : Vessel
-        The nominal vessel and its hydrodynamic data.
+    vessel_at_speed : VesselAtSpeed
+        The nominal vessel and its hydrodynamic data, at the scenario's speed.
     scenario : Scenario
         The sample's record; its speed and design encounter frequency give the nominal coefficients.
     kind : str
@@ -43,14 +43,14 @@ def perturbed_plant(vessel: Vessel, scenario: Scenario, kind: str, uncertainty: 
     tuple
         ``(plant, true_coefficients)`` for :func:`ridecontrol.study.evaluation.run_controller`.
     """
-    nominal = design_coefficients(vessel, scenario)
+    nominal = design_coefficients(vessel_at_speed, scenario)
     true = parameter_box(nominal, uncertainty).coefficients(np.asarray(delta, dtype=float))
     if kind == "constant":
         return "constant", true
     with np.errstate(divide="ignore", invalid="ignore"):
         scale_a = np.where(nominal.added_mass != 0, true.added_mass / nominal.added_mass, 1.0)
         scale_b = np.where(nominal.damping != 0, true.damping / nominal.damping, 1.0)
-    return memory_plant(vessel, scenario.speed, scale_a, scale_b), None
+    return memory_plant(vessel_at_speed, scale_a, scale_b), None
 
 
 def plant_object(plant: str | LinearPlant, true_coefficients: HeavePitchCoefficients | None) -> LinearPlant:

@@ -128,17 +128,17 @@ def evaluate_sample(delta: np.ndarray, controllers: Mapping[str, ControllerSourc
     dict
         ``{"stable": {label: bool}, "summary": {label: metrics or None}}``.
     """
-    vessel = vessel or load_vessel(settings.vessel)
-    nominal = design_coefficients(vessel, settings.scenario)
-    plant, true = perturbed_plant(vessel, settings.scenario, settings.plant, settings.uncertainty, delta)
+    vessel_at_speed = (vessel or load_vessel(settings.vessel)).at(settings.scenario.speed)
+    nominal = design_coefficients(vessel_at_speed, settings.scenario)
+    plant, true = perturbed_plant(vessel_at_speed, settings.scenario, settings.plant, settings.uncertainty, delta)
     out = {"stable": {"none": True}, "summary": {}}
-    ds = run_controller(vessel, settings.scenario, None, settings.allocator, settings.loop, true, nominal,
+    ds = run_controller(vessel_at_speed, settings.scenario, None, settings.allocator, settings.loop, true, nominal,
                         plant=plant).dataset
     out["summary"]["none"] = summarise(ds, settings.start_time)
     for label, source in controllers.items():
         try:
-            run = run_controller(vessel, settings.scenario, as_controller(source), settings.allocator, settings.loop,
-                                 true, nominal, plant=plant)
+            run = run_controller(vessel_at_speed, settings.scenario, as_controller(source), settings.allocator,
+                                 settings.loop, true, nominal, plant=plant)
         except UnstableSystemError:
             out["stable"][label], out["summary"][label] = False, None
             continue
@@ -239,7 +239,8 @@ class SampleWork:
 def _sample_points(vessel: Vessel, settings: RobustnessSettings, n_samples: int, seed: int,
                    extra_points: dict[str, Sequence[float]]) -> dict[str, np.ndarray]:
     """Label → δ: ``mc000``… seeded uniform samples of the coefficient box, then the named extra points."""
-    box = parameter_box(design_coefficients(vessel, settings.scenario), settings.uncertainty)
+    box = parameter_box(design_coefficients(vessel.at(settings.scenario.speed), settings.scenario),
+                        settings.uncertainty)
     points = {f"mc{i:03d}": d for i, d in enumerate(box.sample(n_samples, seed))}
     points.update({name: np.asarray(d, dtype=float) for name, d in extra_points.items()})
     return points

@@ -10,11 +10,13 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
+from ..actuators.actuator_set import ActuatorSet
 from ..constants import GRAVITY, RHO_SEAWATER
 from ..errors import InputError, require_range
 from ..hydro.dataset import blend_radiation, excitation, load_hydro_dataset, radiation_coefficients, speed_bracket
@@ -23,7 +25,7 @@ from ..model.vessel_file import read_vessel_file
 from ..model.vessel_types import ActuatorLayout
 from ..model.coefficients import HeavePitchCoefficients, frequency_response, motion_impedance
 from ..waves.encounter import encounter_frequency
-from .appendages import passive_foil_excitation, passive_foil_matrices
+from .appendages import actuator_group_dampers, damper_excitation, damper_matrices
 from .checks import VESSEL_FILE_ATTRIBUTE, check_vessel_data, dataset_actuator_layout, load_vessel_data
 from .radiation import RadiationModel, cached_fit_radiation, fit_radiation
 
@@ -146,27 +148,130 @@ class Vessel:
         w = self.hydro["omega"].values
         return float(w.min()), float(w.max())
 
-    def check_speed(self, speed: float, field: str = "speed") -> float:
-        """Raise :class:`InputError` unless ``speed`` [m/s] lies inside the data.
+    def at(self, speed: float, field: str = "speed") -> "VesselAtSpeed":
+        """The vessel at one forward speed, checked once against the data (:class:`VesselAtSpeed`).
 
         Parameters
         ----------
         speed : float
-            Forward speed [m/s].
+            Forward speed [m/s], inside :attr:`speed_range`.
         field : str
             Name used in the error message.
 
         Returns
         -------
-        float
-            The speed.
+        VesselAtSpeed
+            The vessel at ``speed``; what depends on the speed is computed on first use and kept.
         """
-        lo, hi = self.speed_range
-        return require_range(field, speed, lo, hi * (1 + 1e-9), unit="m/s")
+        return VesselAtSpeed(self, speed, field)
 
-    def coefficients(self, speed: float, encounter_omega: float, extrapolate: bool = False,
-                     static_stiffness: bool = False) -> HeavePitchCoefficients:
-        """Constant heave/pitch coefficients at one encounter frequency and speed.
+    def _dof_matrix(self, variable: str) -> np.ndarray:
+        da = self.hydro[variable].sel(influenced_dof=list(DOFS), radiating_dof=list(DOFS))
+        return np.asarray(da.transpose("influenced_dof", "radiating_dof").values, dtype=float)
+
+
+@dataclass(frozen=True, eq=False)
+class VesselAtSpeed:
+    """A vessel at one forward speed: everything of the model that depends on the speed, computed once.
+
+    Built by :meth:`Vessel.at`, which checks the speed against the data. The
+    actuators, the fixed foils' matrices and the nominal fluid-memory fit are
+    computed on first use and kept (``functools.cached_property``), so one run
+    builds each once; the object pickles with whatever it has computed (studies
+    ship it to process-pool and Dask workers).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    speed : float
+        Forward speed [m/s], inside ``vessel.speed_range``.
+    field : str
+        Name of the speed in the error message if it lies outside the data.
+    """
+
+    vessel: Vessel
+    speed: float
+    field: str = "speed"
+
+    def __post_init__(self) -> None:
+        lo, hi = self.vessel.speed_range
+        object.__setattr__(self, "speed", float(require_range(self.field, self.speed, lo, hi * (1 + 1e-9),
+                                                              unit="m/s")))
+
+    @cached_property
+    def actuator_layout(self) -> ActuatorLayout:
+        """The vessel's T-foils and trim tabs (:attr:`Vessel.actuator_layout`), read once."""
+        return self.vessel.actuator_layout
+
+    @cached_property
+    def actuators(self) -> ActuatorSet:
+        """The default actuator models at this speed, layout and water density (InputError at rest)."""
+        return ActuatorSet.default(speed=self.speed, layout=self.actuator_layout, rho=self.vessel.rho)
+
+    @cached_property
+    def foil_dampers(self) -> tuple[tuple[float, float, float], ...]:
+        """``(b, x, z)`` of each group of fixed T-foils (:func:`ridecontrol.vessel.appendages.foil_group_dampers`).
+
+        Empty at rest or with ``include_foil_damping`` off.
+        """
+        if not self.vessel.include_foil_damping or self.speed <= 0.0:
+            return ()
+        return actuator_group_dampers(self.actuators, self.actuator_layout)
+
+    @cached_property
+    def foil_matrices(self) -> tuple[np.ndarray, np.ndarray]:
+        """Damping B_kj [N s/m, N s, N m s] and restoring C_kj [N/m, N, N m] of the fixed T-foils (zero if none)."""
+        return damper_matrices(self.foil_dampers, self.speed)
+
+    @property
+    def appendage_damping(self) -> np.ndarray:
+        """Damping matrix of the fixed T-foils, shape (2, 2) (zero if disabled or at rest); it grows as U."""
+        return self.foil_matrices[0]
+
+    @property
+    def appendage_stiffness(self) -> np.ndarray:
+        """Restoring matrix of the fixed T-foils' lift from the pitch angle, shape (2, 2); it grows as b U, i.e. U²."""
+        return self.foil_matrices[1]
+
+    @property
+    def restoring(self) -> np.ndarray:
+        """Hydrostatic plus fixed-foil restoring matrix C_kj [N/m, N, N m]."""
+        return self.vessel.stiffness + self.appendage_stiffness
+
+    def appendage_excitation(self, omega: np.ndarray) -> np.ndarray:
+        """Lift of the fixed T-foils from the incident wave's orbital velocity, per unit amplitude.
+
+        Parameters
+        ----------
+        omega : array_like
+            Wave frequencies [rad/s].
+
+        Returns
+        -------
+        ndarray, complex, shape (n, 2)
+            ``[F3, F5]`` (:func:`ridecontrol.vessel.appendages.foil_wave_excitation` of each group).
+        """
+        return damper_excitation(omega, self.foil_dampers, self.vessel.g)
+
+    def excitation(self, omega: np.ndarray) -> np.ndarray:
+        """Complex wave excitation per unit amplitude, shape (n, 2) for (F3, F5): hull plus fixed foils.
+
+        Parameters
+        ----------
+        omega : array_like
+            Wave (absolute, not encounter) frequencies at which hull and foil forces are summed [rad/s].
+
+        Returns
+        -------
+        ndarray
+            Complex forces [N/m] and moments [N m/m].
+        """
+        w = np.atleast_1d(omega)
+        return excitation(self.vessel.hydro, w, self.speed) + self.appendage_excitation(w)
+
+    def coefficients(self, encounter_omega: float, static_stiffness: bool = False) -> HeavePitchCoefficients:
+        """Constant heave/pitch coefficients at one encounter frequency.
 
         With ``static_stiffness`` the stiffness-like terms c of the fluid-memory
         fit (e.g. STF's −U² A33(0) in pitch, a Munk-like moment) are moved from
@@ -177,12 +282,8 @@ class Vessel:
 
         Parameters
         ----------
-        speed : float
-            Forward speed [m/s].
         encounter_omega : float
-            Encounter frequency [rad/s] at which A and B are taken.
-        extrapolate : bool
-            Allow values outside the data (otherwise an InputError).
+            Encounter frequency [rad/s] at which A and B are taken (inside the data).
         static_stiffness : bool
             Move the fitted stiffness-like radiation terms from A into C (see above).
 
@@ -191,106 +292,22 @@ class Vessel:
         HeavePitchCoefficients
             The coefficients.
         """
-        if not extrapolate:
-            self.check_speed(speed)
-        added_mass, damping = radiation_coefficients(self.hydro, encounter_omega, speed, extrapolate=extrapolate)
-        damping = damping + self.appendage_damping(speed)
-        stiffness = self.stiffness + self.appendage_stiffness(speed)
-        if static_stiffness and speed > 0:
-            c = self.radiation_model(speed).stiffness
+        added_mass, damping = radiation_coefficients(self.vessel.hydro, encounter_omega, self.speed)
+        damping = damping + self.appendage_damping
+        stiffness = self.restoring
+        if static_stiffness and self.speed > 0:
+            c = self.radiation_model.stiffness
             added_mass, stiffness = added_mass + c / float(encounter_omega) ** 2, stiffness + c
-        return HeavePitchCoefficients(mass_matrix=self.mass_matrix, added_mass=added_mass, damping=damping,
-                                      stiffness=stiffness,
-                                      encounter_omega=float(encounter_omega),
-                                      speed=float(speed))
+        return HeavePitchCoefficients(mass_matrix=self.vessel.mass_matrix, added_mass=added_mass, damping=damping,
+                                      stiffness=stiffness, encounter_omega=float(encounter_omega), speed=self.speed)
 
-    def appendage_damping(self, speed: float) -> np.ndarray:
-        """Damping matrix of the fixed T-foils at a speed (zero if disabled or at rest).
-
-        The lift slope and area are those of the default actuator models
-        (:meth:`ridecontrol.actuators.actuator_set.ActuatorSet.default`) at this
-        vessel's actuator layout.
-
-        Parameters
-        ----------
-        speed : float
-            Forward speed U [m/s]; the foils' damping b grows as U.
-
-        Returns
-        -------
-        ndarray, shape (2, 2)
-            B_kj of the foils [N s/m, N s, N m s].
-        """
-        if not self.include_foil_damping:
-            return np.zeros((2, 2))
-        return passive_foil_matrices(speed, self.actuator_layout, self.rho)[0]
-
-    def appendage_stiffness(self, speed: float) -> np.ndarray:
-        """Restoring matrix of the fixed T-foils' lift from the pitch angle (zero if disabled or at rest).
-
-        Parameters
-        ----------
-        speed : float
-            Forward speed U [m/s]; the lift from the pitch angle grows as b U, i.e. U².
-
-        Returns
-        -------
-        ndarray, shape (2, 2)
-            C_kj of the foils [N/m, N, N m] (:func:`ridecontrol.vessel.appendages.foil_stiffness_matrix`).
-        """
-        if not self.include_foil_damping:
-            return np.zeros((2, 2))
-        return passive_foil_matrices(speed, self.actuator_layout, self.rho)[1]
-
-    def appendage_excitation(self, omega: np.ndarray, speed: float) -> np.ndarray:
-        """Lift of the fixed T-foils from the incident wave's orbital velocity, per unit amplitude.
-
-        Parameters
-        ----------
-        omega : array_like
-            Wave frequencies [rad/s].
-        speed : float
-            Forward speed U [m/s]; the force grows as b ∝ U.
-
-        Returns
-        -------
-        ndarray, complex, shape (n, 2)
-            ``[F3, F5]`` (:func:`ridecontrol.vessel.appendages.foil_wave_excitation`).
-        """
-        if not self.include_foil_damping:
-            return np.zeros((np.atleast_1d(omega).size, 2), dtype=complex)
-        return passive_foil_excitation(omega, speed, self.actuator_layout, self.rho, self.g)
-
-    def excitation(self, omega: np.ndarray, speed: float, extrapolate: bool = False) -> np.ndarray:
-        """Complex wave excitation per unit amplitude, shape (n, 2) for (F3, F5): hull plus fixed foils.
-
-        Parameters
-        ----------
-        omega : array_like
-            Wave (absolute, not encounter) frequencies at which hull and foil forces are summed [rad/s].
-        speed : float
-            Forward speed [m/s].
-        extrapolate : bool
-            Allow values outside the data.
-
-        Returns
-        -------
-        ndarray
-            Complex forces [N/m] and moments [N m/m].
-        """
-        w = np.atleast_1d(omega)
-        return excitation(self.hydro, w, speed, extrapolate=extrapolate) + self.appendage_excitation(w, speed)
-
-    def raos(self, omega: np.ndarray, speed: float,
-             coefficients: HeavePitchCoefficients | None = None) -> xr.Dataset:
+    def raos(self, omega: np.ndarray, coefficients: HeavePitchCoefficients | None = None) -> xr.Dataset:
         """Heave and pitch response amplitude operators in head seas.
 
         Parameters
         ----------
         omega : array_like
             Wave frequencies of the RAOs [rad/s].
-        speed : float
-            Forward speed [m/s].
         coefficients : HeavePitchCoefficients, optional
             If given, the constant-coefficient model (the one used by control
             design and the simulator); otherwise the frequency-dependent data.
@@ -302,38 +319,32 @@ class Vessel:
             with ``encounter_omega`` as a coordinate.
         """
         w = np.atleast_1d(np.asarray(omega, dtype=float))
-        we = encounter_frequency(w, speed, self.g)
-        force = self.excitation(w, speed)
-        if coefficients is not None:
-            h = frequency_response(coefficients, we)
-        else:
-            h = self._frequency_dependent_response(w, speed)
+        we = encounter_frequency(w, self.speed, self.vessel.g)
+        force = self.excitation(w)
+        h = frequency_response(coefficients, we) if coefficients is not None else self._frequency_dependent_response(w)
         motion = np.einsum("nkj,nj->nk", h, force)
-        ds = xr.Dataset(
+        return xr.Dataset(
             {"heave_rao": ("omega", motion[:, 0], {"units": "m/m", "long_name": "heave per unit wave amplitude"}),
              "pitch_rao": ("omega", motion[:, 1], {"units": "rad/m", "long_name": "pitch per unit wave amplitude"})},
             coords={"omega": ("omega", w, {"units": "rad/s", "long_name": "wave frequency"}),
                     "encounter_omega": ("omega", we, {"units": "rad/s"})},
-            attrs={"vessel": self.name, "forward_speed": float(speed), "wave_direction": np.pi,
+            attrs={"vessel": self.vessel.name, "forward_speed": self.speed, "wave_direction": np.pi,
                    "model": "constant coefficients" if coefficients is not None else "frequency-dependent",
                    "convention": "Capytaine exp(-i omega t); pitch positive bow down"},
         )
-        return ds
 
-    def _frequency_dependent_response(self, omega: np.ndarray, speed: float) -> np.ndarray:
+    def _frequency_dependent_response(self, omega: np.ndarray) -> np.ndarray:
         """Motion per unit force with A(ω_e), B(ω_e) interpolated on the data's (speed, ω) grid."""
-        self.check_speed(speed)
-        lo, hi = self.omega_range
+        lo, hi = self.vessel.omega_range
         if np.min(omega) < lo or np.max(omega) > hi:
             raise InputError("omega", f"wave frequencies must lie in the data range [{lo:g}, {hi:g}] rad/s")
-        we, added, damping = self.radiation_data(speed, omega)
-        damping = damping + self.appendage_damping(speed)
-        stiffness = self.stiffness + self.appendage_stiffness(speed)
-        return np.linalg.inv(motion_impedance(we, self.mass_matrix + added, damping, stiffness))
+        we, added, damping = self.radiation_data(omega)
+        damping = damping + self.appendage_damping
+        return np.linalg.inv(motion_impedance(we, self.vessel.mass_matrix + added, damping, self.restoring))
 
-    def radiation_data(self, speed: float, omega: np.ndarray | None = None,
+    def radiation_data(self, omega: np.ndarray | None = None,
                        within_data: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The hull's A(ω_e) and B(ω_e) at a speed, interpolated linearly in speed at fixed encounter frequency.
+        """The hull's A(ω_e) and B(ω_e), interpolated linearly in speed at fixed encounter frequency.
 
         At a stored speed (to 1e-4 relative) these are the data. Between two stored speeds the
         coefficients of both at the same ω_e are blended (as
@@ -343,8 +354,6 @@ class Vessel:
 
         Parameters
         ----------
-        speed : float
-            Forward speed [m/s], inside the data.
         omega : array_like, optional
             Wave frequencies [rad/s]; default the data's.
         within_data : bool
@@ -357,34 +366,39 @@ class Vessel:
         added_mass, damping : ndarray, shape (n, 2, 2)
             Indexed [.., k, j] (influenced, radiating).
         """
-        self.check_speed(speed)
-        w = self.hydro["omega"].values if omega is None else np.atleast_1d(np.asarray(omega, dtype=float))
-        stored = self.hydro["forward_speed"].values
-        nearest = float(stored[np.argmin(np.abs(stored - speed))])
+        hydro = self.vessel.hydro
+        w = hydro["omega"].values if omega is None else np.atleast_1d(np.asarray(omega, dtype=float))
+        stored = hydro["forward_speed"].values
+        nearest = float(stored[np.argmin(np.abs(stored - self.speed))])
         # A speed within 1e-4 of a stored one (41 kn = 21.0922 m/s vs 21.093 stored) is that speed's data.
-        snapped = nearest if abs(nearest - speed) <= 1e-4 * max(abs(nearest), 1.0) else float(speed)
-        we = encounter_frequency(w, snapped, self.g)
-        lo, hi, weight = speed_bracket(self.hydro, snapped, extrapolate=True)
-        grid = np.asarray(self.hydro["encounter_omega"].values, dtype=float)
+        snapped = nearest if abs(nearest - self.speed) <= 1e-4 * max(abs(nearest), 1.0) else self.speed
+        we = encounter_frequency(w, snapped, self.vessel.g)
+        lo, hi, weight = speed_bracket(hydro, snapped, extrapolate=True)
+        grid = np.asarray(hydro["encounter_omega"].values, dtype=float)
         if within_data:
             we = we[(we >= max(grid[lo, 0], grid[hi, 0])) & (we <= min(grid[lo, -1], grid[hi, -1]))]
-        added_mass, damping = blend_radiation(self.hydro, we, lo, hi, weight)
+        added_mass, damping = blend_radiation(hydro, we, lo, hi, weight)
         return we, added_mass, damping
 
-    def radiation_model(self, speed: float, added_mass_scale: np.ndarray | None = None,
-                        damping_scale: np.ndarray | None = None) -> RadiationModel:
-        """The fitted fluid-memory radiation system at a speed (:mod:`ridecontrol.vessel.radiation`).
+    @cached_property
+    def radiation_model(self) -> RadiationModel:
+        """The nominal fitted fluid-memory radiation system (:mod:`ridecontrol.vessel.radiation`).
 
-        The nominal fit is cached, keyed on the data's content; a perturbed one
-        (robustness studies) is fitted on the data scaled element-wise at every
-        frequency with the nominal fit's orders, and not cached. Scaling A and B by different factors breaks
-        their Kramers–Kronig consistency, so the perturbed fit is the nearest
-        causal, stable system (its fit-error warning is not raised).
+        Also cached on disk, keyed on the data's content.
+        """
+        return cached_fit_radiation(*self.radiation_data(within_data=True), self.speed)
+
+    def perturbed_radiation_model(self, added_mass_scale: np.ndarray | None = None,
+                                  damping_scale: np.ndarray | None = None) -> RadiationModel:
+        """A fluid-memory fit of the data scaled element-wise at every frequency (robustness studies).
+
+        It is fitted with the nominal fit's orders and not cached. Scaling A and B
+        by different factors breaks their Kramers–Kronig consistency, so the
+        perturbed fit is the nearest causal, stable system (its fit-error warning
+        is not raised). Without scales it is :attr:`radiation_model`.
 
         Parameters
         ----------
-        speed : float
-            Forward speed [m/s].
         added_mass_scale, damping_scale : ndarray, shape (2, 2), optional
             Factors on A_kj(ω) and B_kj(ω) (e.g. ``1 + p δ``).
 
@@ -393,19 +407,15 @@ class Vessel:
         RadiationModel
             The fit.
         """
-        we, added, damping = self.radiation_data(speed, within_data=True)
         if added_mass_scale is None and damping_scale is None:
-            return cached_fit_radiation(we, added, damping, speed)
+            return self.radiation_model
+        we, added, damping = self.radiation_data(within_data=True)
         a = added * (1.0 if added_mass_scale is None else np.asarray(added_mass_scale))
         b = damping * (1.0 if damping_scale is None else np.asarray(damping_scale))
-        orders = tuple(f.order for f in cached_fit_radiation(we, added, damping, speed).fits)
+        orders = tuple(f.order for f in self.radiation_model.fits)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
-            return fit_radiation(we, a, b, speed, orders=orders)
-
-    def _dof_matrix(self, variable: str) -> np.ndarray:
-        da = self.hydro[variable].sel(influenced_dof=list(DOFS), radiating_dof=list(DOFS))
-        return np.asarray(da.transpose("influenced_dof", "radiating_dof").values, dtype=float)
+            return fit_radiation(we, a, b, self.speed, orders=orders)
 
 
 def load_vessel(name_or_path: str | Path = "wpc86") -> Vessel:

@@ -72,11 +72,22 @@ class Scenario:
         """The wave spectrum object of this scenario."""
         return make_spectrum(self.spectrum, self.sea_state)
 
-    def encounter_omega_for_design(self) -> float:
-        """The encounter frequency of the constant coefficients [rad/s]."""
+    def encounter_omega_for_design(self, g: float) -> float:
+        """The encounter frequency of the constant coefficients [rad/s].
+
+        Parameters
+        ----------
+        g : float
+            Gravity of the vessel's data [m/s²] (the one :func:`ridecontrol.robust.design.design_case` uses).
+
+        Returns
+        -------
+        float
+            ``design_encounter_omega``, else the peak of the encounter spectrum.
+        """
         if self.design_encounter_omega is not None:
             return float(self.design_encounter_omega)
-        return encounter_peak_frequency(self.wave_spectrum(), self.speed, self.sea_state.peak_frequency)
+        return encounter_peak_frequency(self.wave_spectrum(), self.speed, self.sea_state.peak_frequency, g)
 
     def attrs(self) -> dict:
         """Scenario as NetCDF global attributes."""
@@ -170,14 +181,15 @@ def design_coefficients(vessel_at_speed: VesselAtSpeed, scenario: Scenario) -> H
     vessel_at_speed : VesselAtSpeed
         The vessel at the scenario's speed, whose hydrodynamic data are frozen.
     scenario : Scenario
-        Its speed and :meth:`Scenario.encounter_omega_for_design` fix the coefficients.
+        Its speed and :meth:`Scenario.encounter_omega_for_design` (with the vessel's g) fix the coefficients.
 
     Returns
     -------
     HeavePitchCoefficients
-        Coefficients at ``scenario.encounter_omega_for_design()``.
+        Coefficients at ``scenario.encounter_omega_for_design(g)``.
     """
-    return check_scenario_speed(vessel_at_speed, scenario).coefficients(scenario.encounter_omega_for_design())
+    g = check_scenario_speed(vessel_at_speed, scenario).vessel.g
+    return vessel_at_speed.coefficients(scenario.encounter_omega_for_design(g))
 
 
 def memory_plant(vessel_at_speed: VesselAtSpeed, added_mass_scale: np.ndarray | None = None,

@@ -1,9 +1,11 @@
 """The vessel model: hydrodynamic data plus mass properties and actuator layout.
 
 A :class:`Vessel` wraps a validated hydrodynamic dataset (docs/conventions.md)
-and answers the questions the rest of ridecontrol asks: constant coefficients
-at an encounter frequency and speed, wave excitation, RAOs and the linear
-state-space model used by control design and simulation.
+with its mass properties and actuator layout; :meth:`Vessel.at` gives the
+:class:`VesselAtSpeed` that answers the questions the rest of ridecontrol asks at
+one speed: actuators, constant coefficients at an encounter frequency, wave
+excitation, RAOs and the fluid-memory fit of the plant used by control design and
+simulation.
 """
 
 from __future__ import annotations

@@ -84,3 +84,21 @@ def test_a_scenario_at_another_speed_is_refused(wpc86):
     scenario = Scenario(nato_sea_state(5), SPEED, duration=10.0)
     with pytest.raises(InputError, match="vessel.at"):
         run_controller(wpc86.at(15.0), scenario, None, AllocatorChoice(ALLOCATORS["exact"]))
+
+
+def test_coefficient_containers_carry_their_degrees_of_freedom(wpc86):
+    # The containers name their dofs (default heave, pitch): a three-dof set is data of the same container, and
+    # its paper-eq.-5 matrices are [[-A1⁻¹B, -A1⁻¹C], [I, 0]] at size 2n (exact); a matrix of the wrong size is refused.
+    from ridecontrol.model.coefficients import HeavePitchCoefficients, state_space_matrices
+    from ridecontrol.simulation.plant import LinearPlant
+
+    nominal = wpc86.at(SPEED).coefficients(1.5)
+    assert nominal.dofs == ("heave", "pitch") and LinearPlant.from_coefficients(nominal).dofs == nominal.dofs
+    m, a, b, c = (np.diag([1.0, 2.0, 4.0]), np.eye(3), np.diag([0.5, 0.25, 1.0]), np.diag([3.0, 5.0, 7.0]))
+    three = HeavePitchCoefficients(m, a, b, c, encounter_omega=1.0, speed=0.0, dofs=("heave", "roll", "pitch"))
+    state, b_wave, _ = state_space_matrices(three)
+    inv = np.linalg.inv(m + a)
+    np.testing.assert_array_equal(state, np.block([[-inv @ b, -inv @ c], [np.eye(3), np.zeros((3, 3))]]))
+    np.testing.assert_array_equal(b_wave, np.vstack([inv, np.zeros((3, 3))]))
+    with pytest.raises(ValueError, match="3x3"):
+        HeavePitchCoefficients(np.eye(2), a, b, c, encounter_omega=1.0, speed=0.0, dofs=("heave", "roll", "pitch"))

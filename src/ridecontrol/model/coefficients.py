@@ -12,13 +12,16 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .dofs import MOTIONS
+
 
 @dataclass(frozen=True)
 class HeavePitchCoefficients:
-    """Coefficients of the coupled heave/pitch equations at one encounter frequency.
+    """Coefficients of the coupled equations of motion at one encounter frequency (heave/pitch by default).
 
-    Every matrix is 2×2 indexed ``[k, j]`` = force in dof k due to motion of dof j,
-    dofs ordered (heave, pitch).
+    Every matrix is n×n, n = ``len(dofs)``, indexed ``[k, j]`` = force in dof k due to
+    motion of dof j, in the order of ``dofs``; another set of degrees of freedom (roll
+    next) is other data, not another container.
 
     Parameters
     ----------
@@ -34,6 +37,9 @@ class HeavePitchCoefficients:
         Encounter frequency at which A and B were taken [rad/s].
     speed : float
         Forward speed [m/s].
+    dofs : tuple of str
+        Names of the degrees of freedom, the order of the matrices' rows and columns
+        (default :data:`ridecontrol.model.dofs.MOTIONS`, ``("heave", "pitch")``).
     """
 
     mass_matrix: np.ndarray
@@ -42,12 +48,18 @@ class HeavePitchCoefficients:
     stiffness: np.ndarray
     encounter_omega: float
     speed: float
+    dofs: tuple[str, ...] = MOTIONS
 
     def __post_init__(self) -> None:
+        dofs = tuple(self.dofs)
+        if not dofs or len(set(dofs)) != len(dofs):
+            raise ValueError(f"dofs: expected distinct names, got {dofs!r}")
+        object.__setattr__(self, "dofs", dofs)
+        n = len(dofs)
         for name in ("mass_matrix", "added_mass", "damping", "stiffness"):
             value = np.asarray(getattr(self, name), dtype=float)
-            if value.shape != (2, 2):
-                raise ValueError(f"{name}: expected a 2x2 matrix, got shape {value.shape}")
+            if value.shape != (n, n):
+                raise ValueError(f"{name}: expected a {n}x{n} matrix (dofs {dofs}), got shape {value.shape}")
             object.__setattr__(self, name, value)
 
     @property
@@ -84,20 +96,21 @@ def state_space_matrices(coeffs: HeavePitchCoefficients) -> tuple[np.ndarray, np
 
     Returns
     -------
-    A : ndarray, shape (4, 4)
-        ``[[-A1⁻¹B1, -A1⁻¹C1], [I, 0]]``.
-    B_wave : ndarray, shape (4, 2)
-        Input matrix of the wave force ``[F3, F5]``: ``[[A1⁻¹], [0]]``.
-    B_control : ndarray, shape (4, 2)
-        Input matrix of the control force ``[F_u, M_u]`` (equal to ``B_wave``).
+    A : ndarray, shape (2n, 2n)
+        ``[[-A1⁻¹B1, -A1⁻¹C1], [I, 0]]`` for the n = ``len(coeffs.dofs)`` velocities then displacements.
+    B_wave : ndarray, shape (2n, n)
+        Input matrix of the wave force (``[F3, F5]`` for heave/pitch): ``[[A1⁻¹], [0]]``.
+    B_control : ndarray, shape (2n, n)
+        Input matrix of the control force (``[F_u, M_u]``; equal to ``B_wave``).
     """
+    n = len(coeffs.dofs)
     a1_inv = np.linalg.inv(coeffs.total_inertia)
-    a = np.zeros((4, 4))
-    a[:2, :2] = -a1_inv @ coeffs.damping
-    a[:2, 2:] = -a1_inv @ coeffs.stiffness
-    a[2:, :2] = np.eye(2)
-    b = np.zeros((4, 2))
-    b[:2, :] = a1_inv
+    a = np.zeros((2 * n, 2 * n))
+    a[:n, :n] = -a1_inv @ coeffs.damping
+    a[:n, n:] = -a1_inv @ coeffs.stiffness
+    a[n:, :n] = np.eye(n)
+    b = np.zeros((2 * n, n))
+    b[:n, :] = a1_inv
     return a, b, b.copy()
 
 

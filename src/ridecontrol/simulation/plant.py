@@ -42,11 +42,15 @@ class LinearPlant:
         Input matrix of the wave force and moment ``[F3, F5]``.
     b_control : ndarray, shape (n, 2)
         Input matrix of the control force and moment ``[F_u, M_u]``.
+    dofs : tuple of str
+        Names of the degrees of freedom whose velocities and displacements are the first states
+        (default :data:`ridecontrol.model.dofs.MOTIONS`, ``("heave", "pitch")``).
     """
 
     a: np.ndarray
     b_wave: np.ndarray
     b_control: np.ndarray
+    dofs: tuple[str, ...] = MOTIONS
 
     @classmethod
     def from_coefficients(cls, coeffs: HeavePitchCoefficients) -> "LinearPlant":
@@ -63,7 +67,7 @@ class LinearPlant:
             The plant.
         """
         a, bw, bu = state_space_matrices(coeffs)
-        return cls(a=a, b_wave=bw, b_control=bu)
+        return cls(a=a, b_wave=bw, b_control=bu, dofs=coeffs.dofs)
 
     @classmethod
     def fluid_memory(cls, mass_matrix: np.ndarray, stiffness: np.ndarray, radiation: RadiationModel,

@@ -75,7 +75,8 @@ def limit(vessel_name, sea_state, hs, tp, spectrum, speed_kn, speed_ms, model_sc
             require_range("window", window[0], settings.control_dt, None, unit="s")
             require_range("preview", window[1], 0.0, None, unit="s")
             window = tuple(sea.scale.to_full(w, "s") for w in window)
-        runs = [clairvoyant_limit(vessel, scenario, objective, make_solver(name), settings=settings,
+        vessel_at_speed = vessel.at(scenario.speed)
+        runs = [clairvoyant_limit(vessel_at_speed, scenario, objective, make_solver(name), settings=settings,
                                   start_time=sea.scale.to_full(start_time, "s"), window=window,
                                   lift_passes=lift_passes,
                                   effective_angle_limit=math.radians(effective_angle_limit) or None)

@@ -14,7 +14,8 @@ from ridecontrol.design.plant import generalised_plant
 from ridecontrol.design.weights import DisturbanceBand, actuator_authority, design_weights
 from ridecontrol.errors import InputError
 from ridecontrol.model.dofs import CONTROL_INPUTS, MOTIONS
-from ridecontrol.model.statespace import HeavePitchCoefficients, vessel_statespace
+from ridecontrol.model.coefficients import HeavePitchCoefficients
+from ridecontrol.model.statespace import vessel_statespace
 from ridecontrol.robust.freqresp import freqresp
 from ridecontrol.uncertainty import parameter_box, uncertain_plant
 

@@ -19,7 +19,8 @@ from ridecontrol.design.weights import (DisturbanceBand, actuator_authority, ban
                                         disturbance_band, helmbold_lift_slope, inscribed_force_moment_box)
 from ridecontrol.errors import InputError
 from ridecontrol.model.dofs import CONTROL_INPUTS, MOTIONS
-from ridecontrol.model.statespace import HeavePitchCoefficients, vessel_statespace
+from ridecontrol.model.coefficients import HeavePitchCoefficients
+from ridecontrol.model.statespace import vessel_statespace
 from ridecontrol.robust.freqresp import freqresp
 from ridecontrol.robust.interconnect import closed_loop
 from ridecontrol.uncertainty import parameter_box, uncertain_plant
@@ -323,7 +324,7 @@ def test_wpc86_design_robust_stability_and_vertices() -> None:
     from ridecontrol.design.case import design_case
 
     vessel = ridecontrol.load_vessel("wpc86")
-    case = design_case(vessel, 21.09, 3.25, 9.7, sea_state_number=5)
+    case = design_case(vessel.at(21.09), 3.25, 9.7, sea_state_number=5)
     res = design_mu_controller(case, uncertainty=0.2)
     peaks = res.peaks()
     assert peaks["rs_lower"] <= peaks["rs_upper"] * (1 + 1e-9) < 1.0

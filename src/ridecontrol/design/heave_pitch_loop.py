@@ -14,7 +14,8 @@ import control
 import numpy as np
 
 from ..model.dofs import CONTROL_INPUTS, MOTIONS, WAVE_INPUTS
-from ..model.statespace import HeavePitchCoefficients, vessel_statespace
+from ..model.coefficients import HeavePitchCoefficients
+from ..model.statespace import vessel_statespace
 from ..robust.freqresp import freqresp
 from ..robust.interconnect import closed_loop_matrix, spectral_abscissa
 from ..uncertainty.lft import UncertainPlant

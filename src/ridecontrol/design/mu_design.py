@@ -24,7 +24,7 @@ import xarray as xr
 
 from ..controller import LinearController
 from ..errors import UnstableSystemError
-from ..model.statespace import HeavePitchCoefficients
+from ..model.coefficients import HeavePitchCoefficients
 from ..robust.freqresp import freqresp
 from ..robust.interconnect import closed_loop, reduce_controller, spectral_abscissa
 from ..robust.mu import mussv

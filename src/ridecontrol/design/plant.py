@@ -30,7 +30,8 @@ import numpy as np
 
 from ..errors import require_range
 from ..model.dofs import CONTROL_INPUTS, MOTIONS
-from ..model.statespace import HeavePitchCoefficients, vessel_statespace
+from ..model.coefficients import HeavePitchCoefficients
+from ..model.statespace import vessel_statespace
 from ..robust.hinf import hinf_synthesis
 from ..uncertainty.lft import COEFFICIENT_NAMES, N_DELTA, ParameterBox, UncertainPlant, parameter_box, uncertain_plant
 from .case import DesignCase

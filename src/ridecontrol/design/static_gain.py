@@ -13,7 +13,7 @@ import control
 import numpy as np
 
 from ..errors import require_range
-from ..model.statespace import HeavePitchCoefficients
+from ..model.coefficients import HeavePitchCoefficients
 from .case import DesignCase
 
 __all__ = ["STATIC_GAIN_LIMIT", "default_rolloff", "static_gain_check", "static_rolloff"]

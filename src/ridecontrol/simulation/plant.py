@@ -19,7 +19,7 @@ from scipy.linalg import expm
 from scipy.signal import lfilter
 
 from ..model.dofs import MOTIONS, STATE_NAMES
-from ..model.statespace import HeavePitchCoefficients, state_space_matrices
+from ..model.coefficients import HeavePitchCoefficients, state_space_matrices
 from ..vessel.radiation import RadiationModel
 
 PLANT_KINDS: tuple[str, ...] = ("memory", "constant")
@@ -42,11 +42,15 @@ class LinearPlant:
         Input matrix of the wave force and moment ``[F3, F5]``.
     b_control : ndarray, shape (n, 2)
         Input matrix of the control force and moment ``[F_u, M_u]``.
+    dofs : tuple of str
+        Names of the degrees of freedom whose velocities and displacements are the first states
+        (default :data:`ridecontrol.model.dofs.MOTIONS`, ``("heave", "pitch")``).
     """
 
     a: np.ndarray
     b_wave: np.ndarray
     b_control: np.ndarray
+    dofs: tuple[str, ...] = MOTIONS
 
     @classmethod
     def from_coefficients(cls, coeffs: HeavePitchCoefficients) -> "LinearPlant":
@@ -63,7 +67,7 @@ class LinearPlant:
             The plant.
         """
         a, bw, bu = state_space_matrices(coeffs)
-        return cls(a=a, b_wave=bw, b_control=bu)
+        return cls(a=a, b_wave=bw, b_control=bu, dofs=coeffs.dofs)
 
     @classmethod
     def fluid_memory(cls, mass_matrix: np.ndarray, stiffness: np.ndarray, radiation: RadiationModel,

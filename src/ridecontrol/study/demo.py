@@ -13,7 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..actuators.actuator_set import ActuatorLimits, ActuatorSet
+from ..actuators.actuator_set import ActuatorLimits
 from ..constants import KNOT, PAPER_MODEL_SCALE
 from ..io import output_set, write_text
 from ..metrics.tables import to_markdown, to_text
@@ -145,7 +145,7 @@ def outcome_text(vessel: Vessel, point: DesignPoint, settings: DemoSettings, out
         The lines, starting with an empty one (the GA comparison last when it was flown).
     """
     result = outcome.comparison
-    limits = ActuatorSet.default(speed=point.speed, layout=vessel.actuator_layout, rho=vessel.rho).limits
+    limits = vessel.at(point.speed).actuators.limits
     lines = ["", f"Paper's case on the {settings.plant_kind} plant, {settings.duration:.0f} s record "
                  f"(statistics after {result.summary.attrs['start_time']:.0f} s):",
              to_text(*outcome.table),

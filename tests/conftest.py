@@ -1,23 +1,78 @@
-"""Shared test fixtures.
+"""Shared fixtures, the tiers and the optional dependencies of the suite.
 
 ``synthetic_hydro`` is a small hydrodynamic dataset in ridecontrol's format with
 analytic, physically plausible coefficients (not the wpc86 data), so that the
 vessel, simulation and CLI code can be tested independently of the BEM build.
+
+Every test under ``tests/unit`` gets the ``unit`` marker and every test under
+``tests/integration`` the ``integration`` marker. A test marked ``needs_<thing>``
+(markers declared in pyproject.toml) is skipped, with the reason, when that
+optional dependency is absent, so a venv without the extras still passes.
 """
 
 from __future__ import annotations
 
+import functools
+import importlib
+import importlib.util
+import logging
 import os
 import zlib
+from collections.abc import Callable
+from pathlib import Path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as the CLI does (ridecontrol.cli.main)
 
-import numpy as np
-import pytest
-import xarray as xr
+import numpy as np  # noqa: E402  (after the BLAS thread count)
+import pytest  # noqa: E402
+import xarray as xr  # noqa: E402
 
-from ridecontrol.constants import GRAVITY, RHO_SEAWATER
+from helpers.paths import s175_mat  # noqa: E402
+from helpers.tools import chromium_binary, tool_binary  # noqa: E402
+from ridecontrol.constants import GRAVITY, RHO_SEAWATER  # noqa: E402
 
+TESTS_DIR = Path(__file__).resolve().parent
+TIERS = ("unit", "integration")
+
+
+def _importable(module: str) -> bool:
+    """Whether ``module`` can be found, without importing it (capytaine takes seconds to import)."""
+    try:
+        return importlib.util.find_spec(module) is not None
+    except (ImportError, ValueError):  # a parent package missing, or a None entry in sys.modules
+        return False
+
+
+# marker -> (is the dependency present?, why the test skips without it)
+OPTIONAL_DEPENDENCIES: dict[str, tuple[Callable[[], bool], str]] = {
+    "needs_distributed": (lambda: _importable("distributed"), "Dask distributed is not installed (the `cluster` extra)"),
+    "needs_capytaine": (lambda: _importable("capytaine"), "Capytaine is not installed (the `bem` extra)"),
+    "needs_chromium": (lambda: chromium_binary() is not None and _importable("websocket"),
+                       "headless Chromium not available: Debian's `chromium` package (installed by .ci/run with "
+                       "apt-get as root) or websocket-client (the `test` extra) is missing"),
+    "needs_s175_mat": (lambda: s175_mat() is not None,
+                       "../shared/data/mss-vessels/s175.mat not present (outside a clone next to shared/)"),
+    "needs_numpydoc": (lambda: _importable("numpydoc"), "numpydoc is not installed (the `test` extra)"),
+    "needs_ruff": (lambda: tool_binary("ruff") is not None, "ruff is not installed (the `test` extra)"),
+}
+
+
+@functools.cache
+def _present(marker: str) -> bool:
+    """Whether the dependency of ``marker`` is present (checked once per run)."""
+    return OPTIONAL_DEPENDENCIES[marker][0]()
+
+
+@pytest.hookimpl(tryfirst=True)  # before -m deselects by the tier markers added here
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Mark each test with its tier and skip those whose optional dependency is absent."""
+    for item in items:
+        parts = Path(str(item.path)).resolve().relative_to(TESTS_DIR).parts
+        if parts[0] in TIERS:
+            item.add_marker(parts[0])
+        for marker in OPTIONAL_DEPENDENCIES:
+            if item.get_closest_marker(marker) is not None and not _present(marker):
+                item.add_marker(pytest.mark.skip(reason=OPTIONAL_DEPENDENCIES[marker][1]))
 
 
 @pytest.fixture
@@ -28,6 +83,7 @@ def rng(request) -> np.random.Generator:
     order and reseeds the global generators on each run), so a failure reproduces by name.
     """
     return np.random.default_rng(zlib.crc32(request.node.nodeid.encode()))
+
 
 def make_synthetic_hydro(speeds=(0.0, 10.0, 21.1), n_omega: int = 60) -> xr.Dataset:
     """A 740 t, 85.66 m catamaran-like heave/pitch dataset with analytic coefficients.
@@ -97,3 +153,58 @@ def synthetic_hydro_file(tmp_path_factory, synthetic_hydro) -> str:
     path = tmp_path_factory.mktemp("hydro") / "synthetic.nc"
     write_netcdf(synthetic_hydro, path)
     return str(path)
+
+
+@pytest.fixture
+def messages():
+    """Messages logged under ``ridecontrol`` at INFO and above while the test runs, as a plain list.
+
+    The library reports reuse, recomputation and failures through :mod:`logging`
+    (the one progress channel); tests read those lines here and may clear the list
+    between steps.
+    """
+    logger = logging.getLogger("ridecontrol")
+    handler, level = _Lines(), logger.level
+    logger.addHandler(handler)
+    logger.setLevel(logging.INFO)
+    yield handler.lines
+    logger.removeHandler(handler)
+    logger.setLevel(level)
+
+
+class _Lines(logging.Handler):
+    """A handler that keeps each record's formatted message."""
+
+    def __init__(self) -> None:
+        super().__init__(level=logging.INFO)
+        self.lines: list[str] = []
+
+    def emit(self, record: logging.LogRecord) -> None:
+        self.lines.append(record.getMessage())
+
+
+@pytest.fixture()
+def empty_area(tmp_path, monkeypatch):
+    """An empty working directory, made the current directory of the command."""
+    work = tmp_path / "work"
+    work.mkdir()
+    monkeypatch.chdir(work)
+    return work
+
+
+@pytest.fixture(scope="session")
+def capytaine():
+    """The Capytaine module (tests taking it carry ``needs_capytaine``, so they skip without it)."""
+    return importlib.import_module("capytaine")
+
+
+@pytest.fixture(scope="session")
+def distributed():
+    """The Dask ``distributed`` module (tests taking it carry ``needs_distributed``, so they skip without it)."""
+    return importlib.import_module("distributed")
+
+
+@pytest.fixture(scope="session")
+def numpydoc_validate():
+    """``numpydoc.validate`` (tests taking it carry ``needs_numpydoc``, so they skip without it)."""
+    return importlib.import_module("numpydoc.validate")

@@ -1,11 +1,10 @@
-"""Helpers of the tests/test_trust_*.py modules (issue 10): run the CLI, snapshot folders, judge a refusal."""
+"""Helpers of the CLI tests (issue 10): run the CLI in-process, snapshot folders, judge a refusal."""
 
 from __future__ import annotations
 
 import hashlib
 from pathlib import Path
 
-import pytest
 from click.testing import CliRunner
 
 from ridecontrol.cli.main import _register, cli
@@ -42,11 +41,3 @@ def assert_refused(result, field: str, before: dict[str, str], folder: Path) -> 
     assert f"{field}:" in lines[0], result.output  # "error: FIELD: ..." or "error: FILE:FIELD: ..."
     assert snapshot(folder) == before, "files changed: " + repr(set(snapshot(folder).items()) ^ set(before.items()))
 
-
-@pytest.fixture()
-def empty_area(tmp_path, monkeypatch):
-    """An empty working directory, made the current directory of the command."""
-    work = tmp_path / "work"
-    work.mkdir()
-    monkeypatch.chdir(work)
-    return work

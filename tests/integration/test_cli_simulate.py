@@ -8,6 +8,7 @@ import pytest
 import xarray as xr
 from click.testing import CliRunner
 
+from helpers.controllers import damper
 from ridecontrol.cli.main import _register, cli
 from ridecontrol.io import write_netcdf
 
@@ -91,13 +92,7 @@ def test_console_entry_point_exit_code(tmp_path):
 
 def test_same_seed_gives_identical_netcdf(tmp_path, synthetic_hydro_file):
     # Issue 5: the same seed gives identical results, closed loop included (byte-identical NetCDF files).
-    import control
-
-    from ridecontrol.controller import LinearController
-
-    s = control.tf("s")
-    k = control.append(control.tf(-1e5 * s / (0.05 * s + 1)), control.tf(-1e7 * s / (0.05 * s + 1)))
-    LinearController(control.ss(k), "damper", "pd").save(tmp_path / "pd.nc")
+    damper("damper").save(tmp_path / "pd.nc")
     outs = []
     for i in range(2):
         out = tmp_path / f"r{i}.nc"

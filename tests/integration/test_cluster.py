@@ -22,24 +22,17 @@ from pathlib import Path
 import pytest
 import xarray as xr
 
-import ridecontrol
+from helpers.controllers import damper, unstable
+from helpers.processes import child_env
+from helpers.study import seed_design_cache
 from ridecontrol.io import write_netcdf
-from study_support import damper, seed_design_cache, unstable
 
 pytestmark = pytest.mark.slow
 
 CASES = "4:30,5:41,3:30"
 FAILING = "ssn5_41.00kn"  # the case at 41 kn, whose cached controllers are made unstable in the failure test
-SRC = str(Path(ridecontrol.__file__).resolve().parents[1])
 START_TIMEOUT_S = 120.0
 RUN_TIMEOUT_S = 900.0
-
-
-def _env() -> dict:
-    env = dict(os.environ)
-    env["PYTHONPATH"] = SRC + os.pathsep + env.get("PYTHONPATH", "")
-    env.update(OPENBLAS_NUM_THREADS="1", MPLBACKEND="Agg", PYTHONUNBUFFERED="1")
-    return env
 
 
 class Process:
@@ -92,7 +85,7 @@ class Cluster:
     def __init__(self, root: Path):
         self.root = root
         self.dask = Path(sys.executable).with_name("dask")
-        self.env = _env()
+        self.env = child_env()
         self.scheduler_file = root / "scheduler.json"
         self.scheduler: Process | None = None
         self.workers: list[Process] = []
@@ -169,7 +162,7 @@ def client_dir(tmp_path, synthetic_hydro):
 
 
 def ridecontrol_cli(folder: Path, *args) -> Process:
-    return Process([sys.executable, "-m", "ridecontrol", *args], folder, _env())
+    return Process([sys.executable, "-m", "ridecontrol", *args], folder, child_env())
 
 
 def table4(folder: Path, outdir: str, *extra) -> Process:

@@ -20,24 +20,21 @@ import sys
 import time
 from pathlib import Path
 
-import control
 import numpy as np
 import pytest
 
+from helpers.cli import invoke, snapshot
+from helpers.controllers import damper
+from helpers.paths import SRC
 from ridecontrol.cli.main import EXIT_SIGINT, EXIT_SIGTERM, Terminated
-from ridecontrol.controller import LinearController
 from ridecontrol.io import STAGING_PREFIX
-from trust_support import invoke, snapshot
 
-SRC = Path(__file__).resolve().parents[1] / "src"
 RUN_FILES = ["r.nc", "r_actuators.png", "r_metrics.csv", "r_metrics.md", "r_motions.png", "r_rao.png"]
 EXPECTED_STATUS = {signal.SIGINT: EXIT_SIGINT, signal.SIGTERM: EXIT_SIGTERM, signal.SIGKILL: -signal.SIGKILL}
 
 
 def _pd_file(folder: Path) -> Path:
-    s = control.tf("s")
-    k = control.append(control.tf(-1e5 * s / (0.05 * s + 1)), control.tf(-1e7 * s / (0.05 * s + 1)))
-    return LinearController(control.ss(k), "damper", "pd").save(folder / "pd.nc")
+    return damper("damper").save(folder / "pd.nc")
 
 
 def _command(hydro: str, pd: Path, out: Path) -> list[str]:

@@ -18,9 +18,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from helpers.controllers import damper
+from helpers.processes import child_env
+from helpers.study import seed_design_cache
 from ridecontrol.io import STAGING_PREFIX, write_netcdf
-from study_support import damper, seed_design_cache
-from test_cluster import _env
 
 pytestmark = pytest.mark.slow
 
@@ -34,7 +35,7 @@ TIMEOUT_S = 600
 
 def start(folder: Path, outdir: str) -> subprocess.Popen:
     return subprocess.Popen([sys.executable, "-m", "ridecontrol", *ARGS, "--outdir", outdir], cwd=folder,
-                            env=_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1)
+                            env=child_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1)
 
 
 def leftovers(folder: Path) -> list[Path]:

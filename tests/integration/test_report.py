@@ -21,20 +21,21 @@ import time
 from html.parser import HTMLParser
 from pathlib import Path
 
-import control
 import pytest
 from click.testing import CliRunner
 
+from helpers.controllers import damper
+from helpers.paths import REPO_ROOT
+from helpers.tools import chromium_binary
 from ridecontrol.cli.main import _register, cli
 from ridecontrol.constants import KNOT
-from ridecontrol.controller import LinearController
 from ridecontrol.report import build_report, render_html
 from ridecontrol.report.sections import controller_rows
 from ridecontrol.study.controllers import DesignPoint, store_controller
 from ridecontrol.vessel.vessel import load_vessel
 from ridecontrol.waves.spectra import nato_sea_state
 
-ARTIFACTS = Path(os.environ.get("RIDECONTROL_TEST_ARTIFACTS", Path(__file__).resolve().parents[1] / "test-artifacts"))
+ARTIFACTS = Path(os.environ.get("RIDECONTROL_TEST_ARTIFACTS", REPO_ROOT / "test-artifacts"))
 CSV_FILES = ("paper_case.csv", "table4.csv", "robustness.csv")
 
 
@@ -51,11 +52,9 @@ def study(tmp_path_factory) -> Path:
     root = tmp_path_factory.mktemp("study")
     cache = root / "cache"
     cache.mkdir()
-    s = control.tf("s")
-    damper = control.ss(control.append(control.tf(-1e5 * s / (0.05 * s + 1)), control.tf(-1e7 * s / (0.05 * s + 1))))
     vessel, point = load_vessel("wpc86"), DesignPoint(41.0 * KNOT, nato_sea_state(5))
     key = point.key(vessel)
-    files = {kind: store_controller(vessel, point, kind, LinearController(damper, f"{key}-{kind}", "pd", {
+    files = {kind: store_controller(vessel, point, kind, damper(f"{key}-{kind}", metadata={
         "tuning": "test damper u = -k s y"}), cache) for kind in ("pd", "pd-rms", "mu")}
     out = root / "out"
     common = ("--duration", "100", "--outdir", str(out), "--design-cache", str(cache))
@@ -252,15 +251,6 @@ def test_controller_rows_show_mu_peaks_vertices_and_order():
 # ----------------------------------------------------------------------------- headless Chromium
 
 
-def chromium_binary() -> str:
-    for name in ("chromium", "chromium-browser"):
-        path = shutil.which(name)
-        if path:
-            return path
-    pytest.skip("headless Chromium not available: Debian's `chromium` package is not installed and could not be "
-                "installed here (.ci/run installs it with apt-get as root)")
-
-
 class DevTools:
     """A minimal Chrome DevTools protocol client over one websocket, attached to one page."""
 
@@ -307,8 +297,7 @@ class DevTools:
 
 @pytest.fixture(scope="module")
 def browser(tmp_path_factory):
-    pytest.importorskip("websocket", reason="websocket-client (the `test` extra) drives Chromium over CDP")
-    binary = chromium_binary()
+    binary = chromium_binary()  # present: the tests taking this fixture carry needs_chromium
     profile = tmp_path_factory.mktemp("chromium-profile")
     process = subprocess.Popen([binary, "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
                                 "--no-first-run", "--disable-extensions", "--disable-background-networking",
@@ -365,6 +354,7 @@ def browser_errors(events: list[dict]) -> list[str]:
     return errors
 
 
+@pytest.mark.needs_chromium
 def test_rendered_report_in_headless_chromium(browser, study, report_html):
     state = load_page(browser, report_html)
     # Every figure has loaded, from the page itself, and has a non-zero size on screen.
@@ -403,6 +393,7 @@ def save_screenshot_and_pdf(browser: DevTools, folder: Path) -> None:
     assert png.startswith(b"\x89PNG") and pdf.startswith(b"%PDF") and pdf.count(b"/Type /Page") >= 2
 
 
+@pytest.mark.needs_chromium
 def test_browser_checks_see_a_request_a_console_error_and_a_broken_image(browser, tmp_path):
     """The checks above can fail: a page that fetches, logs an error and has an undecodable image is caught."""
     page = tmp_path / "bad.html"
@@ -416,6 +407,7 @@ def test_browser_checks_see_a_request_a_console_error_and_a_broken_image(browser
     assert [min(i["natural"]) for i in state["images"]] == [0, 0]
 
 
+@pytest.mark.needs_chromium
 def test_report_with_a_corrupt_file_in_chromium(browser, study, tmp_path):
     broken = tmp_path / "broken"
     shutil.copytree(study, broken)
@@ -428,6 +420,7 @@ def test_report_with_a_corrupt_file_in_chromium(browser, study, tmp_path):
 
 
 @pytest.mark.slow
+@pytest.mark.needs_chromium
 def test_demo_writes_a_report_that_renders_in_chromium(browser, tmp_path):
     """End to end with a real μ design (about a minute): the demo's own report.html, μ peaks from the design."""
     out = tmp_path / "demo"

@@ -15,6 +15,7 @@ import pytest
 import xarray as xr
 from click.testing import CliRunner
 
+from helpers.study import seed_design_cache
 from ridecontrol.cli.demo import demo_command, paper_model_note
 from ridecontrol.cli.main import _register, cli
 from ridecontrol.constants import KNOT
@@ -22,7 +23,6 @@ from ridecontrol.hydro.mss_import import S175_VESSEL_FILE
 from ridecontrol.model.particulars import WPC86_ACTUATORS
 from ridecontrol.report.limits import run_limits
 from ridecontrol.vessel.vessel import builtin_data_path, load_vessel
-from study_support import seed_design_cache
 
 _register()
 

@@ -6,9 +6,9 @@ import control
 import numpy as np
 import pytest
 
+from helpers.random_systems import stable_system
 from ridecontrol.controller import CONTROLLER_KINDS, LinearController, load_controller
 from ridecontrol.errors import DataFileError, InputError
-from random_systems import stable_system
 
 
 def example_controller(rng: np.random.Generator, order: int = 3) -> LinearController:

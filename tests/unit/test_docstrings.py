@@ -8,7 +8,6 @@ docstring. The test is parametrised by subpackage, so ``-k robust`` checks one.
 
 from __future__ import annotations
 
-import ast
 import importlib
 import inspect
 import pkgutil
@@ -16,9 +15,9 @@ from pathlib import Path
 
 import pytest
 
-numpydoc_validate = pytest.importorskip("numpydoc.validate")
+import ridecontrol
 
-import ridecontrol  # noqa: E402
+pytestmark = pytest.mark.needs_numpydoc
 
 PACKAGE = Path(ridecontrol.__file__).resolve().parent
 CHECKED_CODES = {"GL08", "PR01", "PR02"}
@@ -56,8 +55,8 @@ def own_public_objects(module) -> list[tuple[str, object]]:
     return found
 
 
-def docstring_errors(module_name: str) -> list[str]:
-    """numpydoc errors of the checked codes for every public object of one module."""
+def docstring_errors(module_name: str, numpydoc_validate) -> list[str]:
+    """numpydoc errors of the checked codes for every public object of one module (``numpydoc.validate`` given)."""
     module = importlib.import_module(module_name)
     errors = []
     if not (module.__doc__ or "").strip():
@@ -69,8 +68,8 @@ def docstring_errors(module_name: str) -> list[str]:
 
 
 @pytest.mark.parametrize("top", subpackages())
-def test_public_api_is_documented_numpydoc_way(top: str) -> None:
-    errors = [e for name in modules_of(top) for e in docstring_errors(name)]
+def test_public_api_is_documented_numpydoc_way(top: str, numpydoc_validate) -> None:
+    errors = [e for name in modules_of(top) for e in docstring_errors(name, numpydoc_validate)]
     assert not errors, f"{len(errors)} docstring problems in ridecontrol.{top}:\n" + "\n".join(errors)
 
 
@@ -83,10 +82,10 @@ def test_every_module_file_is_imported_by_the_check() -> None:
     assert files - {""} <= seen, sorted(files - seen - {""})
 
 
-def test_checker_catches_an_undocumented_parameter(tmp_path, monkeypatch) -> None:
+def test_checker_catches_an_undocumented_parameter(tmp_path, monkeypatch, numpydoc_validate) -> None:
     # The check must be able to fail: a function whose parameter is not documented is caught.
     (tmp_path / "rc_docstring_probe.py").write_text(
         '"""Probe."""\n\ndef f(a, b):\n    """Add.\n\n    Parameters\n    ----------\n    a : int\n        One.\n    """\n    return a + b\n')
     monkeypatch.syspath_prepend(str(tmp_path))
-    errors = docstring_errors("rc_docstring_probe")
+    errors = docstring_errors("rc_docstring_probe", numpydoc_validate)
     assert any("PR01" in e and "b" in e for e in errors), errors

@@ -20,9 +20,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import ridecontrol
+from helpers.paths import REPO_ROOT
 
 PACKAGE_DIR = Path(ridecontrol.__file__).resolve().parent
-ARCHITECTURE = Path(__file__).resolve().parents[1] / "docs" / "architecture.md"
+ARCHITECTURE = REPO_ROOT / "docs" / "architecture.md"
 #: Heavy, optional dependencies that may be imported inside a function (with a comment why).
 #: The top package's PEP 562 ``__getattr__`` loads ``load_vessel`` (and so numpy) on first use only, because the
 #: CLI must set the BLAS thread count before numpy starts (docs/architecture.md); the one lazy import of our own.

@@ -7,20 +7,18 @@ one ``error:`` line naming ``FILE:field``, leaving the working area unchanged.
 
 from __future__ import annotations
 
-import control
 import numpy as np
 import pytest
 import xarray as xr
 
+from helpers.cli import assert_refused, invoke, snapshot
+from helpers.controllers import damper
 from ridecontrol.controller import LinearController, load_controller
-from trust_support import assert_refused, empty_area, invoke, snapshot  # noqa: F401 (fixture)
 
 
 def _controller() -> LinearController:
-    """A stable 2-state PD-like controller (the same damper as tests/test_cli_simulate.py)."""
-    s = control.tf("s")
-    k = control.append(control.tf(-1e5 * s / (0.05 * s + 1)), control.tf(-1e7 * s / (0.05 * s + 1)))
-    return LinearController(control.ss(k), "damper", "pd")
+    """A stable 2-state PD-like controller (the rate damper of tests/helpers/controllers.py)."""
+    return damper("damper")
 
 
 def _values(name, index, value):

@@ -12,9 +12,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from helpers.cli import assert_refused, invoke, snapshot
 from ridecontrol.hydro.dataset import wpc86_data_path
 from ridecontrol.io import write_netcdf
-from trust_support import assert_refused, empty_area, invoke, snapshot  # noqa: F401 (fixture)
 
 # Indexing of the stored arrays: [forward_speed, omega, radiating j, influenced k]; speeds (0, 10, 21.1) m/s.
 

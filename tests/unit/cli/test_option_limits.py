@@ -10,11 +10,10 @@ directory; the defaults that would design controllers are never reached.
 
 from __future__ import annotations
 
-import control
 import pytest
 
-from ridecontrol.controller import LinearController
-from trust_support import assert_refused, invoke, snapshot
+from helpers.cli import assert_refused, invoke, snapshot
+from helpers.controllers import damper
 
 # (id, simulate arguments, field named in the error). "{pd}" is a valid controller file.
 SIMULATE_CASES = [
@@ -70,9 +69,7 @@ def area(tmp_path, monkeypatch, synthetic_hydro_file):
     for name in ("run.nc", "run_metrics.csv", "run_metrics.md", "run_motions.png", "run_rao.png"):
         (work / "out" / name).write_bytes(b"earlier run " + name.encode())
     (work / "existing_folder").mkdir()
-    s = control.tf("s")
-    k = control.append(control.tf(-1e5 * s / (0.05 * s + 1)), control.tf(-1e7 * s / (0.05 * s + 1)))
-    LinearController(control.ss(k), "damper", "pd").save(work / "pd.nc")
+    damper("damper").save(work / "pd.nc")
     monkeypatch.chdir(work)
     return work
 

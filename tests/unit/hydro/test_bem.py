@@ -17,7 +17,6 @@ from ridecontrol.model.particulars import WPC86
 @pytest.fixture(scope="module")
 def coarse_model():
     """The wpc86 body at 1.5 m panels (about 700 hull panels; built in about a second)."""
-    pytest.importorskip("capytaine")
     return catamaran_body(WPC86, 1.5)
 
 
@@ -31,6 +30,7 @@ def test_form_fit_matches_displacement_and_lcb():
     assert 0.3 < cb < 0.5
 
 
+@pytest.mark.needs_capytaine
 def test_mesh_displacement_lcb_and_closure(coarse_model):
     """Mesh ρ∇ within 0.5 % of 740 t, LCB within 0.1 m of the CG, and the three divergence-theorem
     volumes ∫x n_x, ∫y n_y, ∫z n_z agree within 0.5 % (a closed, outward-oriented surface)."""
@@ -41,6 +41,7 @@ def test_mesh_displacement_lcb_and_closure(coarse_model):
     assert np.ptp(volumes) / np.mean(volumes) < 5e-3
 
 
+@pytest.mark.needs_capytaine
 def test_hydrostatic_stiffness_matches_waterplane_integrals(coarse_model):
     """C33 = ρgA_wp, C35 = −ρg∫x dA, C55 = ρg∫x² dA + ρg∇(z_B − z_G) (pitch bow-down positive),
     from the exact form integrals, agree with Capytaine's mesh hydrostatics within 1 %."""
@@ -90,24 +91,24 @@ def test_missing_capytaine_is_one_error_naming_the_bem_extra(monkeypatch):
         catamaran_body(WPC86, 1.5)
 
 
+@pytest.mark.needs_capytaine
 def test_hemisphere_heave_against_hulme_1982():
     """Floating hemisphere, deep water, heave: μ = A33/(ρ⅔πR³) and λ = B33/(ρ⅔πR³ω) within 3 % of
     Hulme (1982, JFM 121, Table 1) at KR = 0.5, 1.0, 2.0 (mesh 24×48 before clipping, with a lid)."""
     from ridecontrol.hydro.hemisphere import hemisphere_heave
 
-    pytest.importorskip("capytaine")
     for row in hemisphere_heave((0.5, 1.0, 2.0)):
         assert abs(row.added_mass_error) < 0.03, row
         assert abs(row.damping_error) < 0.03, row
 
 
+@pytest.mark.needs_capytaine
 def test_coarse_build_produces_a_valid_dataset(tmp_path):
     """The coarse build (2 m panels, 8 frequencies, 2 speeds) writes a file that validates, with the
     schema's dims, a complex excitation, ρ∇ = 740 t (rel. 0.5 %) and non-negative diagonal damping."""
     from ridecontrol.hydro.build import BuildSettings, build_hydro_dataset
     from ridecontrol.hydro.dataset import load_hydro_dataset, save_hydro_dataset
 
-    pytest.importorskip("capytaine")
     ds = build_hydro_dataset(BuildSettings.coarse(), progress_bar=False)
     back = load_hydro_dataset(save_hydro_dataset(ds, tmp_path / "coarse.nc"))
     assert dict(back.sizes) == {"forward_speed": 2, "omega": 8, "radiating_dof": 2, "influenced_dof": 2}
@@ -118,6 +119,7 @@ def test_coarse_build_produces_a_valid_dataset(tmp_path):
     assert back.attrs["tfoil_x"] == pytest.approx(32.0)
 
 
+@pytest.mark.needs_capytaine
 def test_haskind_diffraction_equals_direct_diffraction_at_zero_speed(coarse_model):
     """Green's second identity: iωρ∫ψ_k ∂φ0/∂n dS (radiation potentials, Haskind form) equals the directly
     solved diffraction force at U = 0, within 3 % of its magnitude (1.5 m panels, one isolated demihull);

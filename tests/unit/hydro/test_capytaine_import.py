@@ -3,18 +3,19 @@
 import numpy as np
 import pytest
 
-cpt = pytest.importorskip("capytaine")
+from ridecontrol.errors import InputError
+from ridecontrol.hydro.capytaine_import import from_capytaine
+from ridecontrol.vessel.vessel import Vessel
 
-from ridecontrol.errors import InputError  # noqa: E402
-from ridecontrol.hydro.capytaine_import import from_capytaine  # noqa: E402
-from ridecontrol.vessel.vessel import Vessel  # noqa: E402
+pytestmark = pytest.mark.needs_capytaine
 
 ATTRS = {"lwl": 10.0, "lcg_from_transom": 5.0, "tfoil_x": 3.0, "tfoil_z": -1.5, "tab_x": -5.0, "tab_z": -1.0,
          "source": "capytaine box (test)", "history": "tests/test_hydro_capytaine_import.py"}
 
 
 @pytest.fixture(scope="module")
-def capytaine_results():
+def capytaine_results(capytaine):
+    cpt = capytaine
     mesh = cpt.mesh_parallelepiped(size=(10.0, 3.0, 2.0), center=(0, 0, -0.5), resolution=(10, 4, 4)).immersed_part()
     body = cpt.FloatingBody(mesh=mesh, dofs=cpt.rigid_body_dofs(only=["Heave", "Pitch"], rotation_center=(0, 0, 0)),
                             center_of_mass=(0, 0, 0))

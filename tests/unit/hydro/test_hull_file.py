@@ -52,9 +52,9 @@ def test_open_edges_of_a_closed_and_an_open_surface():
     assert sorted(map(tuple, open_edges(faces[1:]))) == [(0, 1), (0, 2), (1, 2)]
 
 
+@pytest.mark.needs_capytaine
 def test_a_hull_mesh_with_a_hole_is_not_closed():
     """A hull surface with a missing panel below the waterline is refused, naming the field."""
-    pytest.importorskip("capytaine")
     vertices, faces = demihull_half(2.0)
     deep = np.argmin(vertices[faces].mean(axis=1)[:, 2])
     check_hull_surface(vertices, faces, half=True, field="hull.file")  # the intact half is closed
@@ -70,10 +70,10 @@ def test_a_hull_mesh_above_the_waterline_is_refused():
                            field="hull.file")
 
 
+@pytest.mark.needs_capytaine
 def test_mesh_file_hull_builds_and_matches_the_parametric_build(tmp_path: Path):
     """The coarse parametric demihull written as a GDF file and built with ``hydro build --vessel`` gives the
     coefficients (A, B, excitation, C, inertia) of the coarse parametric build within 1 % of each one's peak."""
-    pytest.importorskip("capytaine")
     vertices, faces = demihull_half(BuildSettings.coarse().panel_size)
     write_gdf(tmp_path / "demihull.gdf", vertices, faces, isy=1)
     toml = mesh_vessel_file(tmp_path, "demihull.gdf")

@@ -8,25 +8,25 @@ import numpy as np
 import pytest
 from scipy.io import savemat
 
+from helpers.paths import s175_mat
 from ridecontrol.errors import DataFileError, InputError
 from ridecontrol.hydro.dataset import load_hydro_dataset
-from ridecontrol.hydro.mss_import import (S175_VESSEL_FILE, build_s175_dataset, find_in_ancestors, heave_pitch_from_mss, rao_errors,
+from ridecontrol.hydro.mss_import import (S175_VESSEL_FILE, build_s175_dataset, heave_pitch_from_mss, rao_errors,
                                           read_mss_vessel, shift_to_cg, stf_coupling_errors, to_hydro_dataset)
 from ridecontrol.vessel.vessel import Vessel, builtin_data_path, load_vessel
 
-ROOT = Path(__file__).resolve().parents[1]
 RAO_TOLERANCE = 0.03  # of each curve's peak (issue 11)
 STF_TOLERANCE = 0.03  # of each coefficient's peak (issue 11)
 
 
 def _mss_dir() -> Path | None:
     """``shared/data/mss-vessels`` next to the repository (``../shared``) or next to a parent folder."""
-    found = find_in_ancestors(ROOT, "shared/data/mss-vessels/s175.mat")
+    found = s175_mat()
     return None if found is None else found.parent
 
 
 MSS_DIR = _mss_dir()
-needs_data = pytest.mark.skipif(MSS_DIR is None, reason="../shared/data/mss-vessels/s175.mat not present")
+needs_data = pytest.mark.needs_s175_mat
 
 
 # ------------------------------------------------------------------ a small synthetic MSS structure

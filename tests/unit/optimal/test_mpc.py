@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 
 import numpy as np
 import pytest
@@ -18,7 +17,7 @@ from ridecontrol.optimal.mpc import MpcSettings, block_lengths, mpc_problem, pre
 from ridecontrol.optimal.mpc_design import design_mpc
 from ridecontrol.optimal.objectives import motion_objective
 from ridecontrol.robust.design import design_case
-from ridecontrol.simulation.closedloop import LoopSettings, simulate_closed_loop
+from ridecontrol.simulation.closedloop import LoopSettings
 from ridecontrol.simulation.plant import LinearPlant
 from ridecontrol.simulation.scenario import Scenario
 from ridecontrol.study.evaluation import AllocatorChoice, ALLOCATORS, run_controller, summarise

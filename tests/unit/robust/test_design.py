@@ -14,7 +14,7 @@ from ridecontrol.baseline import pid_controller
 from ridecontrol.errors import InputError
 from ridecontrol.model.dofs import CONTROL_INPUTS, MOTIONS
 from ridecontrol.robust.design import (DELTA_INPUTS, DELTA_OUTPUTS, DesignCase, design_mu_controller,
-                                       generalised_plant, mu_analysis, mu_peaks)
+                                       generalised_plant, mu_analysis)
 from ridecontrol.robust.freqresp import freqresp
 from ridecontrol.robust.interconnect import closed_loop, closed_loop_rms, vertex_check
 from ridecontrol.robust.weights import (DisturbanceBand, actuator_authority, band_pass, design_weights,

@@ -10,7 +10,7 @@ from __future__ import annotations
 import control
 import numpy as np
 import pytest
-from test_musyn import GRID, distillation_plant
+from helpers.distillation import GRID, distillation_plant
 
 from ridecontrol.robust.blocks import parse_blocks
 from ridecontrol.robust.dfit import DScaleFit

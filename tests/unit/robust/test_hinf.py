@@ -6,11 +6,11 @@ import control
 import numpy as np
 import pytest
 
+from helpers.random_systems import stable_system
 from ridecontrol.errors import InputError, UnstableSystemError
 from ridecontrol.robust.freqresp import freqresp
 from ridecontrol.robust.hinf import balance_states, closed_loop_spectral_abscissa, hinf_synthesis, norm_below
 from ridecontrol.robust.interconnect import closed_loop
-from random_systems import stable_system
 
 
 def control_sensitivity_plant(a: float, b: float) -> control.StateSpace:

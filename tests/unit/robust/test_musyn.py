@@ -2,7 +2,7 @@
 
 The test problem is Skogestad & Postlethwaite's distillation column with input
 uncertainty and a performance weight (Multivariable Feedback Control, 2nd ed., §8.12;
-the same plant as benchmarks/musyn.py, rebuilt here so the tests stand alone), on a
+the same plant as benchmarks/musyn.py, rebuilt in tests/helpers/distillation.py so the tests stand alone), on a
 coarse grid with few iterations to stay fast.
 """
 
@@ -10,11 +10,12 @@ from __future__ import annotations
 
 import logging
 
-import control
 import numpy as np
 import pytest
 import slycot
 
+from helpers.distillation import GRID, distillation_plant
+from helpers.random_systems import stable_system
 from ridecontrol.errors import InputError
 from ridecontrol.robust.blocks import parse_blocks
 from ridecontrol.robust.freqresp import freqresp
@@ -22,25 +23,8 @@ from ridecontrol.robust.hinf import closed_loop_spectral_abscissa
 from ridecontrol.robust.interconnect import closed_loop
 from ridecontrol.robust.musyn import musyn
 from ridecontrol.robust.mussv import mussv
-from random_systems import stable_system
 
 BLOCKS = [[1, 1], [1, 1], [2, 2]]
-GRID = np.logspace(-3, 3, 31)
-
-
-def distillation_plant() -> control.StateSpace:
-    """S&P §8.12 generalised plant: inputs [u_Δ, w, u], outputs [W_I u, W_P e, −G(u + u_Δ) − w].
-
-    G = G0/(75 s + 1), W_I = (s + 0.2)/(0.5 s + 1), W_P = 0.5 (10 s + 1)/(10 s + 1e-5).
-    """
-    G0 = np.array([[87.8, -86.4], [108.2, -109.6]])
-    eye, zero = np.eye(2), np.zeros((2, 2))
-    p = 1e-6
-    A = np.block([[-eye / 75.0, zero, zero], [zero, -2.0 * eye, zero], [G0, zero, -p * eye]])
-    B = np.block([[eye / 75.0, zero, eye / 75.0], [zero, zero, eye], [zero, eye, zero]])
-    C = np.block([[zero, -3.6 * eye, zero], [0.5 * G0, zero, (0.05 - 0.5 * p) * eye], [-G0, zero, zero]])
-    D = np.block([[zero, zero, 2.0 * eye], [zero, 0.5 * eye, zero], [zero, -eye, zero]])
-    return control.StateSpace(A, B, C, D)
 
 
 @pytest.fixture(scope="module")

@@ -20,6 +20,8 @@ from click.testing import CliRunner
 
 import ridecontrol.study.cache as cache
 import ridecontrol.study.controllers as controllers_module
+from helpers.controllers import damper
+from helpers.study import seed_design_cache
 from ridecontrol.allocation.pinv import PseudoInverseAllocator
 from ridecontrol.cli.main import _register, cli
 from ridecontrol.io import write_netcdf
@@ -33,8 +35,6 @@ from ridecontrol.study.parallel import ControllerData
 from ridecontrol.study.robustness import RobustnessSettings, SampleWork
 from ridecontrol.vessel.vessel import Vessel, load_vessel
 from ridecontrol.waves import SeaState, nato_sea_state
-from study_support import damper, seed_design_cache
-from log_support import messages  # noqa: F401  (pytest fixture)
 
 _register()
 

@@ -8,11 +8,11 @@ import time
 import numpy as np
 import pytest
 
+from helpers.controllers import damper, unstable
 from ridecontrol.errors import IncompleteRunError, InputError
 from ridecontrol.study.grid import CaseWork, GridCase, GridSettings, run_case, run_grid
 from ridecontrol.study.parallel import ControllerData, WorkUnit, run_units
 from ridecontrol.vessel.vessel import load_vessel
-from study_support import damper, unstable
 
 CASES = (GridCase(4, 30.0), GridCase(5, 41.0), GridCase(3, 30.0))
 
@@ -114,10 +114,10 @@ def test_the_failure_is_reported_before_the_slower_unit_finishes(n_jobs):
     assert failures == [("bad", "InputError: cases: bad: injected failure on the worker")]
 
 
-def test_dask_path_reports_the_workers_own_error_and_finishes_the_others():
+@pytest.mark.needs_distributed
+def test_dask_path_reports_the_workers_own_error_and_finishes_the_others(distributed):
     # Same through a Dask scheduler (in-process LocalCluster on the inproc transport, no network socket):
     # the InputError comes back as itself.
-    distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster:
         events, failures = _events_of(1, scheduler=cluster.scheduler_address)

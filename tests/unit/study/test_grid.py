@@ -1,26 +1,22 @@
 """Table-4 grid runner: parallel, resumable, Dask backend (issue 5 item 3)."""
 
-import control
 import numpy as np
 import pytest
 
-from ridecontrol.controller import LinearController
+from helpers.controllers import damper
 from ridecontrol.study.grid import GridCase, GridSettings, run_grid
 from ridecontrol.study.tables import grid_rows
-from log_support import messages  # noqa: F401  (pytest fixture)
 
 CASES = (GridCase(4, 30.0), GridCase(5, 41.0))
 
 
 @pytest.fixture(scope="module")
 def controller_files(tmp_path_factory):
-    s = control.tf("s")
     d = tmp_path_factory.mktemp("ctrl")
     files = {}
     for label, gain in (("pd", 1.0), ("mu", 2.0)):
-        k = control.append(control.tf(-gain * 1e5 * s / (0.05 * s + 1)), control.tf(-gain * 1e7 * s / (0.05 * s + 1)))
         path = d / f"{label}.nc"
-        LinearController(control.ss(k), label, "pd").save(path)
+        damper(label, gain).save(path)
         files[label] = str(path)
     return files
 
@@ -55,10 +51,10 @@ def test_interrupted_grid_only_runs_missing_cases(tmp_path, synthetic_hydro_file
     assert any("1 of 2 reused" in m for m in messages)
 
 
-def test_grid_on_a_dask_cluster_matches_local(tmp_path, synthetic_hydro_file, controller_files):
+@pytest.mark.needs_distributed
+def test_grid_on_a_dask_cluster_matches_local(tmp_path, synthetic_hydro_file, controller_files, distributed):
     # The same case through a Dask LocalCluster gives the same numbers to rounding: 1e-12 relative, since
     # the worker process may run BLAS with another thread count than this one (a last-bit difference).
-    distributed = pytest.importorskip("distributed")
     local = run_grid(CASES[:1], lambda c: controller_files, settings(synthetic_hydro_file), tmp_path / "a",
                      n_jobs=1)
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None,

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from helpers.controllers import damper
 from ridecontrol.constants import KNOT
 from ridecontrol.optimal.mpc_file import MpcDesign
 from ridecontrol.optimal.qp import ClarabelSolver
@@ -21,7 +22,6 @@ from ridecontrol.study.tables import grid_rows
 from ridecontrol.allocation import ExactAllocator
 from ridecontrol.vessel.vessel import load_vessel
 from ridecontrol.waves import nato_sea_state
-from study_support import damper
 
 CASE = GridCase(5, 41.0)
 

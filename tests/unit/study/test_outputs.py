@@ -8,9 +8,9 @@ import time
 import pytest
 from click.testing import CliRunner
 
+from helpers.study import seed_design_cache
 from ridecontrol.cli.main import _register, cli
 from ridecontrol.cli.study import Terminated, interrupt_handling
-from study_support import seed_design_cache
 
 _register()
 

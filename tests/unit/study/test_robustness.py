@@ -1,12 +1,11 @@
 """Robustness Monte Carlo over the ±20 % coefficient box (issue 5 item 4)."""
 
-import control
 import numpy as np
 import pytest
 import xarray as xr
 
+from helpers.controllers import damper, unstable
 from ridecontrol.allocation.exact import ExactAllocator
-from ridecontrol.controller import LinearController
 from ridecontrol.simulation.plant import LinearPlant
 from ridecontrol.simulation.scenario import Scenario, design_coefficients, memory_plant
 from ridecontrol.study.cache import cache_key
@@ -17,15 +16,12 @@ from ridecontrol.study.robustness import (RobustnessSettings, add_limit_figures,
                                           spread_rows)
 from ridecontrol.vessel.vessel import load_vessel
 from ridecontrol.waves import nato_sea_state
-from study_support import unstable
 
 
 @pytest.fixture(scope="module")
 def files(tmp_path_factory):
-    s = control.tf("s")
     d = tmp_path_factory.mktemp("ctrl")
-    k = control.append(control.tf(-1e5 * s / (0.05 * s + 1)), control.tf(-1e7 * s / (0.05 * s + 1)))
-    LinearController(control.ss(k), "damper", "pd").save(d / "pd.nc")
+    damper("damper").save(d / "pd.nc")
     return {"pd": str(d / "pd.nc")}
 
 

@@ -2,13 +2,13 @@
 
 import numpy as np
 
+from helpers.controllers import damper
 from ridecontrol.robust.freqresp import freqresp
 from ridecontrol.study.controllers import DesignPoint
 from ridecontrol.study.worst_case import robust_stability_loop, worst_case_delta
 from ridecontrol.uncertainty.lft import N_DELTA
 from ridecontrol.vessel.vessel import load_vessel
 from ridecontrol.waves import nato_sea_state
-from study_support import damper
 
 
 def test_worst_case_delta_lies_on_the_box_boundary_and_makes_the_loop_singular(synthetic_hydro_file, tmp_path):

@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test install clean
+.PHONY: demo test test-all install clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -19,8 +19,16 @@ demo: $(STAMP)
 
 # pytest exits 5 when no test is collected; that is not a failure of the suite. One BLAS thread, as the
 # CLI runs (pytest-randomly imports numpy before conftest could set it).
+PYTEST = OPENBLAS_NUM_THREADS=1 $(BIN)/python -m pytest -q --durations=5
+NO_TESTS_IS_OK = rc=$$?; if [ $$rc -eq 5 ]; then exit 0; fi; exit $$rc
+
+# The unit tier (tests/unit) and the integration smoke set (marker smoke), without the slow tests.
 test: $(STAMP)
-	OPENBLAS_NUM_THREADS=1 $(BIN)/python -m pytest -q -m "not slow" --durations=5; rc=$$?; if [ $$rc -eq 5 ]; then exit 0; fi; exit $$rc
+	$(PYTEST) -m "(unit or smoke) and not slow"; $(NO_TESTS_IS_OK)
+
+# Every test of both tiers, the slow ones included (what .ci/run runs).
+test-all: $(STAMP)
+	$(PYTEST); $(NO_TESTS_IS_OK)
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -12,7 +12,7 @@ time); then the accuracy figures: one-hour RMS heave, pitch and bow vertical
 acceleration of each plant against the frequency-domain prediction of the same
 model (frequency-dependent A(ω), B(ω) for ``memory``, the frozen coefficients
 for ``constant``; the same foil force law in both), and the record's Hs, at
-SSN 3–6 and 28.1 and 41 kn (seed 11, as in ``tests/test_wpc86_openloop.py``).
+SSN 3–6 and 28.1 and 41 kn (seed 11, as in ``tests/unit/simulation/test_wpc86_openloop.py``).
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ speeds follow from the file, and a speed outside its data is one clear error bef
 The user's vessel is ``mine.toml``: the S175's VERES data (a copy of the shipped ``s175.nc``, so no BEM is needed)
 under another name, with two T-foils of 8 m² instead of four of 10 m² and rate limits of 15 °/s (wpc86: 13.5). The
 design caches are seeded with simple
-rate dampers (tests/study_support.py), so no D–K iteration runs.
+rate dampers (tests/helpers/controllers.py, seeded by tests/helpers/study.py), so no D–K iteration runs.
 """
 
 import math

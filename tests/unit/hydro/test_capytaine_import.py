@@ -10,7 +10,7 @@ from ridecontrol.vessel.vessel import Vessel
 pytestmark = pytest.mark.needs_capytaine
 
 ATTRS = {"lwl": 10.0, "lcg_from_transom": 5.0, "tfoil_x": 3.0, "tfoil_z": -1.5, "tab_x": -5.0, "tab_z": -1.0,
-         "source": "capytaine box (test)", "history": "tests/test_hydro_capytaine_import.py"}
+         "source": "capytaine box (test)", "history": "tests/unit/hydro/test_capytaine_import.py"}
 
 
 @pytest.fixture(scope="module")

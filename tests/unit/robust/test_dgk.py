@@ -2,7 +2,7 @@
 
 The certificate tests use seeded random complex matrices with three real scalars and a
 2×2 full complex block; the synthesis tests reuse the S&P distillation plant of
-tests/test_musyn.py on its coarse grid.
+tests/unit/robust/test_musyn.py on its coarse grid (both from tests/helpers/distillation.py).
 """
 
 from __future__ import annotations

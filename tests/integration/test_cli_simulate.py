@@ -81,6 +81,7 @@ def test_bad_input_one_line_nonzero_exit_no_output(tmp_path, synthetic_hydro_fil
     assert not any(p.name.startswith("run") for p in tmp_path.iterdir())
 
 
+@pytest.mark.smoke  # a `ridecontrol simulate` subprocess through the real entry point
 def test_console_entry_point_exit_code(tmp_path):
     # The real entry point (python -m ridecontrol) exits 2 with one line on stderr.
     proc = subprocess.run([sys.executable, "-m", "ridecontrol", "simulate", "--sea-state", "9",

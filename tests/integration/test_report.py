@@ -225,6 +225,7 @@ def test_missing_and_corrupt_files_are_named_and_the_rest_renders(study, tmp_pat
     assert all(src.startswith("data:image/") for src in page.images) and len(page.images) == 3
 
 
+@pytest.mark.smoke  # one report render (of a 100 s simulate file)
 def test_simulate_file_report_and_bad_path(tmp_path):
     out = tmp_path / "sim.nc"
     run_cli("simulate", "--sea-state", "5", "--speed-kn", "41", "--duration", "100", "--dt", "0.02",

@@ -89,6 +89,7 @@ def test_robustness_speed_outside_the_data_is_one_error(user_dir):
     assert not (user_dir / "rb" / "robustness.md").exists()
 
 
+@pytest.mark.smoke  # one study CLI run (table4, one 80 s case, cached controllers)
 def test_table4_runs_on_the_user_vessel_file(user_dir):
     # One case (SSN 3, 20 kn, 80 s >= 10 Tp): the table is written, names the speed, and every controlled run of the
     # user's vessel stays within its angle and rate limits (excess 0 to 1e-9 rad).

@@ -126,6 +126,7 @@ def test_dask_path_reports_the_workers_own_error_and_finishes_the_others(distrib
     assert failures == [("bad", "InputError: cases: bad: injected failure on the worker")]
 
 
+@pytest.mark.needs_distributed  # without distributed the refusal names the missing extra instead
 def test_unreachable_scheduler_is_one_input_error(monkeypatch):
     # Nothing listens on port 9 of the loopback; the connection attempt is bounded (patched short for the test).
     import ridecontrol.study.parallel as parallel

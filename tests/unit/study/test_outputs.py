@@ -31,7 +31,8 @@ def table4(*args):
 @pytest.mark.parametrize("args, field", [
     (["--cases", "4:30,4:30.0", "--outdir", "t4"], "cases: '4:30.0' is given twice"),
     (["--cases", "4:30", "--jobs", "0", "--outdir", "t4"], "jobs: 0 is outside the allowed range"),
-    (["--cases", "4:30", "--outdir", "t4", "--scheduler", "tcp://127.0.0.1:9"], "scheduler: cannot connect"),
+    pytest.param(["--cases", "4:30", "--outdir", "t4", "--scheduler", "tcp://127.0.0.1:9"], "scheduler: cannot connect",
+                 marks=pytest.mark.needs_distributed),  # without distributed the refusal names the missing extra
 ])
 def test_bad_study_options_are_one_line_exit_2_and_write_no_table(workdir, args, field, monkeypatch):
     import ridecontrol.study.parallel as parallel

@@ -27,6 +27,7 @@ import numpy as np  # noqa: E402  (after the BLAS thread count)
 import pytest  # noqa: E402
 import xarray as xr  # noqa: E402
 
+from helpers.controllers import damper  # noqa: E402
 from helpers.paths import s175_mat  # noqa: E402
 from helpers.tools import chromium_binary, tool_binary  # noqa: E402
 from ridecontrol.constants import GRAVITY, RHO_SEAWATER  # noqa: E402
@@ -181,6 +182,17 @@ class _Lines(logging.Handler):
 
     def emit(self, record: logging.LogRecord) -> None:
         self.lines.append(record.getMessage())
+
+
+@pytest.fixture(scope="module")
+def damper_files(tmp_path_factory) -> dict[str, str]:
+    """Controller files of the rate damper: ``pd`` at gain 1 and ``mu`` at gain 2 (a study's two controlled runs)."""
+    folder = tmp_path_factory.mktemp("ctrl")
+    files = {}
+    for label, gain in (("pd", 1.0), ("mu", 2.0)):
+        damper(label, gain).save(folder / f"{label}.nc")
+        files[label] = str(folder / f"{label}.nc")
+    return files
 
 
 @pytest.fixture()

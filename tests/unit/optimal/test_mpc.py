@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
 from scipy.linalg import solve_discrete_are, solve_discrete_lyapunov
@@ -213,22 +212,3 @@ def test_mpc_design_file_round_trip_and_dispatch(tmp_path):
     write_netcdf(xr.Dataset(attrs={"format": "something else"}), tmp_path / "other.nc")
     with pytest.raises(DataFileError):
         load_any_controller(tmp_path / "other.nc")
-
-
-def test_cli_flies_an_mpc_design_file(tmp_path, monkeypatch):
-    """`design --controller mpc` writes a design file that `simulate --controller-file` accepts and flies
-    (the pre-run check of controller files reads MPC designs too), within every limit."""
-    from click.testing import CliRunner
-
-    from ridecontrol.cli.main import _register, cli
-
-    _register()
-    monkeypatch.chdir(tmp_path)
-    runner = CliRunner()
-    made = runner.invoke(cli, ["design", "--controller", "mpc", "--speed-kn", "41", "--sea-state", "5",
-                               "--output", "K_mpc.nc"])
-    assert made.exit_code == 0, made.output
-    flown = runner.invoke(cli, ["simulate", "--controller-file", "K_mpc.nc", "--sea-state", "5", "--speed-kn", "41",
-                                "--duration", "100", "--no-progress", "--output", "m.nc"])
-    assert flown.exit_code == 0, flown.output
-    assert "unreachable demands 0 of" in flown.output

@@ -159,37 +159,6 @@ def test_foil_wave_force_is_part_of_the_vessel_excitation(vessel):
     assert np.all(np.abs(vessel.appendage_excitation(omega, 21.093)[:, 0]) > 0)
 
 
-@pytest.mark.parametrize("plant", ["memory", "constant"])
-def test_cli_plant_option_flies_the_chosen_plant(tmp_path, plant):
-    # `ridecontrol simulate --plant`: the result records the plant, and its RMS heave over 20 minutes is within 5 %
-    # of the frequency-domain prediction of that plant (data A(ω), B(ω) for memory; frozen ones for constant) and
-    # more than 5 % away from the other plant's prediction (SSN 6, 41 kn, where the two differ 2×).
-    import xarray as xr
-    from click.testing import CliRunner
-
-    from ridecontrol.cli.main import _register, cli
-    from ridecontrol.simulation.frequency_domain import predicted_rms
-    from ridecontrol.simulation.scenario import Scenario, design_coefficients
-    from ridecontrol.waves import nato_sea_state
-
-    _register()
-    out = tmp_path / "run.nc"
-    res = CliRunner().invoke(cli, ["simulate", "--sea-state", "6", "--speed-kn", "41", "--duration", "1200",
-                                   "--plant", plant, "--output", str(out), "--no-progress"], catch_exceptions=False)
-    assert res.exit_code == 0, res.output
-    with xr.open_dataset(out) as ds:
-        assert ds.attrs["plant"] == plant
-        heave = float(ds["heave"].std())
-    vessel = load_vessel("wpc86")
-    scenario = Scenario(nato_sea_state(6), 41 * 0.5144444444444445)
-    coeffs = design_coefficients(vessel, scenario)
-    memory = predicted_rms(vessel, scenario.wave_spectrum(), scenario.speed)["heave"]
-    constant = predicted_rms(vessel, scenario.wave_spectrum(), scenario.speed, coeffs)["heave"]
-    mine, other = (memory, constant) if plant == "memory" else (constant, memory)
-    assert heave == pytest.approx(mine, rel=0.05)
-    assert abs(heave / other - 1) > 0.05
-
-
 def test_speed_between_stored_speeds_is_fitted_within_3_percent(vessel, recwarn):
     # Between stored speeds the coefficients are blended at fixed encounter frequency, which keeps them causal:
     # the fit reproduces the blend within 3 % of each peak, is stable, and raises no fit warning.

@@ -29,6 +29,7 @@ import xarray as xr  # noqa: E402
 
 from helpers.controllers import damper  # noqa: E402
 from helpers.paths import s175_mat  # noqa: E402
+from helpers.seed_paths import SEED_PATHS  # noqa: E402
 from helpers.tools import chromium_binary, tool_binary  # noqa: E402
 from ridecontrol.constants import GRAVITY, RHO_SEAWATER  # noqa: E402
 
@@ -82,8 +83,11 @@ def rng(request) -> np.random.Generator:
 
     Every test that draws random numbers takes this fixture (pytest-randomly shuffles the
     order and reseeds the global generators on each run), so a failure reproduces by name.
+    The id's file is the one before the move into tiers (helpers.seed_paths), so a moved test
+    draws what it drew before.
     """
-    return np.random.default_rng(zlib.crc32(request.node.nodeid.encode()))
+    path, separator, name = request.node.nodeid.partition("::")
+    return np.random.default_rng(zlib.crc32(f"{SEED_PATHS.get(path, path)}{separator}{name}".encode()))
 
 
 def make_synthetic_hydro(speeds=(0.0, 10.0, 21.1), n_omega: int = 60) -> xr.Dataset:

@@ -25,7 +25,7 @@ SEED_PATHS = {
     "tests/unit/hydro/test_wpc86_data.py": "tests/test_hydro_wpc86.py",
     "tests/unit/metrics/test_motions_msi.py": "tests/test_metrics.py",
     "tests/unit/model/test_vessel_file.py": "tests/test_vessel_file.py",
-    "tests/unit/optimal/test_limit.py": "tests/test_limit.py",
+    "tests/integration/test_limit_qp.py": "tests/test_limit.py",
     "tests/unit/optimal/test_mpc.py": "tests/test_mpc.py",
     "tests/unit/plots/test_mu.py": "tests/test_plots_mu.py",
     "tests/unit/robust/test_design.py": "tests/test_design.py",

@@ -183,7 +183,7 @@ def require_range(field: str, value: float, low: float | None = None, high: floa
         lb = "[" if low_inclusive and low is not None else "("
         hb = "]" if high_inclusive and high is not None else ")"
         u = f" {unit}" if unit else ""
-        what = f"{v:g}{u} is outside" if math.isfinite(v) else f"must be a finite number in"
+        what = f"{v:g}{u} is outside" if math.isfinite(v) else "must be a finite number in"
         raise InputError(field, f"{what} the allowed range {lb}{lo}, {hi}{hb}{u}" + (
             "" if math.isfinite(v) else f", got {value!r}"))
     return v

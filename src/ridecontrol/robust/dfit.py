@@ -37,11 +37,9 @@ from scipy.interpolate import PchipInterpolator
 from scipy.signal import fftconvolve
 
 from ..errors import InputError
+from ..fitting import pole_realisation, reflect_into_left_half_plane, relocate_poles, solve_residues
 
 __all__ = ["DScaleFit", "fit_dscale", "minimum_phase_phase"]
-
-# Real part given to a reflected root that sits on the imaginary axis, relative to its modulus.
-_MIN_DAMPING = 1e-6
 
 
 @dataclass(frozen=True)
@@ -145,41 +143,6 @@ def _conv_same(slope: np.ndarray, kernel: np.ndarray, n: int) -> np.ndarray:
     return full[n - 1: 2 * n - 1]
 
 
-def _real_basis(s: np.ndarray, poles: np.ndarray) -> np.ndarray:
-    """Real partial-fraction basis for a conjugate-closed pole set (one column per pole)."""
-    cols = []
-    i = 0
-    while i < poles.size:
-        a = poles[i]
-        if abs(a.imag) > 0:
-            cols.append(1.0 / (s - a) + 1.0 / (s - np.conj(a)))
-            cols.append(1j / (s - a) - 1j / (s - np.conj(a)))
-            i += 2
-        else:
-            cols.append(1.0 / (s - a.real))
-            i += 1
-    return np.stack(cols, axis=1)
-
-
-def _real_form(poles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Real block-diagonal ``(A, b)`` whose basis functions match :func:`_real_basis`."""
-    n = poles.size
-    A = np.zeros((n, n))
-    b = np.zeros(n)
-    i = 0
-    while i < n:
-        a = poles[i]
-        if abs(a.imag) > 0:
-            A[i:i + 2, i:i + 2] = [[a.real, a.imag], [-a.imag, a.real]]
-            b[i] = 2.0
-            i += 2
-        else:
-            A[i, i] = a.real
-            b[i] = 1.0
-            i += 1
-    return A, b
-
-
 def _sort_conjugate(roots: np.ndarray) -> np.ndarray:
     """Roots ordered so that each complex root (positive imaginary part) is followed by its conjugate."""
     roots = np.asarray(roots, dtype=complex)
@@ -192,40 +155,16 @@ def _sort_conjugate(roots: np.ndarray) -> np.ndarray:
     return np.array(out, dtype=complex)
 
 
-def _reflect_left(roots: np.ndarray) -> np.ndarray:
-    """Reflect roots into the open left half-plane; |jω − r| is unchanged."""
-    re = -np.abs(roots.real)
-    re = np.minimum(re, -_MIN_DAMPING * np.abs(roots))
-    return re + 1j * roots.imag
-
-
-def _lstsq_real(M: np.ndarray, rhs: np.ndarray, weight: np.ndarray) -> np.ndarray:
-    Mw = M * weight[:, None]
-    rw = rhs * weight
-    Mr = np.vstack([Mw.real, Mw.imag])
-    rr = np.concatenate([rw.real, rw.imag])
-    scale = np.linalg.norm(Mr, axis=0)
-    scale[scale == 0] = 1.0
-    x, *_ = np.linalg.lstsq(Mr / scale, rr, rcond=None)
-    return x / scale
-
-
 def _vector_fit(s: np.ndarray, f: np.ndarray, weight: np.ndarray, order: int,
                 iterations: int) -> tuple[np.ndarray, np.ndarray, float]:
-    """Vector fitting: returns (poles, zeros, direct term) of a biproper order-``order`` fit."""
+    """Vector fitting (:mod:`ridecontrol.fitting`): returns (poles, zeros, direct term) of a biproper fit."""
     w = np.abs(s.imag)
     poles = -np.logspace(np.log10(w.min()), np.log10(w.max()), order).astype(complex)
+    direct = np.ones((s.size, 1))
     for _ in range(iterations):
-        phi = _real_basis(s, poles)
-        M = np.hstack([phi, np.ones((s.size, 1)), -f[:, None] * phi])
-        x = _lstsq_real(M, f, weight)
-        c_sigma = x[order + 1:]
-        A, b = _real_form(poles)
-        new = np.linalg.eigvals(A - np.outer(b, c_sigma))
-        poles = _sort_conjugate(_reflect_left(new))
-    phi = _real_basis(s, poles)
-    x = _lstsq_real(np.hstack([phi, np.ones((s.size, 1))]), f, weight)
-    A, b = _real_form(poles)
+        poles = _sort_conjugate(relocate_poles(s, f, poles, direct, weight, weight))
+    x = solve_residues(s, f, poles, direct, weight, weight).solution
+    A, b = pole_realisation(poles)
     c, d = x[:order], float(x[order])
     if abs(d) < 1e-300:
         raise np.linalg.LinAlgError("zero direct term")
@@ -370,7 +309,7 @@ def _fit_fixed_order(omega: np.ndarray, d: np.ndarray, weight: np.ndarray, order
         poles, zeros, direct = _vector_fit(1j * omega, f, fit_weight, order, iterations)
     except np.linalg.LinAlgError:
         return constant
-    zeros = _sort_conjugate(_reflect_left(zeros))
+    zeros = _sort_conjugate(reflect_into_left_half_plane(zeros))
     gain = abs(direct)
     zeros, poles = _cancel_near_pairs(zeros, poles)
     return _make_fit(gain, zeros, poles, _log_error(omega, d, weight, gain, zeros, poles))

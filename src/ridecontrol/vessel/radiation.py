@@ -14,7 +14,8 @@ stiffness-like term (−U² A33⁰(0) in 55) and ``K(s)`` the strictly proper,
 stable memory part whose impulse response is the retardation function K(t).
 
 Identification follows Perez & Fossen's frequency-domain method (2009) with
-the poles found by vector fitting (Gustavsen & Semlyen 1999): a linear
+the poles found by vector fitting (Gustavsen & Semlyen 1999; the package's one
+implementation, :mod:`ridecontrol.fitting`): a linear
 least-squares fit of ``σ(s)H(s)`` with the poles relocated to the zeros of
 σ(s) until they settle, unstable poles reflected into the left half plane,
 then a last linear fit of the residues and constants. The weights make the
@@ -33,6 +34,8 @@ from pathlib import Path
 
 import numpy as np
 from scipy.optimize import minimize
+
+from ..fitting import partial_fraction_basis, relocate_poles, solve_residues
 
 
 @dataclass(frozen=True)
@@ -138,80 +141,15 @@ class CouplingFit:
         return a, b, c
 
 
-def _basis(s: np.ndarray, poles: np.ndarray) -> np.ndarray:
-    """Real basis functions of the memory part: one column per real pole, two per conjugate pair."""
-    cols = []
-    for p in poles:
-        if abs(p.imag) == 0.0:
-            cols.append(1.0 / (s - p.real))
-        elif p.imag > 0:
-            cols.append(1.0 / (s - p) + 1.0 / (s - np.conj(p)))
-            cols.append(1j / (s - p) - 1j / (s - np.conj(p)))
-    return np.stack(cols, axis=1)
-
-
-def _pole_matrix(poles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Real (A, b) whose resolvent spans the basis of :func:`_basis` (for the pole relocation)."""
-    blocks, bs = [], []
-    for p in poles:
-        if abs(p.imag) == 0.0:
-            blocks.append(np.array([[p.real]]))
-            bs.append([1.0])
-        elif p.imag > 0:
-            blocks.append(np.array([[p.real, p.imag], [-p.imag, p.real]]))
-            bs.append([2.0, 0.0])
-    n = sum(b.shape[0] for b in blocks)
-    a = np.zeros((n, n))
-    i = 0
-    for blk in blocks:
-        m = blk.shape[0]
-        a[i:i + m, i:i + m] = blk
-        i += m
-    return a, np.concatenate(bs)
-
-
 def _constant_columns(s: np.ndarray, terms: tuple[bool, bool]) -> np.ndarray:
     """Columns of e·s (always), d (if terms[0]) and c/s (if terms[1])."""
     cols = [s] + ([np.ones_like(s)] if terms[0] else []) + ([1.0 / s] if terms[1] else [])
     return np.stack(cols, axis=1)
 
 
-def _weighted_rows(matrix: np.ndarray, w_re: np.ndarray, w_im: np.ndarray) -> np.ndarray:
-    return np.concatenate([matrix.real * w_re[:, None], matrix.imag * w_im[:, None]], axis=0)
-
-
 def _relocate(s, h, poles, w_re, w_im, terms: tuple[bool, bool]) -> np.ndarray:
-    """One vector-fitting step: the zeros of σ(s) become the new (stable) poles."""
-    phi = _basis(s, poles)
-    const = _constant_columns(s, terms)
-    lhs = np.concatenate([phi, const, -h[:, None] * phi], axis=1)
-    rows = _weighted_rows(lhs, w_re, w_im)
-    rhs = np.concatenate([h.real * w_re, h.imag * w_im])
-    scale = np.linalg.norm(rows, axis=0)
-    scale[scale == 0] = 1.0
-    x = np.linalg.lstsq(rows / scale, rhs, rcond=None)[0] / scale
-    sigma_res = x[phi.shape[1] + const.shape[1]:]
-    a, b = _pole_matrix(poles)
-    # σ(s) = 1 + c̃ (sI − A)⁻¹ b: its zeros are the eigenvalues of A − b c̃ (real basis: c̃ = [Re, Im]).
-    c_tilde = _real_residue_row(poles, sigma_res)
-    new = np.linalg.eigvals(a - np.outer(b, c_tilde))
-    new = np.where(new.real > 0, -new.real + 1j * new.imag, new)
-    new = np.where(new.real == 0, -1e-6 * np.abs(new) - 1e-9 + 1j * new.imag, new)
-    return _canonical_poles(new)
-
-
-def _real_residue_row(poles: np.ndarray, coeffs: np.ndarray) -> np.ndarray:
-    """Map basis coefficients to the output row of the real pole matrix."""
-    row, i = [], 0
-    for p in poles:
-        if abs(p.imag) == 0.0:
-            row.append(coeffs[i])
-            i += 1
-        elif p.imag > 0:
-            # basis (1/(s−p) + 1/(s−p̄)) x_i + (j/(s−p) − j/(s−p̄)) y_i ⇒ residue r = x + j y on p.
-            row.extend([coeffs[i], coeffs[i + 1]])
-            i += 2
-    return np.asarray(row)
+    """One vector-fitting step (:func:`ridecontrol.fitting.relocate_poles`), the poles in canonical order."""
+    return _canonical_poles(relocate_poles(s, h, poles, _constant_columns(s, terms), w_re, w_im))
 
 
 def _canonical_poles(poles: np.ndarray) -> np.ndarray:
@@ -230,17 +168,12 @@ def _final_fit(s, h, poles, w_re, w_im, terms: tuple[bool, bool], passive: bool 
     band three decades either side of the data (a small quadratic programme,
     solved by SLSQP from the unconstrained optimum).
     """
-    phi = _basis(s, poles)
-    const = _constant_columns(s, terms)
-    rows = _weighted_rows(np.concatenate([phi, const], axis=1), w_re, w_im)
-    rhs = np.concatenate([h.real * w_re, h.imag * w_im])
-    scale = np.linalg.norm(rows, axis=0)
-    scale[scale == 0] = 1.0
-    x = np.linalg.lstsq(rows / scale, rhs, rcond=None)[0]
-    fit = _pack_fit(x / scale, poles, phi.shape[1], terms)
+    n_basis = partial_fraction_basis(s, poles).shape[1]
+    solve = solve_residues(s, h, poles, _constant_columns(s, terms), w_re, w_im)
+    fit = _pack_fit(solve.solution, poles, n_basis, terms)
     if passive and passivity_margin(fit, s.imag) < 0:
-        x = _passive_solution(rows / scale, rhs, x, poles, terms, s.imag, scale)
-        fit = _pack_fit(x / scale, poles, phi.shape[1], terms)
+        x = _passive_solution(solve.rows, solve.rhs, solve.scaled_solution, poles, terms, s.imag, solve.scale)
+        fit = _pack_fit(x / solve.scale, poles, n_basis, terms)
     return fit
 
 
@@ -248,7 +181,7 @@ def _passive_solution(rows, rhs, x0, poles, terms, omega, scale) -> np.ndarray:
     """Least squares with B_fit(ω) ≥ 0 on a wide band (scaled unknowns)."""
     band = np.concatenate([np.geomspace(omega.min() * 1e-3, omega.max() * 1e3, 200), omega])
     sb = 1j * band
-    g = np.concatenate([_basis(sb, poles), _constant_columns(sb, terms)], axis=1).real / scale
+    g = np.concatenate([partial_fraction_basis(sb, poles), _constant_columns(sb, terms)], axis=1).real / scale
     norm = np.linalg.norm(rows @ x0 - rhs) + np.linalg.norm(rhs)
     res = minimize(lambda x: float(np.sum((rows @ x - rhs) ** 2)) / norm**2, x0,
                    jac=lambda x: 2.0 * rows.T @ (rows @ x - rhs) / norm**2,

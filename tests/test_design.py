@@ -10,6 +10,8 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
+from ridecontrol.actuators.actuator_set import ActuatorSet
+from ridecontrol.actuators.lift import tfoil_lift_slope
 from ridecontrol.baseline import pid_controller
 from ridecontrol.errors import InputError
 from ridecontrol.model.dofs import CONTROL_INPUTS, MOTIONS
@@ -18,7 +20,7 @@ from ridecontrol.robust.design import (DELTA_INPUTS, DELTA_OUTPUTS, DesignCase, 
 from ridecontrol.robust.freqresp import freqresp
 from ridecontrol.robust.interconnect import closed_loop, closed_loop_rms, vertex_check
 from ridecontrol.robust.weights import (DisturbanceBand, actuator_authority, band_pass, design_weights,
-                                        disturbance_band, helmbold_lift_slope, inscribed_force_moment_box)
+                                        disturbance_band, inscribed_force_moment_box)
 from ridecontrol.uncertainty import parameter_box, uncertain_plant
 from ridecontrol.model.statespace import HeavePitchCoefficients, vessel_statespace
 
@@ -73,11 +75,12 @@ def fixed_pd():
 
 # ----------------------------------------------------------------------------- weights
 
-def test_helmbold_limits() -> None:
-    """Helmbold's slope tends to the 2-D slope for AR → ∞ and to slender-wing πAR/2 for AR → 0 (rel. 1e-3)."""
-    a0 = 0.105 * 180 / math.pi
-    assert helmbold_lift_slope(a0, 1e5) == pytest.approx(a0, rel=1e-3)
-    assert helmbold_lift_slope(a0, 1e-4) == pytest.approx(math.pi * 1e-4 / 2, rel=1e-3)
+def test_design_fin_slope_is_the_simulators() -> None:
+    """The design's fin lift slope is the simulated T-foil's dC_L/dα_e at 0 (one lift law), exactly; for
+    wpc86's fin (AR 4.69²/8.8) it is 3.033 /rad to 1e-3 (Whicker–Fehlner 3.007 plus the cross-flow term)."""
+    auth = actuator_authority(21.09, 32.0, -39.0)
+    assert auth.fin_lift_slope == ActuatorSet.default(speed=21.09).tfoil.lift.slope(0.0)
+    assert auth.fin_lift_slope == pytest.approx(3.033, abs=1e-3)
 
 
 def test_authority_from_lift_formula() -> None:
@@ -85,7 +88,7 @@ def test_authority_from_lift_formula() -> None:
     (Savitsky & Brown 1976, about mid deflection), exactly; moment = |x_T| F_T + |x_F| F_F."""
     u, q = 21.09, 0.5 * 1025 * 21.09**2
     auth = actuator_authority(u, 32.0, -39.0)
-    slope = helmbold_lift_slope(0.105 * 180 / math.pi, 4.69**2 / 8.8)
+    slope = tfoil_lift_slope(4.69**2 / 8.8)
     assert auth.fin_force == pytest.approx(2 * q * 8.8 * slope * math.radians(15), rel=1e-12)
     assert auth.tab_force == pytest.approx(2 * 0.046 * 7.5 * 1.1 * 4.8 * q, rel=1e-12)
     assert auth.max_moment == pytest.approx(32 * auth.fin_force + 39 * auth.tab_force, rel=1e-12)

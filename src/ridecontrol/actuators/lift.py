@@ -427,6 +427,28 @@ def tfoil_lift_curve(aspect_ratio: float, *, section_slope_per_deg: float = NACA
     return LiftCurve(tuple(grid), tuple(cl(x) for x in grid), name="tfoil_lift", monotone=False)
 
 
+def tfoil_lift_slope(aspect_ratio: float) -> float:
+    """Lift slope of the default T-foil curve at zero effective angle [1/rad]: the fin slope the simulator uses.
+
+    The slope of :func:`tfoil_lift_curve`'s table segment at ``α_e = 0`` (the
+    Whicker–Fehlner slope plus the cross-flow term at the zero-lift offset), the
+    value the allocation and the foil damping read from the actuators, so that the
+    μ design's actuator authority (:func:`ridecontrol.robust.weights.actuator_authority`)
+    sees the same lift law as the simulation.
+
+    Parameters
+    ----------
+    aspect_ratio : float
+        span²/area of the foil [-], > 0.
+
+    Returns
+    -------
+    float
+        dC_L/dα_e at α_e = 0 [1/rad] (3.033 for wpc86's fin, AR 2.50).
+    """
+    return tfoil_lift_curve(aspect_ratio).slope(0.0)
+
+
 def trim_tab_lift_curve(max_deg: float = 15.0, *, per_deg: float = SAVITSKY_BROWN_PER_DEG,
                         step_deg: float = 0.5) -> LiftCurve:
     """Default trim-tab lift table ``C_L(δ)`` on the tab area (Savitsky & Brown 1976).

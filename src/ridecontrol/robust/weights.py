@@ -51,11 +51,14 @@ Three weights shape the generalised plant (``ridecontrol.robust.design``):
     ``W_p W_d`` is small there, so the K-step leaves the static gain free and it
     lands on the softening side. ``static_floor = 1`` is the historical design.
 
-Lift models (defaults, SPEC §5): T-foil fin lift slope from the NACA 2412 2-D slope
-0.105 /deg corrected for the fin's aspect ratio by Helmbold's formula
-``a = a₀ AR / (a₀/π + √((a₀/π)² + AR²))``; trim tab from Savitsky & Brown (1976),
-``ΔL = 0.046 δ[deg] σ L_f b ½ρU²`` with σ = 1. The tabs deflect 0…15° only, so about
-their mid position they give ±half of their full-deflection lift.
+Lift models: the simulator's (:mod:`ridecontrol.actuators.lift`), so that the design
+and the simulation see one lift law. T-foil fin lift slope: the slope at zero
+effective angle of the default T-foil lift curve (NACA 2412 section slope 0.105 /deg,
+Whicker–Fehlner aspect-ratio correction with its cross-flow term;
+:func:`ridecontrol.actuators.lift.tfoil_lift_slope`, 3.033 /rad for wpc86's fin);
+trim tab from Savitsky & Brown (1976), ``ΔL = 0.046 δ[deg] σ L_f b ½ρU²`` with σ = 1.
+The tabs deflect 0…15° only, so about their mid position they give ±half of their
+full-deflection lift.
 """
 
 from __future__ import annotations
@@ -67,6 +70,7 @@ from dataclasses import asdict, dataclass
 import control
 import numpy as np
 
+from ..actuators.lift import SAVITSKY_BROWN_PER_DEG, tfoil_lift_slope
 from ..constants import RHO_SEAWATER
 from ..errors import InputError, require_range
 from ..model.particulars import WPC86_DESCRIPTION
@@ -82,7 +86,6 @@ __all__ = [
     "inscribed_force_moment_box",
     "design_weights",
     "disturbance_band",
-    "helmbold_lift_slope",
     "msi_weight",
     "objective_weight",
     "static_control_weight",
@@ -99,33 +102,6 @@ STATIC_FLOOR: float = 0.02
 ISO_WF = {"f1": 0.08, "f2": 0.63, "f4": 0.25, "q4": 0.86, "f5": 0.0625, "q5": 0.80, "f6": 0.1, "q6": 0.80}
 #: Design objectives: heave/pitch motions, the MSI-weighted vertical acceleration at a point, or both.
 OBJECTIVES: tuple[str, ...] = ("motions", "bow-msi", "blend")
-
-NACA2412_LIFT_SLOPE_PER_RAD: float = 0.105 * 180.0 / math.pi
-"""2-D lift slope of NACA 2412, 0.105 /deg (Abbott & von Doenhoff 1959), per radian."""
-
-SAVITSKY_BROWN_COEFF: float = 0.046
-"""Trim-tab lift coefficient per degree of Savitsky & Brown (1976)."""
-
-
-def helmbold_lift_slope(section_slope: float, aspect_ratio: float) -> float:
-    """Finite-span lift slope by Helmbold's low-aspect-ratio formula [1/rad].
-
-    Parameters
-    ----------
-    section_slope : float
-        2-D lift slope a₀ [1/rad].
-    aspect_ratio : float
-        Span² / area.
-
-    Returns
-    -------
-    float
-        ``a₀ AR / (a₀/π + √((a₀/π)² + AR²))``; tends to a₀ for AR → ∞ and to πAR/2 for AR → 0.
-    """
-    require_range("aspect_ratio", aspect_ratio, 0.0, None, low_inclusive=False)
-    k = section_slope / math.pi
-    return section_slope * aspect_ratio / (k + math.sqrt(k * k + aspect_ratio**2))
-
 
 @dataclass(frozen=True)
 class ActuatorAuthority:
@@ -192,9 +168,9 @@ def actuator_authority(speed: float, tfoil_x: float, tab_x: float, *, n_tfoils: 
     """
     require_range("speed", speed, 0.0, None, low_inclusive=False, unit="m/s")
     q = 0.5 * rho * speed**2
-    slope = helmbold_lift_slope(NACA2412_LIFT_SLOPE_PER_RAD, fin_span**2 / fin_area)
+    slope = tfoil_lift_slope(fin_span**2 / fin_area)
     fin_force = n_tfoils * q * fin_area * slope * fin_max_angle
-    tab_force = n_tabs * SAVITSKY_BROWN_COEFF * math.degrees(tab_max_angle / 2.0) * tab_chord * tab_span * q
+    tab_force = n_tabs * SAVITSKY_BROWN_PER_DEG * math.degrees(tab_max_angle / 2.0) * tab_chord * tab_span * q
     # M = −x F: fins forward and tabs aft add up when pushed in opposite directions.
     max_moment = abs(tfoil_x) * fin_force + abs(tab_x) * tab_force
     box_force, box_moment = inscribed_force_moment_box(fin_force, tab_force, tfoil_x, tab_x)

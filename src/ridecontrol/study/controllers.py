@@ -25,6 +25,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..actuators.actuator_set import actuator_geometry
+from ..actuators.lift import tfoil_lift_slope
 from ..baseline.tuning import tune_baseline, tune_baseline_rms
 from ..constants import KNOT
 from ..controller import LinearController
@@ -133,10 +135,11 @@ def controller_inputs(vessel: Vessel, point: DesignPoint, kind: str) -> dict:
     dict
         Inputs for :func:`ridecontrol.study.cache.cache_key`.
     """
-    # The static weight's floor changes every μ/PD design: keyed, so that a cache of
-    # designs made without it (or with another floor) is designed again, never reused.
+    # The static weight's floor and the fin lift slope of the design's authority change every μ/PD design:
+    # keyed, so that a cache of designs made with another floor or another lift law is designed again.
+    tfoil, _ = actuator_geometry(vessel.actuator_layout)
     return {"result": "designed-controller", "kind": kind, "vessel": vessel, "design_point": point,
-            "static_floor": STATIC_FLOOR}
+            "static_floor": STATIC_FLOOR, "fin_lift_slope": tfoil_lift_slope(tfoil.span**2 / tfoil.area)}
 
 
 def controller_entry(vessel: Vessel, point: DesignPoint, kind: str, cache_dir: str | Path) -> tuple[Path, str]:

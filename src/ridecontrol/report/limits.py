@@ -1,6 +1,8 @@
 """The limits check of the report: largest angles and rates, time at the stops, excess over a limit.
 
-From the time histories when the study kept them (demo, simulate); otherwise from
+Each run is checked against the limits it was flown with (stored in the record, the
+rule of the summary's ``limit_violation`` too). From the time histories when the
+study kept them (demo, simulate); otherwise from
 the summary metrics of the study's NetCDF (table4), which record the fin and tab
 angles, the fin rate and the largest excess but not the time at the stops.
 """
@@ -12,9 +14,9 @@ import math
 import numpy as np
 import xarray as xr
 
-from ..actuators.actuator_set import ActuatorSet
 from ..model.particulars import WPC86_ACTUATORS
 from ..model.vessel_types import ActuatorLayout
+from ..simulation.closedloop import flown_limits, limit_excess
 from .loading import StudyData
 from .model import Cell, Section, Table, number_cell
 
@@ -32,7 +34,9 @@ def run_limits(ds: xr.Dataset, layout: ActuatorLayout = WPC86_ACTUATORS) -> dict
         A closed-loop time history (``fin_angle``, ``flap_angle``, ``tab_angle`` over ``time``),
         at the scale recorded in its ``model_scale`` attribute.
     layout : ActuatorLayout
-        The vessel's actuators, whose limits are checked (default ``wpc86``'s).
+        The vessel's actuators, whose default limits are checked when the record carries none (default
+        ``wpc86``'s); a record's own limits (those it was flown against) come first, as in the summary
+        (:func:`ridecontrol.simulation.closedloop.flown_limits`).
 
     Returns
     -------
@@ -40,16 +44,15 @@ def run_limits(ds: xr.Dataset, layout: ActuatorLayout = WPC86_ACTUATORS) -> dict
         ``max_angle``, ``min_angle``, ``max_rate`` [rad, rad/s] and ``at_stop`` [%] as arrays over
         (fin, flap, tab); ``excess`` [rad], 0 when no limit is exceeded.
     """
-    act = ActuatorSet.default(scale=float(ds.attrs.get("model_scale", 1.0)), layout=layout)
+    limits = flown_limits(ds, layout=layout)
     time = ds["time"].values
     angles = np.stack([ds[n].values for n in ANGLES], axis=1)
     dt = float(time[1] - time[0]) if len(time) > 1 else 1.0
-    lower, upper = np.asarray(act.limits.lower), np.asarray(act.limits.upper)
+    lower, upper = np.asarray(limits.lower), np.asarray(limits.upper)
     at_stop = (angles <= lower + STOP_TOLERANCE) | (angles >= upper - STOP_TOLERANCE)
     rates = np.abs(np.diff(angles, axis=0)) / dt if len(time) > 1 else np.zeros((1, 3))
-    excess = float(np.max(act.limits.violation(angles[:-1], angles[1:], dt))) if len(time) > 1 else 0.0
     return {"max_angle": angles.max(axis=0), "min_angle": angles.min(axis=0), "max_rate": rates.max(axis=0),
-            "at_stop": 100.0 * at_stop.mean(axis=0), "excess": excess if excess > 1e-12 else 0.0}
+            "at_stop": 100.0 * at_stop.mean(axis=0), "excess": limit_excess(ds, limits)}
 
 
 RUN_HEADERS = ["run", "fin [deg]", "flap [deg]", "tab [deg]", "max |fin rate| [deg/s]", "max |flap rate| [deg/s]",
@@ -120,7 +123,8 @@ def limits_section(data: StudyData, vessel=None) -> Section:
     data : StudyData
         The loaded study; its runs, summary file and table4 grid are read.
     vessel : ridecontrol.vessel.vessel.Vessel, optional
-        The study's vessel, whose actuator limits the runs are checked against (None: ``wpc86``'s).
+        The study's vessel, whose actuator limits a run that carries none is checked against (None:
+        ``wpc86``'s); a run is checked against the limits it was flown with.
 
     Returns
     -------

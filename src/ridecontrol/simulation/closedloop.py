@@ -30,7 +30,9 @@ from ..actuators.servo import Servo, scalar_servo_step
 from ..allocation.base import Allocator
 from ..controller import LinearController
 from ..errors import InputError, UnstableSystemError
+from ..model.particulars import WPC86_ACTUATORS
 from ..model.statespace import HeavePitchCoefficients
+from ..model.vessel_types import ActuatorLayout
 from ..progress import log_progress, progress_stride
 from ..robust.interconnect import closed_loop_matrix
 from ..vessel.vessel import Vessel
@@ -415,6 +417,56 @@ def limits_of_record(ds: xr.Dataset) -> ActuatorLimits | None:
     if not all(name in ds.attrs for name in LIMIT_ATTRS):
         return None
     return ActuatorLimits(*(tuple(np.atleast_1d(ds.attrs[name]).astype(float)) for name in LIMIT_ATTRS))
+
+
+def flown_limits(ds: xr.Dataset, actuators: ActuatorSet | None = None,
+                 layout: ActuatorLayout = WPC86_ACTUATORS) -> ActuatorLimits:
+    """The limits a run's limit check uses: the ones it was flown against (the one rule of summary and report).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A closed-loop record.
+    actuators : ActuatorSet, optional
+        Actuators to check against instead (their limits win).
+    layout : ActuatorLayout
+        For a record that carries no limits (uncontrolled, or written before they were
+        recorded): the default actuators of this layout at the record's ``model_scale``.
+
+    Returns
+    -------
+    ActuatorLimits
+        ``actuators``' limits, else the record's (:func:`limits_of_record`), else the layout's defaults.
+    """
+    if actuators is not None:
+        return actuators.limits
+    recorded = limits_of_record(ds)
+    if recorded is not None:
+        return recorded
+    return ActuatorSet.default(scale=float(ds.attrs.get("model_scale", 1.0)), layout=layout).limits
+
+
+def limit_excess(ds: xr.Dataset, limits: ActuatorLimits) -> float:
+    """Largest amount by which a record's fin, flap or tab angle, or a step's rate, went past its limit.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A closed-loop record (``fin_angle``, ``flap_angle``, ``tab_angle`` over ``time``).
+    limits : ActuatorLimits
+        The limits (:func:`flown_limits`).
+
+    Returns
+    -------
+    float
+        The excess [rad or rad/s × step]; 0 within every limit, and below 1e-12 (rounding in the servo clip).
+    """
+    time = ds["time"].values
+    if len(time) < 2:
+        return 0.0
+    angles = np.stack([ds[name].values for name in ("fin_angle", "flap_angle", "tab_angle")], axis=1)
+    excess = float(np.max(limits.violation(angles[:-1], angles[1:], float(time[1] - time[0]))))
+    return excess if excess > 1e-12 else 0.0
 
 
 def _add_actuator_log(ds: xr.Dataset, log: dict, settings: LoopSettings, allocator, controller) -> xr.Dataset:

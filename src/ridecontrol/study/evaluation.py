@@ -18,7 +18,7 @@ from ..allocation import ExactAllocator, GeneticPatternAllocator, PseudoInverseA
 from ..controller import LinearController
 from ..metrics.summary import BASE_QUANTITIES, motion_statistics
 from ..model.statespace import HeavePitchCoefficients
-from ..simulation.closedloop import ClosedLoopRun, LoopSettings, limits_of_record, simulate_closed_loop
+from ..simulation.closedloop import ClosedLoopRun, LoopSettings, flown_limits, limit_excess, simulate_closed_loop
 from ..simulation.quantities import quantities_of
 from ..simulation.results import MOTION_VARIABLES
 from ..simulation.scenario import Scenario
@@ -124,7 +124,8 @@ def summarise(ds: xr.Dataset, start_time: float = 0.0, actuators: ActuatorSet | 
     actuators : ActuatorSet, optional
         For the limit check; default: the limits the record says it was flown
         against (``simulate_closed_loop`` records them), else, for an
-        uncontrolled record or an old file, the default set at the run's speed.
+        uncontrolled record or an old file, wpc86's default set
+        (:func:`ridecontrol.simulation.closedloop.flown_limits`).
 
     Returns
     -------
@@ -137,11 +138,7 @@ def summarise(ds: xr.Dataset, start_time: float = 0.0, actuators: ActuatorSet | 
         return float(stats["value"].sel(quantity=q, statistic="rms"))
 
     dt = float(ds["time"].values[1] - ds["time"].values[0])
-    fin, flap, tab = (ds[n].values for n in ("fin_angle", "flap_angle", "tab_angle"))
-    limits = (actuators.limits if actuators is not None else
-              limits_of_record(ds) or ActuatorSet.default(speed=float(ds.attrs["speed"])).limits)
-    angles = np.stack([fin, flap, tab], axis=1)
-    violation = float(np.max(limits.violation(angles[:-1], angles[1:], dt))) if len(fin) > 1 else 0.0
+    fin, tab = ds["fin_angle"].values, ds["tab_angle"].values
     return {
         "rms_heave": rms("heave"), "rms_pitch": rms("pitch"),
         "rms_heave_velocity": rms("heave_velocity"), "rms_pitch_velocity": rms("pitch_velocity"),
@@ -151,8 +148,7 @@ def summarise(ds: xr.Dataset, start_time: float = 0.0, actuators: ActuatorSet | 
         "driving_energy": float(ds["driving_energy"].values[-1]),
         "max_fin_angle": float(np.abs(fin).max()), "max_tab_angle": float(tab.max()),
         "max_fin_rate": float(np.abs(np.diff(fin)).max() / dt) if len(fin) > 1 else 0.0,
-        # Excess below 1e-12 rad is rounding in the servo clip, not a violation.
-        "limit_violation": violation if violation > 1e-12 else 0.0,
+        "limit_violation": limit_excess(ds, flown_limits(ds, actuators)),
     }
 
 

@@ -59,7 +59,6 @@ __all__ = [
     "MuDesign",
     "design_case",
     "design_frequency_grid",
-    "default_rolloff",
     "design_mu_controller",
     "generalised_plant",
     "mu_analysis",
@@ -72,7 +71,6 @@ __all__ = [
 logger = logging.getLogger(__name__)
 
 N_PERF_IN: int = 4   # d̂ (2), n̂ (2)
-N_PERF_OUT: int = 4  # e_p (2), e_u (2)
 N_MEAS: int = len(MOTIONS)
 N_CON: int = len(CONTROL_INPUTS)
 #: Signals of the Δ channels (the names :meth:`UncertainPlant.statespace` gives them).
@@ -811,26 +809,6 @@ def static_rolloff(corner: float, floor: float) -> control.StateSpace:
     floor = require_range("floor", floor, 0.0, 1.0)
     a = corner * np.eye(2)
     return control.ss(-a, (floor - 1.0) * a, np.eye(2), np.eye(2))
-
-
-def default_rolloff(case: DesignCase, corner_fraction: float = 0.1, floor: float = 0.0) -> tuple[float, float]:
-    """Roll-off of :func:`static_rolloff` for a design case: a tenth of the lower wave-band centre, floor 0.
-
-    Parameters
-    ----------
-    case : DesignCase
-        Design case (its disturbance band sets the corner).
-    corner_fraction : float
-        Corner as a fraction of the lower of the heave/pitch band centres.
-    floor : float
-        Zero-frequency gain of the roll-off.
-
-    Returns
-    -------
-    (float, float)
-        ``(corner rad/s, floor)``.
-    """
-    return float(corner_fraction * np.min(case.band.centre)), float(floor)
 
 
 def _history_row(h: MusynIteration) -> dict:

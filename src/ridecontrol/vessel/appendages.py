@@ -119,38 +119,12 @@ def foil_wave_excitation(omega: np.ndarray, b: float, x_foil: float, z_foil: flo
     return np.stack([force, -x_foil * force], axis=1)
 
 
-def default_foil_damper(speed: float, layout: ActuatorLayout, rho: float) -> float:
-    """b = n ½ρ A C_Lα U of the default T-foils held still at a layout (0 at rest).
-
-    The lift slope and area are those of the default actuator models
-    (:meth:`ridecontrol.actuators.actuator_set.ActuatorSet.default`).
-
-    Parameters
-    ----------
-    speed : float
-        Forward speed U [m/s].
-    layout : ActuatorLayout
-        Where the foils sit (and how many there are).
-    rho : float
-        Water density of the data file [kg/m³].
-
-    Returns
-    -------
-    float
-        b of all the foils [N s/m]; 0 at rest.
-    """
-    if speed <= 0.0:
-        return 0.0
-    act = ActuatorSet.default(speed=speed, layout=layout, rho=rho)
-    return foil_heave_damping(speed, act.tfoil.count, act.tfoil.area, act.tfoil.lift.slope(0.0), rho)
-
-
 def foil_group_dampers(speed: float, layout: ActuatorLayout, rho: float) -> tuple[tuple[float, float, float], ...]:
     """``(b, x, z)`` of each group of T-foils held still: b = n ½ρ A C_Lα U of the group's n foils (empty at rest).
 
     The groups of a layout are identical foils (:attr:`ActuatorLayout.tfoil_groups`),
-    so each group's b is its count's share of the same lift slope and area; one
-    group gives :func:`default_foil_damper` exactly.
+    so each group's b is its count's share of the same lift slope and area (of the
+    default actuator models, :meth:`ridecontrol.actuators.actuator_set.ActuatorSet.default`).
 
     Parameters
     ----------

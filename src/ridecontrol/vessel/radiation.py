@@ -26,15 +26,19 @@ toolbox are reported by :func:`fit_report`.
 
 from __future__ import annotations
 
-import hashlib
+import logging
 import os
+import time
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import xarray as xr
 from scipy.optimize import minimize
 
+from ..cache import digest, entry_path, prepare_folder, read_entry, write_entry
+from ..errors import InputError
 from ..fitting import partial_fraction_basis, relocate_poles, solve_residues
 
 
@@ -553,8 +557,10 @@ def fit_radiation(encounter_omega: np.ndarray, added_mass: np.ndarray, damping: 
     return RadiationModel(speed=float(speed), fits=fits)
 
 
-CACHE_VERSION: str = "radiation-fit-4"
-"""Changes whenever the fitting method changes, so that old cache entries are not reused."""
+CACHE_VERSION: str = "radiation-fit-5"
+"""Version of the fitting method and of the entry format; a key input, so entries of another version are refitted."""
+
+logger = logging.getLogger(__name__)
 
 
 def cache_directory() -> Path:
@@ -569,8 +575,8 @@ def cache_directory() -> Path:
     return Path(root) / "radiation"
 
 
-def data_digest(encounter_omega: np.ndarray, added_mass: np.ndarray, damping: np.ndarray, speed: float) -> str:
-    """SHA-256 of the data a fit depends on (content key of the cache).
+def fit_inputs(encounter_omega: np.ndarray, added_mass: np.ndarray, damping: np.ndarray, speed: float) -> dict:
+    """What a fit depends on, the inputs of its cache key: the data fitted, the speed and the fit options.
 
     Parameters
     ----------
@@ -581,40 +587,88 @@ def data_digest(encounter_omega: np.ndarray, added_mass: np.ndarray, damping: np
 
     Returns
     -------
-    str
-        Hex digest.
+    dict
+        Inputs for :func:`ridecontrol.cache.digest` (arrays enter by content, as float64).
     """
-    h = hashlib.sha256(CACHE_VERSION.encode())
-    for arr in (encounter_omega, added_mass, damping, np.array([speed])):
-        h.update(np.ascontiguousarray(arr, dtype=np.float64).tobytes())
-    return h.hexdigest()
+    data = {name: np.ascontiguousarray(values, dtype=np.float64) for name, values in
+            (("encounter_omega", encounter_omega), ("added_mass", added_mass), ("damping", damping))}
+    options = {"tolerance": FIT_TOLERANCE, "acceptance": ACCEPTANCE, "min_pole_damping": MIN_POLE_DAMPING,
+               "min_pole_band_ratio": MIN_POLE_BAND_RATIO, "max_order": MAX_ORDER}
+    return {"result": "radiation-fit", "method": CACHE_VERSION, **data, "speed": float(speed), "options": options}
 
 
-def _save(model: RadiationModel, path: Path) -> None:
-    fields = {"speed": np.array(model.speed), "orders": np.array([f.order for f in model.fits])}
-    for i, f in enumerate(model.fits):
-        fields[f"poles{i}"], fields[f"residues{i}"] = f.poles, f.residues
-        fields[f"constants{i}"] = np.array([f.added_mass_inf, f.damping_inf, f.stiffness])
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(f".{os.getpid()}.tmp.npz")
-    np.savez(tmp, **fields)
-    os.replace(tmp, path)
+def model_dataset(model: RadiationModel) -> xr.Dataset:
+    """A fitted model as a dataset (a cache entry's content): poles and residues by memory state, constants by coupling.
+
+    Parameters
+    ----------
+    model : RadiationModel
+        The fit.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``pole_*``, ``residue_*`` (real, imag) and ``state_coupling`` over ``memory_state``;
+        ``added_mass_inf``, ``damping_inf``, ``stiffness`` over ``coupling``; the speed in its attributes.
+    """
+    poles = np.concatenate([f.poles for f in model.fits])
+    residues = np.concatenate([f.residues for f in model.fits])
+    owner = np.concatenate([np.full(f.order, i) for i, f in enumerate(model.fits)])
+    state = {"pole_real": poles.real, "pole_imag": poles.imag, "residue_real": residues.real,
+             "residue_imag": residues.imag, "state_coupling": owner}
+    constants = {name: [getattr(f, name) for f in model.fits] for name in ("added_mass_inf", "damping_inf", "stiffness")}
+    return xr.Dataset({**{k: ("memory_state", np.asarray(v)) for k, v in state.items()},
+                       **{k: ("coupling", np.asarray(v, dtype=float)) for k, v in constants.items()}},
+                      coords={"coupling": [coupling_label(k, j) for k, j in COUPLINGS]},
+                      attrs={"speed": float(model.speed)})
 
 
-def _load(path: Path) -> RadiationModel:
-    with np.load(path) as z:
-        fits = tuple(CouplingFit(poles=z[f"poles{i}"], residues=z[f"residues{i}"],
-                                 added_mass_inf=float(z[f"constants{i}"][0]), damping_inf=float(z[f"constants{i}"][1]),
-                                 stiffness=float(z[f"constants{i}"][2])) for i in range(len(COUPLINGS)))
-        return RadiationModel(speed=float(z["speed"]), fits=fits)
+def model_of_dataset(ds: xr.Dataset) -> RadiationModel:
+    """The model a dataset of :func:`model_dataset` holds.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        From :func:`model_dataset` (e.g. read back from the cache).
+
+    Returns
+    -------
+    RadiationModel
+        The fit, bit for bit.
+    """
+    owner = ds["state_coupling"].values
+    poles = ds["pole_real"].values + 1j * ds["pole_imag"].values
+    residues = ds["residue_real"].values + 1j * ds["residue_imag"].values
+    fits = tuple(CouplingFit(poles=poles[owner == i], residues=residues[owner == i],
+                             added_mass_inf=float(ds["added_mass_inf"].values[i]),
+                             damping_inf=float(ds["damping_inf"].values[i]), stiffness=float(ds["stiffness"].values[i]))
+                 for i in range(len(COUPLINGS)))
+    return RadiationModel(speed=float(ds.attrs["speed"]), fits=fits)
+
+
+def _cached_model(path: Path, key: str, speed: float) -> tuple[RadiationModel | None, str | None]:
+    """The entry's model if its key and speed are the ones asked for, else None and why not."""
+    ds, reason = read_entry(path, key)
+    if ds is None:
+        return None, reason
+    try:
+        model = model_of_dataset(ds)
+    except (KeyError, ValueError, IndexError) as exc:
+        return None, f"{path} does not hold a radiation fit ({type(exc).__name__}: {exc}); fitting it again"
+    if model.speed != float(speed):
+        return None, f"{path} is the fit at {model.speed:g} m/s, not {float(speed):g} m/s; fitting it again"
+    return model, None
 
 
 def cached_fit_radiation(encounter_omega: np.ndarray, added_mass: np.ndarray, damping: np.ndarray,
                          speed: float, directory: Path | None = None) -> RadiationModel:
-    """:func:`fit_radiation`, read from the content-keyed cache when this data was fitted before.
+    """:func:`fit_radiation`, read from the content-keyed cache (:mod:`ridecontrol.cache`) when this data was fitted before.
 
-    A cache that cannot be written (read-only home) is skipped silently: the
-    fit is then recomputed, which costs a fraction of a second.
+    The key is the digest of :func:`fit_inputs`; on load the stored key and the
+    speed are verified, and an entry that is unreadable (truncated), foreign
+    (copied over another speed's) or not a fit is refitted, its reason logged as
+    a warning. A cache that cannot be written (read-only home) is skipped
+    silently: the fit is then recomputed, which costs a fraction of a second.
 
     Parameters
     ----------
@@ -630,15 +684,20 @@ def cached_fit_radiation(encounter_omega: np.ndarray, added_mass: np.ndarray, da
     RadiationModel
         The fit.
     """
-    path = Path(directory or cache_directory()) / f"{data_digest(encounter_omega, added_mass, damping, speed)}.npz"
-    if path.exists():
-        try:
-            return _load(path)
-        except (OSError, KeyError, ValueError):
-            pass  # a damaged entry is refitted and overwritten
+    folder = Path(directory or cache_directory())
+    inputs = fit_inputs(encounter_omega, added_mass, damping, speed)
+    key = digest(inputs)
+    path = entry_path(folder, f"radiation_{float(speed):.4f}ms", key)
+    model, reason = _cached_model(path, key, speed)
+    if model is not None:
+        return model
+    if reason:
+        logger.warning("radiation fit cache: %s", reason)
+    start = time.perf_counter()
     model = fit_radiation(encounter_omega, added_mass, damping, speed)
     try:
-        _save(model, path)
-    except OSError:
-        pass
+        prepare_folder(folder)
+        write_entry(model_dataset(model), path, key, inputs, time.perf_counter() - start)
+    except (OSError, InputError):
+        pass  # a cache that cannot be written is skipped: refitting costs a fraction of a second
     return model

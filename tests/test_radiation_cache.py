@@ -7,6 +7,7 @@ import shutil
 
 import numpy as np
 import pytest
+import xarray as xr
 
 from ridecontrol import load_vessel
 from ridecontrol.vessel.radiation import cached_fit_radiation, fit_radiation
@@ -64,3 +65,17 @@ def test_a_truncated_entry_is_refitted_without_a_traceback(data, tmp_path, caplo
     with caplog.at_level(logging.WARNING, logger="ridecontrol.vessel.radiation"):
         cached_fit_radiation(we, a, b, SPEEDS[1], directory=tmp_path)
     assert caplog.text == ""
+
+
+def test_an_entry_with_the_right_key_but_another_speed_is_refitted(data, tmp_path, caplog):
+    # Belt and braces: the stored speed is checked besides the key (an entry edited to another speed is refitted).
+    we, a, b = data[SPEEDS[1]]
+    cached_fit_radiation(we, a, b, SPEEDS[1], directory=tmp_path)
+    entry = next(tmp_path.glob("radiation_*.nc"))
+    ds = xr.load_dataset(entry)
+    ds.attrs["speed"] = SPEEDS[0]
+    ds.to_netcdf(entry)
+    with caplog.at_level(logging.WARNING, logger="ridecontrol.vessel.radiation"):
+        model = cached_fit_radiation(we, a, b, SPEEDS[1], directory=tmp_path)
+    assert f"not {SPEEDS[1]:g} m/s" in caplog.text
+    _assert_same_fit(model, fit_radiation(we, a, b, SPEEDS[1]))

@@ -42,8 +42,8 @@ Static-gain rule (:mod:`.static_gain`)
 --------------------------------------
 static_gain_check, STATIC_GAIN_LIMIT
     The controller's static heave/pitch gains against the hydrostatic stiffness.
-static_rolloff, default_rolloff
-    The washout that takes the static gain out, and its corner for a case.
+static_rolloff
+    The washout that takes the static gain out.
 
 Heave/pitch loop (:mod:`.heave_pitch_loop`)
 -------------------------------------------
@@ -77,13 +77,13 @@ from .mpc_file import MpcDesign, load_any_controller, load_mpc_design
 from .mu_design import MuDesign, design_mu_controller, mu_analysis, mu_peaks
 from .pid import pid_controller, pid_statespace
 from .plant import GeneralisedPlant, design_frequency_grid, generalised_plant, weighted_generalised_plant
-from .static_gain import STATIC_GAIN_LIMIT, default_rolloff, static_gain_check, static_rolloff
+from .static_gain import STATIC_GAIN_LIMIT, static_gain_check, static_rolloff
 from .weights import (OBJECTIVES, STATIC_FLOOR, ActuatorAuthority, DesignWeights, DisturbanceBand, actuator_authority,
                       design_weights, disturbance_band, objective_weight)
 
 __all__ = ["OBJECTIVES", "STATIC_FLOOR", "STATIC_GAIN_LIMIT", "ActuatorAuthority", "BaselineTuning", "DesignCase",
            "DesignWeights", "DisturbanceBand", "GeneralisedPlant", "MpcDesign", "MuDesign", "VertexCheck",
-           "actuator_authority", "closed_loop_rms", "default_rolloff", "design_case", "design_frequency_grid",
+           "actuator_authority", "closed_loop_rms", "design_case", "design_frequency_grid",
            "design_mpc", "design_mu_controller", "design_weights", "disturbance_band", "generalised_plant",
            "load_any_controller", "load_mpc_design", "mu_analysis", "mu_peaks", "nominal_objective", "objective_weight",
            "pid_controller", "pid_statespace", "static_gain_check", "static_rolloff", "tune_baseline",

@@ -43,7 +43,6 @@ __all__ = ["DELTA_INPUTS", "DELTA_OUTPUTS", "GeneralisedPlant", "N_CON", "N_MEAS
 logger = logging.getLogger(__name__)
 
 N_PERF_IN: int = 4   # d̂ (2), n̂ (2)
-N_PERF_OUT: int = 4  # e_p (2), e_u (2)
 N_MEAS: int = len(MOTIONS)
 N_CON: int = len(CONTROL_INPUTS)
 #: Signals of the Δ channels (the names :meth:`UncertainPlant.statespace` gives them).

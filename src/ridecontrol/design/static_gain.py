@@ -4,7 +4,7 @@ Ride control must not undo the ship's static stability (the paper's rule): with
 ``u = K y`` the controller's zero-frequency heave and pitch gains remove that much of
 the hydrostatic stiffness C33 and C55, and :func:`static_gain_check` holds them below
 a fraction of it. :func:`static_rolloff` is the washout that takes the static gain
-out of a designed controller; :func:`default_rolloff` its corner for a design case.
+out of a designed controller.
 """
 
 from __future__ import annotations
@@ -14,9 +14,8 @@ import numpy as np
 
 from ..errors import require_range
 from ..model.coefficients import HeavePitchCoefficients
-from .case import DesignCase
 
-__all__ = ["STATIC_GAIN_LIMIT", "default_rolloff", "static_gain_check", "static_rolloff"]
+__all__ = ["STATIC_GAIN_LIMIT", "static_gain_check", "static_rolloff"]
 
 #: Limit of the static stability rule: |K(0)| on heave/pitch below this fraction of C33/C55.
 STATIC_GAIN_LIMIT: float = 0.1
@@ -78,23 +77,3 @@ def static_rolloff(corner: float, floor: float) -> control.StateSpace:
     floor = require_range("floor", floor, 0.0, 1.0)
     a = corner * np.eye(2)
     return control.ss(-a, (floor - 1.0) * a, np.eye(2), np.eye(2))
-
-
-def default_rolloff(case: DesignCase, corner_fraction: float = 0.1, floor: float = 0.0) -> tuple[float, float]:
-    """Roll-off of :func:`static_rolloff` for a design case: a tenth of the lower wave-band centre, floor 0.
-
-    Parameters
-    ----------
-    case : DesignCase
-        Design case (its disturbance band sets the corner).
-    corner_fraction : float
-        Corner as a fraction of the lower of the heave/pitch band centres.
-    floor : float
-        Zero-frequency gain of the roll-off.
-
-    Returns
-    -------
-    (float, float)
-        ``(corner rad/s, floor)``.
-    """
-    return float(corner_fraction * np.min(case.band.centre)), float(floor)

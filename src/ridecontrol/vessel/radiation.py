@@ -14,7 +14,8 @@ stiffness-like term (−U² A33⁰(0) in 55) and ``K(s)`` the strictly proper,
 stable memory part whose impulse response is the retardation function K(t).
 
 Identification follows Perez & Fossen's frequency-domain method (2009) with
-the poles found by vector fitting (Gustavsen & Semlyen 1999): a linear
+the poles found by vector fitting (Gustavsen & Semlyen 1999; the package's one
+implementation, :mod:`ridecontrol.fitting`): a linear
 least-squares fit of ``σ(s)H(s)`` with the poles relocated to the zeros of
 σ(s) until they settle, unstable poles reflected into the left half plane,
 then a last linear fit of the residues and constants. The weights make the
@@ -25,14 +26,20 @@ toolbox are reported by :func:`fit_report`.
 
 from __future__ import annotations
 
-import hashlib
+import logging
 import os
+import time
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import xarray as xr
 from scipy.optimize import minimize
+
+from ..cache import digest, entry_path, prepare_folder, read_entry, write_entry
+from ..errors import InputError
+from ..fitting import partial_fraction_basis, relocate_poles, solve_residues
 
 
 @dataclass(frozen=True)
@@ -138,80 +145,15 @@ class CouplingFit:
         return a, b, c
 
 
-def _basis(s: np.ndarray, poles: np.ndarray) -> np.ndarray:
-    """Real basis functions of the memory part: one column per real pole, two per conjugate pair."""
-    cols = []
-    for p in poles:
-        if abs(p.imag) == 0.0:
-            cols.append(1.0 / (s - p.real))
-        elif p.imag > 0:
-            cols.append(1.0 / (s - p) + 1.0 / (s - np.conj(p)))
-            cols.append(1j / (s - p) - 1j / (s - np.conj(p)))
-    return np.stack(cols, axis=1)
-
-
-def _pole_matrix(poles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Real (A, b) whose resolvent spans the basis of :func:`_basis` (for the pole relocation)."""
-    blocks, bs = [], []
-    for p in poles:
-        if abs(p.imag) == 0.0:
-            blocks.append(np.array([[p.real]]))
-            bs.append([1.0])
-        elif p.imag > 0:
-            blocks.append(np.array([[p.real, p.imag], [-p.imag, p.real]]))
-            bs.append([2.0, 0.0])
-    n = sum(b.shape[0] for b in blocks)
-    a = np.zeros((n, n))
-    i = 0
-    for blk in blocks:
-        m = blk.shape[0]
-        a[i:i + m, i:i + m] = blk
-        i += m
-    return a, np.concatenate(bs)
-
-
 def _constant_columns(s: np.ndarray, terms: tuple[bool, bool]) -> np.ndarray:
     """Columns of e·s (always), d (if terms[0]) and c/s (if terms[1])."""
     cols = [s] + ([np.ones_like(s)] if terms[0] else []) + ([1.0 / s] if terms[1] else [])
     return np.stack(cols, axis=1)
 
 
-def _weighted_rows(matrix: np.ndarray, w_re: np.ndarray, w_im: np.ndarray) -> np.ndarray:
-    return np.concatenate([matrix.real * w_re[:, None], matrix.imag * w_im[:, None]], axis=0)
-
-
 def _relocate(s, h, poles, w_re, w_im, terms: tuple[bool, bool]) -> np.ndarray:
-    """One vector-fitting step: the zeros of σ(s) become the new (stable) poles."""
-    phi = _basis(s, poles)
-    const = _constant_columns(s, terms)
-    lhs = np.concatenate([phi, const, -h[:, None] * phi], axis=1)
-    rows = _weighted_rows(lhs, w_re, w_im)
-    rhs = np.concatenate([h.real * w_re, h.imag * w_im])
-    scale = np.linalg.norm(rows, axis=0)
-    scale[scale == 0] = 1.0
-    x = np.linalg.lstsq(rows / scale, rhs, rcond=None)[0] / scale
-    sigma_res = x[phi.shape[1] + const.shape[1]:]
-    a, b = _pole_matrix(poles)
-    # σ(s) = 1 + c̃ (sI − A)⁻¹ b: its zeros are the eigenvalues of A − b c̃ (real basis: c̃ = [Re, Im]).
-    c_tilde = _real_residue_row(poles, sigma_res)
-    new = np.linalg.eigvals(a - np.outer(b, c_tilde))
-    new = np.where(new.real > 0, -new.real + 1j * new.imag, new)
-    new = np.where(new.real == 0, -1e-6 * np.abs(new) - 1e-9 + 1j * new.imag, new)
-    return _canonical_poles(new)
-
-
-def _real_residue_row(poles: np.ndarray, coeffs: np.ndarray) -> np.ndarray:
-    """Map basis coefficients to the output row of the real pole matrix."""
-    row, i = [], 0
-    for p in poles:
-        if abs(p.imag) == 0.0:
-            row.append(coeffs[i])
-            i += 1
-        elif p.imag > 0:
-            # basis (1/(s−p) + 1/(s−p̄)) x_i + (j/(s−p) − j/(s−p̄)) y_i ⇒ residue r = x + j y on p.
-            row.extend([coeffs[i], coeffs[i + 1]])
-            i += 2
-    return np.asarray(row)
+    """One vector-fitting step (:func:`ridecontrol.fitting.relocate_poles`), the poles in canonical order."""
+    return _canonical_poles(relocate_poles(s, h, poles, _constant_columns(s, terms), w_re, w_im))
 
 
 def _canonical_poles(poles: np.ndarray) -> np.ndarray:
@@ -230,17 +172,12 @@ def _final_fit(s, h, poles, w_re, w_im, terms: tuple[bool, bool], passive: bool 
     band three decades either side of the data (a small quadratic programme,
     solved by SLSQP from the unconstrained optimum).
     """
-    phi = _basis(s, poles)
-    const = _constant_columns(s, terms)
-    rows = _weighted_rows(np.concatenate([phi, const], axis=1), w_re, w_im)
-    rhs = np.concatenate([h.real * w_re, h.imag * w_im])
-    scale = np.linalg.norm(rows, axis=0)
-    scale[scale == 0] = 1.0
-    x = np.linalg.lstsq(rows / scale, rhs, rcond=None)[0]
-    fit = _pack_fit(x / scale, poles, phi.shape[1], terms)
+    n_basis = partial_fraction_basis(s, poles).shape[1]
+    solve = solve_residues(s, h, poles, _constant_columns(s, terms), w_re, w_im)
+    fit = _pack_fit(solve.solution, poles, n_basis, terms)
     if passive and passivity_margin(fit, s.imag) < 0:
-        x = _passive_solution(rows / scale, rhs, x, poles, terms, s.imag, scale)
-        fit = _pack_fit(x / scale, poles, phi.shape[1], terms)
+        x = _passive_solution(solve.rows, solve.rhs, solve.scaled_solution, poles, terms, s.imag, solve.scale)
+        fit = _pack_fit(x / solve.scale, poles, n_basis, terms)
     return fit
 
 
@@ -248,7 +185,7 @@ def _passive_solution(rows, rhs, x0, poles, terms, omega, scale) -> np.ndarray:
     """Least squares with B_fit(ω) ≥ 0 on a wide band (scaled unknowns)."""
     band = np.concatenate([np.geomspace(omega.min() * 1e-3, omega.max() * 1e3, 200), omega])
     sb = 1j * band
-    g = np.concatenate([_basis(sb, poles), _constant_columns(sb, terms)], axis=1).real / scale
+    g = np.concatenate([partial_fraction_basis(sb, poles), _constant_columns(sb, terms)], axis=1).real / scale
     norm = np.linalg.norm(rows @ x0 - rhs) + np.linalg.norm(rhs)
     res = minimize(lambda x: float(np.sum((rows @ x - rhs) ** 2)) / norm**2, x0,
                    jac=lambda x: 2.0 * rows.T @ (rows @ x - rhs) / norm**2,
@@ -620,8 +557,10 @@ def fit_radiation(encounter_omega: np.ndarray, added_mass: np.ndarray, damping: 
     return RadiationModel(speed=float(speed), fits=fits)
 
 
-CACHE_VERSION: str = "radiation-fit-4"
-"""Changes whenever the fitting method changes, so that old cache entries are not reused."""
+CACHE_VERSION: str = "radiation-fit-5"
+"""Version of the fitting method and of the entry format; a key input, so entries of another version are refitted."""
+
+logger = logging.getLogger(__name__)
 
 
 def cache_directory() -> Path:
@@ -636,8 +575,8 @@ def cache_directory() -> Path:
     return Path(root) / "radiation"
 
 
-def data_digest(encounter_omega: np.ndarray, added_mass: np.ndarray, damping: np.ndarray, speed: float) -> str:
-    """SHA-256 of the data a fit depends on (content key of the cache).
+def fit_inputs(encounter_omega: np.ndarray, added_mass: np.ndarray, damping: np.ndarray, speed: float) -> dict:
+    """What a fit depends on, the inputs of its cache key: the data fitted, the speed and the fit options.
 
     Parameters
     ----------
@@ -648,40 +587,88 @@ def data_digest(encounter_omega: np.ndarray, added_mass: np.ndarray, damping: np
 
     Returns
     -------
-    str
-        Hex digest.
+    dict
+        Inputs for :func:`ridecontrol.cache.digest` (arrays enter by content, as float64).
     """
-    h = hashlib.sha256(CACHE_VERSION.encode())
-    for arr in (encounter_omega, added_mass, damping, np.array([speed])):
-        h.update(np.ascontiguousarray(arr, dtype=np.float64).tobytes())
-    return h.hexdigest()
+    data = {name: np.ascontiguousarray(values, dtype=np.float64) for name, values in
+            (("encounter_omega", encounter_omega), ("added_mass", added_mass), ("damping", damping))}
+    options = {"tolerance": FIT_TOLERANCE, "acceptance": ACCEPTANCE, "min_pole_damping": MIN_POLE_DAMPING,
+               "min_pole_band_ratio": MIN_POLE_BAND_RATIO, "max_order": MAX_ORDER}
+    return {"result": "radiation-fit", "method": CACHE_VERSION, **data, "speed": float(speed), "options": options}
 
 
-def _save(model: RadiationModel, path: Path) -> None:
-    fields = {"speed": np.array(model.speed), "orders": np.array([f.order for f in model.fits])}
-    for i, f in enumerate(model.fits):
-        fields[f"poles{i}"], fields[f"residues{i}"] = f.poles, f.residues
-        fields[f"constants{i}"] = np.array([f.added_mass_inf, f.damping_inf, f.stiffness])
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(f".{os.getpid()}.tmp.npz")
-    np.savez(tmp, **fields)
-    os.replace(tmp, path)
+def model_dataset(model: RadiationModel) -> xr.Dataset:
+    """A fitted model as a dataset (a cache entry's content): poles and residues by memory state, constants by coupling.
+
+    Parameters
+    ----------
+    model : RadiationModel
+        The fit.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``pole_*``, ``residue_*`` (real, imag) and ``state_coupling`` over ``memory_state``;
+        ``added_mass_inf``, ``damping_inf``, ``stiffness`` over ``coupling``; the speed in its attributes.
+    """
+    poles = np.concatenate([f.poles for f in model.fits])
+    residues = np.concatenate([f.residues for f in model.fits])
+    owner = np.concatenate([np.full(f.order, i) for i, f in enumerate(model.fits)])
+    state = {"pole_real": poles.real, "pole_imag": poles.imag, "residue_real": residues.real,
+             "residue_imag": residues.imag, "state_coupling": owner}
+    constants = {name: [getattr(f, name) for f in model.fits] for name in ("added_mass_inf", "damping_inf", "stiffness")}
+    return xr.Dataset({**{k: ("memory_state", np.asarray(v)) for k, v in state.items()},
+                       **{k: ("coupling", np.asarray(v, dtype=float)) for k, v in constants.items()}},
+                      coords={"coupling": [coupling_label(k, j) for k, j in COUPLINGS]},
+                      attrs={"speed": float(model.speed)})
 
 
-def _load(path: Path) -> RadiationModel:
-    with np.load(path) as z:
-        fits = tuple(CouplingFit(poles=z[f"poles{i}"], residues=z[f"residues{i}"],
-                                 added_mass_inf=float(z[f"constants{i}"][0]), damping_inf=float(z[f"constants{i}"][1]),
-                                 stiffness=float(z[f"constants{i}"][2])) for i in range(len(COUPLINGS)))
-        return RadiationModel(speed=float(z["speed"]), fits=fits)
+def model_of_dataset(ds: xr.Dataset) -> RadiationModel:
+    """The model a dataset of :func:`model_dataset` holds.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        From :func:`model_dataset` (e.g. read back from the cache).
+
+    Returns
+    -------
+    RadiationModel
+        The fit, bit for bit.
+    """
+    owner = ds["state_coupling"].values
+    poles = ds["pole_real"].values + 1j * ds["pole_imag"].values
+    residues = ds["residue_real"].values + 1j * ds["residue_imag"].values
+    fits = tuple(CouplingFit(poles=poles[owner == i], residues=residues[owner == i],
+                             added_mass_inf=float(ds["added_mass_inf"].values[i]),
+                             damping_inf=float(ds["damping_inf"].values[i]), stiffness=float(ds["stiffness"].values[i]))
+                 for i in range(len(COUPLINGS)))
+    return RadiationModel(speed=float(ds.attrs["speed"]), fits=fits)
+
+
+def _cached_model(path: Path, key: str, speed: float) -> tuple[RadiationModel | None, str | None]:
+    """The entry's model if its key and speed are the ones asked for, else None and why not."""
+    ds, reason = read_entry(path, key)
+    if ds is None:
+        return None, reason
+    try:
+        model = model_of_dataset(ds)
+    except (KeyError, ValueError, IndexError) as exc:
+        return None, f"{path} does not hold a radiation fit ({type(exc).__name__}: {exc}); fitting it again"
+    if model.speed != float(speed):
+        return None, f"{path} is the fit at {model.speed:g} m/s, not {float(speed):g} m/s; fitting it again"
+    return model, None
 
 
 def cached_fit_radiation(encounter_omega: np.ndarray, added_mass: np.ndarray, damping: np.ndarray,
                          speed: float, directory: Path | None = None) -> RadiationModel:
-    """:func:`fit_radiation`, read from the content-keyed cache when this data was fitted before.
+    """:func:`fit_radiation`, read from the content-keyed cache (:mod:`ridecontrol.cache`) when this data was fitted before.
 
-    A cache that cannot be written (read-only home) is skipped silently: the
-    fit is then recomputed, which costs a fraction of a second.
+    The key is the digest of :func:`fit_inputs`; on load the stored key and the
+    speed are verified, and an entry that is unreadable (truncated), foreign
+    (copied over another speed's) or not a fit is refitted, its reason logged as
+    a warning. A cache that cannot be written (read-only home) is skipped
+    silently: the fit is then recomputed, which costs a fraction of a second.
 
     Parameters
     ----------
@@ -697,15 +684,20 @@ def cached_fit_radiation(encounter_omega: np.ndarray, added_mass: np.ndarray, da
     RadiationModel
         The fit.
     """
-    path = Path(directory or cache_directory()) / f"{data_digest(encounter_omega, added_mass, damping, speed)}.npz"
-    if path.exists():
-        try:
-            return _load(path)
-        except (OSError, KeyError, ValueError):
-            pass  # a damaged entry is refitted and overwritten
+    folder = Path(directory or cache_directory())
+    inputs = fit_inputs(encounter_omega, added_mass, damping, speed)
+    key = digest(inputs)
+    path = entry_path(folder, f"radiation_{float(speed):.4f}ms", key)
+    model, reason = _cached_model(path, key, speed)
+    if model is not None:
+        return model
+    if reason:
+        logger.warning("radiation fit cache: %s", reason)
+    start = time.perf_counter()
     model = fit_radiation(encounter_omega, added_mass, damping, speed)
     try:
-        _save(model, path)
-    except OSError:
-        pass
+        prepare_folder(folder)
+        write_entry(model_dataset(model), path, key, inputs, time.perf_counter() - start)
+    except (OSError, InputError):
+        pass  # a cache that cannot be written is skipped: refitting costs a fraction of a second
     return model

@@ -29,7 +29,6 @@ import xarray as xr  # noqa: E402
 
 from helpers.controllers import damper  # noqa: E402
 from helpers.paths import s175_mat  # noqa: E402
-from helpers.seed_paths import SEED_PATHS  # noqa: E402
 from helpers.tools import chromium_binary, tool_binary  # noqa: E402
 from ridecontrol.constants import GRAVITY, RHO_SEAWATER  # noqa: E402
 
@@ -79,15 +78,14 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
 
 @pytest.fixture
 def rng(request) -> np.random.Generator:
-    """A generator seeded from the test's own id: the same draws whatever the run order or global seed.
+    """A generator seeded from the test's name: the same draws whatever the run order or global seed.
 
     Every test that draws random numbers takes this fixture (pytest-randomly shuffles the
     order and reseeds the global generators on each run), so a failure reproduces by name.
-    The id's file is the one before the move into tiers (helpers.seed_paths), so a moved test
-    draws what it drew before.
+    The seed is the test's name with its parameters, not its file, so moving a test between
+    files or tiers does not change what it draws.
     """
-    path, separator, name = request.node.nodeid.partition("::")
-    return np.random.default_rng(zlib.crc32(f"{SEED_PATHS.get(path, path)}{separator}{name}".encode()))
+    return np.random.default_rng(zlib.crc32(request.node.name.encode()))
 
 
 def make_synthetic_hydro(speeds=(0.0, 10.0, 21.1), n_omega: int = 60) -> xr.Dataset:

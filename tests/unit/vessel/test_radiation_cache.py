@@ -18,7 +18,7 @@ SPEEDS = (14.475, 21.093)
 @pytest.fixture(scope="module")
 def data():
     vessel = load_vessel("wpc86")
-    return {speed: vessel.radiation_data(speed, within_data=True) for speed in SPEEDS}
+    return {speed: vessel.at(speed).radiation_data(within_data=True) for speed in SPEEDS}
 
 
 def _assert_same_fit(first, second):

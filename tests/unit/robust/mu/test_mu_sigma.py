@@ -92,16 +92,18 @@ def test_minimise_convex_finds_kinks_and_smooth_minima() -> None:
 @pytest.mark.parametrize("blocks", STRUCTURES, ids=str)
 @pytest.mark.parametrize("kind", ["complex", "real"])
 def test_fast_bound_equals_general_bound(rng: np.random.Generator, blocks: list, kind: str) -> None:
-    """mussv's all-complex bound = the soft-max path's bound to 1e-8 relative, and is certified.
+    """mussv's all-complex bound = the soft-max path's bound to 1e-8 relative (1e-7 on real matrices), certified.
 
-    Real matrices are included because their σ₁ is often double at the optimum (a kink).
+    Real matrices are included because their σ₁ is often double at the optimum (a kink), where the
+    fast path takes a double σ̄ as reached at a relative gap of 1e-7 (robust.mu._upper): the two
+    bounds agree to that gap there.
     The certificate: σ̄(D M D⁻¹) ≤ β (1 + 1e-12) with mussv's own D; and β ≥ lower bound.
     """
     s = parse_blocks(blocks)
     M = _crandn(rng, 60, s.n, s.m) if kind == "complex" else rng.standard_normal((60, s.n, s.m)) + 0j
     r = mussv(M, blocks)
     general = _general_bound(M, blocks)
-    np.testing.assert_allclose(r.upper, general, rtol=1e-8)
+    np.testing.assert_allclose(r.upper, general, rtol=1e-8 if kind == "complex" else 1e-7)
     scaled = r.D @ M @ np.linalg.inv(r.Dr)
     assert np.all(np.linalg.svd(scaled, compute_uv=False)[:, 0] <= r.upper * (1 + 1e-12))
     assert np.all(r.lower <= r.upper * (1 + 1e-9))

@@ -62,7 +62,7 @@ def synthetic_vessel_file(path):
     am = np.broadcast_to(co.added_mass.T, (3, 40, 2, 2)).copy()  # [speed, omega, radiating j, influenced k]
     bd = np.broadcast_to(co.damping.T, (3, 40, 2, 2)).copy()
     f = np.stack([co.stiffness[0, 0] * np.exp(-2.6 * k), 1j * k * co.stiffness[1, 1] * np.exp(-2.6 * k)], axis=1)
-    attrs = {"name": "synthetic", "source": "test fixture", "history": "tests/unit/robust/test_design.py", "lwl": LWL,
+    attrs = {"name": "synthetic", "source": "test fixture", "history": "tests/unit/design/test_mu_design.py", "lwl": LWL,
              "lcg_from_transom": 39.0, "tfoil_x": 32.0, "tfoil_z": -4.1, "tab_x": -39.0, "tab_z": -2.6,
              "n_tfoils": 2, "n_tabs": 2}
     ds = make_hydro_dataset(speeds, omega, am, bd, np.broadcast_to(f, (3, 40, 2)).copy(), co.mass_matrix,

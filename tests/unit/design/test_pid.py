@@ -21,7 +21,7 @@ from ridecontrol.uncertainty import parameter_box, uncertain_plant
 
 
 def wpc_like_coefficients() -> HeavePitchCoefficients:
-    """86 m, 740 t catamaran-like coefficients (as in tests/unit/robust/test_design.py)."""
+    """86 m, 740 t catamaran-like coefficients (as in tests/unit/design/test_mu_design.py)."""
     mass, lwl = 740e3, 85.66
     inertia = mass * (0.26 * lwl) ** 2
     a = np.array([[mass, -0.04 * mass * lwl], [-0.06 * mass * lwl, 0.8 * inertia]])

@@ -200,8 +200,7 @@ class BlockStructure:
             Largest singular value per perturbation, shape ``(...,)``.
         """
         out = np.zeros(delta.shape[:-2])
-        for b in self.blocks:
-            part = delta[..., b.row_slice, b.col_slice]
+        for part in self.extract(delta):
             out = np.maximum(out, np.linalg.svd(part, compute_uv=False)[..., 0])
         return out
 

@@ -1,1 +1,53 @@
-"""Time-domain simulation of the vessel, open and closed loop, and the frequency-domain prediction (docs/simulation.md)."""
+"""Time-domain simulation of the vessel, open and closed loop, and the frequency-domain prediction.
+
+See ``docs/simulation.md``. Each public name is defined in one module (listed below)
+and re-exported here.
+
+Scenario (:mod:`.scenario`)
+---------------------------
+Scenario
+    A sea state, speed, heading, duration and seed of one run.
+
+Runs (:mod:`.openloop`, :mod:`.closedloop`)
+-------------------------------------------
+simulate_open_loop
+    The vessel's motions in a scenario with no control.
+simulate_closed_loop, LoopSettings, ClosedLoopRun
+    The motions with a ride controller flying the actuators, its settings and its result.
+check_closed_loop_stability
+    The spectral radius of the discrete closed loop (below one: stable).
+
+Plant and response (:mod:`.plant`, :mod:`.response`)
+----------------------------------------------------
+LinearPlant, PLANT_KINDS
+    The simulated heave/pitch plant (constant coefficients or fluid memory) and its kinds.
+WaveResponse, wave_response
+    A run's plant, its wave forcing and the plant's response to the waves alone.
+
+Frequency domain (:mod:`.frequency_domain`)
+-------------------------------------------
+predicted_rms
+    The RMS motions predicted from the RAOs and the sea spectrum.
+
+Quantities (:mod:`.quantities`, :mod:`.results`)
+------------------------------------------------
+Quantity, QUANTITIES, quantities_of
+    The catalogue of quantities a run writes (name, units, long name).
+to_model_scale
+    A run's record Froude-scaled to model scale.
+"""
+
+from __future__ import annotations
+
+from .closedloop import ClosedLoopRun, LoopSettings, check_closed_loop_stability, simulate_closed_loop
+from .frequency_domain import predicted_rms
+from .openloop import simulate_open_loop
+from .plant import PLANT_KINDS, LinearPlant
+from .quantities import QUANTITIES, Quantity, quantities_of
+from .response import WaveResponse, wave_response
+from .results import to_model_scale
+from .scenario import Scenario
+
+__all__ = ["PLANT_KINDS", "QUANTITIES", "ClosedLoopRun", "LinearPlant", "LoopSettings", "Quantity", "Scenario",
+           "WaveResponse", "check_closed_loop_stability", "predicted_rms", "quantities_of", "simulate_closed_loop",
+           "simulate_open_loop", "to_model_scale", "wave_response"]

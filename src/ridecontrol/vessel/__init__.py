@@ -1,8 +1,40 @@
 """The vessel model: a hydrodynamic dataset with its actuators, above ``hydro`` and ``actuators``.
 
-:mod:`ridecontrol.vessel.vessel` holds :class:`~ridecontrol.vessel.vessel.Vessel`, the vessel at
-one speed :class:`~ridecontrol.vessel.vessel.VesselAtSpeed` (``Vessel.at(speed)``) and
-``load_vessel``; :mod:`~ridecontrol.vessel.radiation` the fluid-memory fit,
-:mod:`~ridecontrol.vessel.appendages` the fixed T-foils' lift and
-:mod:`~ridecontrol.vessel.checks` the vessel-level check of a data file.
+Each public name is defined in one module (listed below) and re-exported here.
+
+Vessel (:mod:`.vessel`)
+-----------------------
+Vessel
+    A hydrodynamic dataset with its actuator layout and the vessel-level checks.
+VesselAtSpeed
+    The vessel at one speed (``Vessel.at(speed)``): actuators, fixed foils, radiation model, RAOs.
+load_vessel
+    A built-in vessel or a vessel file, as a :class:`Vessel`.
+BUILTIN_VESSELS
+    The names of the shipped vessels.
+
+Fluid memory (:mod:`.radiation`)
+--------------------------------
+RadiationModel, fit_radiation, cached_fit_radiation
+    The fitted radiation system of the heave/pitch couplings (Cummins' equation), its fit and cache.
+
+Fixed foils (:mod:`.appendages`)
+--------------------------------
+passive_foil_matrices, passive_foil_excitation
+    Damping, restoring and wave lift of the T-foils held still.
+
+Data-file checks (:mod:`.checks`)
+---------------------------------
+check_vessel_data
+    The vessel-level check of a hydrodynamic data file.
 """
+
+from __future__ import annotations
+
+from .appendages import passive_foil_excitation, passive_foil_matrices
+from .checks import check_vessel_data
+from .radiation import RadiationModel, cached_fit_radiation, fit_radiation
+from .vessel import BUILTIN_VESSELS, Vessel, VesselAtSpeed, load_vessel
+
+__all__ = ["BUILTIN_VESSELS", "RadiationModel", "Vessel", "VesselAtSpeed", "cached_fit_radiation",
+           "check_vessel_data", "fit_radiation", "load_vessel", "passive_foil_excitation", "passive_foil_matrices"]

@@ -2,14 +2,15 @@
 
 The layer table is read from ``docs/architecture.md`` (its one source). Every import
 of every module is found with ``ast`` (also imports inside functions and the
-``from . import x`` forms, relative imports resolved) and checked for three faults:
+``from . import x`` forms, relative imports resolved) and checked for these faults:
 
 * an import of a package in the same or a higher layer;
 * a circle of imports between modules (also within one package);
 * an import inside a function of anything but an optional heavy dependency, or
   one without a comment saying why it is lazy;
 * an import against a narrower rule of the second table (``robust.mu`` imports only
-  numpy, scipy and ``errors``; ``optimal`` imports neither ``robust`` nor ``design``).
+  numpy, scipy and ``errors``; ``optimal`` imports neither ``robust`` nor ``design``);
+* an import by a subpackage's ``__init__`` of another package (it re-exports its own modules).
 
 The checker is run on a small planted package too, so it is known to fail.
 """
@@ -28,9 +29,6 @@ from helpers.paths import REPO_ROOT
 PACKAGE_DIR = Path(ridecontrol.__file__).resolve().parent
 ARCHITECTURE = REPO_ROOT / "docs" / "architecture.md"
 #: Heavy, optional dependencies that may be imported inside a function (with a comment why).
-#: The top package's PEP 562 ``__getattr__`` loads ``load_vessel`` (and so numpy) on first use only, because the
-#: CLI must set the BLAS thread count before numpy starts (docs/architecture.md); the one lazy import of our own.
-LAZY_OWN_ALLOWED = frozenset({("ridecontrol", "ridecontrol.vessel.vessel")})
 LAZY_ALLOWED = frozenset({"capytaine", "dask", "distributed", "joblib", "matplotlib", "clarabel", "osqp", "PIL"})
 TOP = "ridecontrol"
 
@@ -229,13 +227,18 @@ def lazy_import_violations(imports: list[Import]) -> list[str]:
     for imp in imports:
         if not imp.in_function:
             continue
-        if (imp.importer, imp.target) in LAZY_OWN_ALLOWED and imp.commented:
-            continue
         if imp.target.split(".")[0] not in LAZY_ALLOWED:
             bad.append(f"{_where(imp)}  (not an optional heavy dependency: import at the top)")
         elif not imp.commented:
             bad.append(f"{_where(imp)}  (lazy import without a comment saying why)")
     return bad
+
+
+def init_import_violations(imports: list[Import], files: dict[str, Path], top: str = TOP) -> list[str]:
+    """Imports by a subpackage's ``__init__`` of anything of ``top`` outside that subpackage."""
+    inits = {module for module, path in files.items() if path.name == "__init__.py" and module != top}
+    return [f"{_where(imp)}  (an __init__ re-exports its own package's modules only)" for imp in imports
+            if imp.importer in inits and _within(imp.target, top) and not _within(imp.target, imp.importer)]
 
 
 RANKS = read_layers(ARCHITECTURE.read_text(encoding="utf-8"))
@@ -274,6 +277,12 @@ def test_imports_inside_functions_only_for_heavy_optional_dependencies():
     assert not bad, "imports inside functions:\n" + "\n".join(bad)
 
 
+def test_init_imports_only_its_own_package():
+    """A subpackage's ``__init__`` re-exports its own modules; the top package alone loads others (lazily)."""
+    bad = init_import_violations(IMPORTS, module_files(PACKAGE_DIR, TOP))
+    assert not bad, "imports of other packages by an __init__:\n" + "\n".join(bad)
+
+
 def _plant_package(root: Path) -> None:
     """A tiny package with one upward import, one circle and one uncommented lazy import of numpy."""
     files = {
@@ -298,6 +307,8 @@ def test_checker_catches_planted_faults(tmp_path):
     assert import_circles(imports, "pkg") == [["pkg.low.a", "pkg.low.b"]]
     lazy = lazy_import_violations(imports)
     assert [entry.split("  ")[0] for entry in lazy] == ["pkg.high.c:2 -> numpy", "pkg.high.c:3 -> matplotlib"]
+    inits = init_import_violations(imports, module_files(tmp_path, "pkg"), "pkg")
+    assert [entry.split("  ")[0] for entry in inits] == ["pkg.low:1 -> pkg.high"]
 
 
 def test_rule_checker_catches_planted_faults(tmp_path):

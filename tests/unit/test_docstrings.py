@@ -4,6 +4,12 @@ As python-control's ``docstrings_test.py`` does, each public callable is run thr
 ``numpydoc.validate``: it must have a docstring (GL08), document every parameter of
 its signature (PR01) and no parameter it does not have (PR02). Modules must have a
 docstring. The test is parametrised by subpackage, so ``-k robust`` checks one.
+
+The public namespace is checked too (docs/architecture.md, "Public namespaces"):
+every name of each subpackage's ``__all__`` (and of the top ``__all__``) exists, is
+listed in the package's catalogue docstring, is documented the numpydoc way if it is
+a function or class, and each such object is exported by exactly one subpackage (the
+top package's re-exports being the one allowed second path).
 """
 
 from __future__ import annotations
@@ -68,6 +74,64 @@ def docstring_errors(module_name: str, numpydoc_validate) -> list[str]:
     return errors
 
 
+def namespaces() -> list[str]:
+    """Every subpackage of ridecontrol, nested ones (``robust.mu``) included: the public namespaces."""
+    found = ["ridecontrol"]
+    for top in subpackages():
+        found += [m for m in modules_of(top) if hasattr(importlib.import_module(m), "__path__")]
+    return found
+
+
+def namespace_errors(package_name: str, numpydoc_validate) -> list[str]:
+    """Problems of one package's ``__all__``: a missing name, one not in the catalogue, an undocumented one."""
+    package = importlib.import_module(package_name)
+    if not hasattr(package, "__all__"):
+        return [f"{package_name}: no __all__"]
+    catalogue, errors = package.__doc__ or "", []
+    for name in package.__all__:
+        if not hasattr(package, name):
+            errors.append(f"{package_name}.{name}: in __all__ but not defined")
+            continue
+        if name not in catalogue:
+            errors.append(f"{package_name}.{name}: not listed in the package's catalogue docstring")
+        obj = getattr(package, name)
+        if inspect.isfunction(obj) or inspect.isclass(obj):
+            result = numpydoc_validate.validate(f"{obj.__module__}.{obj.__qualname__}")
+            errors += [f"{package_name}.{name}: {code} {message}" for code, message in result["errors"]
+                       if code in CHECKED_CODES]
+    return errors
+
+
+def exporters_of_each_object() -> dict[str, list[str]]:
+    """``module.qualname`` of every function and class a subpackage exports -> the subpackages exporting it."""
+    exporters: dict[str, list[str]] = {}
+    for package_name in namespaces()[1:]:  # the top package re-exports by design
+        package = importlib.import_module(package_name)
+        for name in getattr(package, "__all__", ()):
+            obj = getattr(package, name, None)
+            if inspect.isfunction(obj) or inspect.isclass(obj):
+                exporters.setdefault(f"{obj.__module__}.{obj.__qualname__}", []).append(package_name)
+    return exporters
+
+
+@pytest.mark.parametrize("package_name", namespaces())
+def test_namespace_is_complete_catalogued_and_documented(package_name: str, numpydoc_validate) -> None:
+    errors = namespace_errors(package_name, numpydoc_validate)
+    assert not errors, f"{len(errors)} problems in the namespace {package_name}:\n" + "\n".join(errors)
+
+
+def test_each_public_object_has_one_import_path() -> None:
+    shared = {qualname: where for qualname, where in exporters_of_each_object().items() if len(where) > 1}
+    assert not shared, f"exported by more than one subpackage: {shared}"
+
+
+def test_top_level_names_come_from_the_subpackage_namespaces() -> None:
+    # ridecontrol.<name> is the same object as ridecontrol.<subpackage>.<name>, the canonical path.
+    exported = {f"{o.__module__}.{o.__qualname__}" for o in map(lambda n: getattr(ridecontrol, n), ridecontrol.__all__)
+                if inspect.isfunction(o) or inspect.isclass(o)}
+    assert exported <= set(exporters_of_each_object())
+
+
 @pytest.mark.parametrize("top", subpackages())
 def test_public_api_is_documented_numpydoc_way(top: str, numpydoc_validate) -> None:
     errors = [e for name in modules_of(top) for e in docstring_errors(name, numpydoc_validate)]
@@ -90,3 +154,16 @@ def test_checker_catches_an_undocumented_parameter(tmp_path, monkeypatch, numpyd
     monkeypatch.syspath_prepend(str(tmp_path))
     errors = docstring_errors("rc_docstring_probe", numpydoc_validate)
     assert any("PR01" in e and "b" in e for e in errors), errors
+
+
+def test_namespace_checker_catches_planted_faults(tmp_path, monkeypatch, numpydoc_validate) -> None:
+    # A name in __all__ that is not defined, one missing from the catalogue, one with an undocumented parameter.
+    (tmp_path / "rc_namespace_probe").mkdir()
+    (tmp_path / "rc_namespace_probe" / "__init__.py").write_text(
+        '"""Probe.\n\nf\n    Add.\n"""\n\n__all__ = ["f", "g", "h"]\n\n\ndef f(a):\n    """Add.\n    """\n\n\n'
+        'def h():\n    """Nothing.\n    """\n')
+    monkeypatch.syspath_prepend(str(tmp_path))
+    errors = namespace_errors("rc_namespace_probe", numpydoc_validate)
+    assert [e.split(":")[0] for e in errors] == ["rc_namespace_probe.f", "rc_namespace_probe.g",
+                                                 "rc_namespace_probe.h"], errors
+    assert "PR01" in errors[0] and "not defined" in errors[1] and "catalogue" in errors[2]

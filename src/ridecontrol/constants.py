@@ -6,6 +6,8 @@ in ``_deg``.
 
 from __future__ import annotations
 
+__all__ = ["GRAVITY", "KNOT", "PAPER_MODEL_SCALE", "RHO_SEAWATER", "knots_to_ms", "ms_to_knots"]
+
 GRAVITY: float = 9.81
 """Acceleration due to gravity [m/s^2]."""
 

@@ -13,6 +13,9 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+__all__ = ["DataFileError", "IncompleteRunError", "InputError", "Interrupted", "MissingDependencyError",
+           "RideControlError", "SolverError", "Terminated", "UnstableSystemError", "require_finite", "require_range"]
+
 
 class RideControlError(Exception):
     """Base class of all errors raised deliberately by ridecontrol."""

@@ -22,6 +22,10 @@ import xarray as xr
 
 from .errors import InputError, Interrupted, Terminated
 
+__all__ = ["STAGING_PREFIX", "STOP_SIGNALS", "OutputSet", "atomic_path", "check_output_location",
+           "check_output_target", "output_set", "raise_stop_signal", "remove_stale_staging", "save_figure",
+           "write_netcdf", "write_text"]
+
 STAGING_PREFIX = ".ridecontrol-staging-"
 
 

@@ -14,6 +14,8 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass
 
+__all__ = ["RECORDS_PER_TASK", "ROOT_LOGGER", "Progress", "log_progress", "progress_stride"]
+
 ROOT_LOGGER = "ridecontrol"
 
 

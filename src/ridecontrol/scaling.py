@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 from .errors import InputError, require_range
 
+__all__ = ["FROUDE_POWER", "FroudeScale"]
+
 FROUDE_POWER: dict[str, float] = {
     "m": 1.0, "rad": 0.0, "m/s": 0.5, "rad/s": -0.5, "m/s^2": 0.0, "rad/s^2": -1.0,
     "N": 3.0, "N m": 4.0, "J": 4.0, "s": 0.5, "kg": 3.0, "kg m^2": 5.0,

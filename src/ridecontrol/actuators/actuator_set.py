@@ -23,6 +23,8 @@ from ..model.vessel_types import TFoilDescription, TrimTabDescription
 from .energy import surface_energy
 from .foils import TFoil, TrimTab, default_tfoil, default_trim_tab
 
+__all__ = ["ANGLE_NAMES", "DEG", "LIMIT_TOLERANCE", "ActuatorLimits", "ActuatorSet", "actuator_geometry"]
+
 DEG: float = math.pi / 180.0
 ANGLE_NAMES: tuple[str, str, str] = ("fin", "flap", "tab")
 LIMIT_TOLERANCE: float = 1e-12

@@ -28,6 +28,8 @@ from dataclasses import dataclass
 
 from ..errors import InputError
 
+__all__ = ["DEFAULT_FRICTION_FRACTION", "HingeMomentModel", "surface_energy"]
+
 DEFAULT_FRICTION_FRACTION: float = 0.1
 """Friction moment as a fraction of the other three moments (paper eq. 15, 20)."""
 

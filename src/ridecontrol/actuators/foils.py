@@ -23,6 +23,8 @@ from .energy import HingeMomentModel
 from .lift import (LiftCurve, SAVITSKY_BROWN_PER_DEG, thin_aerofoil_flap_effectiveness, tfoil_lift_curve,
                    trim_tab_lift_curve, whicker_fehlner_slope, NACA2412_SLOPE_PER_DEG)
 
+__all__ = ["TFoil", "TrimTab", "default_tfoil", "default_trim_tab"]
+
 def _positive(name: str, value: float) -> None:
     if not (math.isfinite(value) and value > 0.0):
         raise InputError(name, f"must be a finite number > 0, got {value!r}")

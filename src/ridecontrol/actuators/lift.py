@@ -36,6 +36,10 @@ import numpy as np
 from ..errors import InputError
 from ..io import write_text
 
+__all__ = ["NACA2412_CL_MAX", "NACA2412_CL_MIN", "NACA2412_SLOPE_PER_DEG", "NACA2412_ZERO_LIFT_DEG",
+           "SAVITSKY_BROWN_PER_DEG", "LiftCurve", "tfoil_lift_curve", "thin_aerofoil_flap_effectiveness",
+           "trim_tab_lift_curve", "whicker_fehlner_slope"]
+
 NACA2412_SLOPE_PER_DEG: float = 0.105
 """2-D lift-curve slope of NACA 2412 [1/deg] (SPEC §5; Abbott & von Doenhoff 1959)."""
 

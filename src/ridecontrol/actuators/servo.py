@@ -18,6 +18,8 @@ import numpy as np
 from ..errors import InputError
 from .actuator_set import ActuatorLimits, ActuatorSet
 
+__all__ = ["DEFAULT_TIME_CONSTANT", "Servo", "scalar_servo_step", "servo_step"]
+
 DEFAULT_TIME_CONSTANT: float = 0.15
 """Servo first-order time constant at full scale [s]."""
 

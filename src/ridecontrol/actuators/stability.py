@@ -20,6 +20,8 @@ from ..constants import GRAVITY
 from ..errors import InputError
 from .actuator_set import ActuatorSet
 
+__all__ = ["StabilityReport", "pitch_stiffness_from_gml", "stability_check"]
+
 
 @dataclass(frozen=True)
 class StabilityReport:

@@ -26,6 +26,8 @@ from dataclasses import dataclass
 
 from ..actuators.actuator_set import ActuatorSet
 
+__all__ = ["AllocationResult", "Allocator", "closest_lift_coefficients", "judged_result", "make_result"]
+
 
 @dataclass(frozen=True, slots=True)
 class AllocationResult:

@@ -20,6 +20,8 @@ from __future__ import annotations
 
 from .base import AllocationResult, Allocator, closest_lift_coefficients, make_result
 
+__all__ = ["ExactAllocator"]
+
 
 class ExactAllocator(Allocator):
     """Global minimum-energy allocation (closest achievable first if unreachable).

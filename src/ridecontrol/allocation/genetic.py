@@ -52,6 +52,8 @@ from ..actuators.actuator_set import ActuatorSet
 from ..errors import InputError
 from .base import AllocationResult, Allocator, judged_result
 
+__all__ = ["GeneticPatternAllocator", "GeneticPatternParameters", "adaptive_rate"]
+
 
 @dataclass(frozen=True)
 class GeneticPatternParameters:

@@ -15,6 +15,8 @@ import numpy as np
 from ..actuators.actuator_set import ActuatorSet
 from .base import AllocationResult, Allocator, judged_result
 
+__all__ = ["PseudoInverseAllocator"]
+
 
 class PseudoInverseAllocator(Allocator):
     """Linearised pseudo-inverse allocation with clipping.

@@ -22,6 +22,8 @@ import numpy as np
 
 from ..actuators.actuator_set import ActuatorSet
 
+__all__ = ["dense_search_allocate", "dense_search_residual"]
+
 
 def _bisect_roots(func, lo: np.ndarray, hi: np.ndarray, iterations: int, tol: float) -> np.ndarray:
     """Vectorised bisection of func on brackets [lo, hi] with a sign change.

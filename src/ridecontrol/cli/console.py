@@ -16,6 +16,9 @@ from tqdm import tqdm
 
 from ..progress import ROOT_LOGGER, Progress
 
+__all__ = ["LINE_LEVEL", "MessageLines", "ProgressBars", "close_progress_bars", "configure_logging",
+           "hide_progress_bars", "progress_of", "remove_handlers"]
+
 
 QUIET, NORMAL, VERBOSE = "quiet", "normal", "verbose"
 """How much the CLI prints on stderr: warnings and errors; INFO lines and bars; DEBUG lines and bars."""

@@ -28,6 +28,8 @@ from ..study.design_job import CONTROLLER_KINDS, DesignJob, DesignSettings, desi
 from ..vessel.vessel import load_vessel
 from .options import output_file_path, resolve_sea_input, sea_options
 
+__all__ = ["MAX_DK_ITERATIONS", "checked_settings", "design", "design_report"]
+
 MAX_DK_ITERATIONS = 20
 """Most D–K iterations accepted by ``--max-iter``."""
 

@@ -20,6 +20,8 @@ from ..model.particulars import WPC86_DESCRIPTION
 from ..model.vessel_file import VesselDescription, read_vessel_file
 from .options import output_file_path, record_memory_limit
 
+__all__ = ["REFERENCE_PANELS", "build", "build_description", "check", "check_panel_size", "hydro"]
+
 REFERENCE_PANELS = (0.6, 4088)
 """(panel size [m], hull panels) of the shipped wpc86 mesh: the count scales as 1/size²."""
 

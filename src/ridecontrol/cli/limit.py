@@ -24,6 +24,8 @@ from ..vessel.vessel import load_vessel
 from .options import resolve_sea_input, sea_options
 from .simulate import DEFAULT_CACHE
 
+__all__ = ["limit"]
+
 @click.command("limit")
 @sea_options
 @click.option("--duration", type=float, default=1800.0, show_default=True, help="Record length [s].")

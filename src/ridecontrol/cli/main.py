@@ -35,6 +35,8 @@ from .report_cmd import report
 from .simulate import simulate
 from .study import robustness, table4
 
+__all__ = ["EXIT_REFUSED", "EXIT_SIGINT", "EXIT_SIGTERM", "cli", "main", "verbosity_of"]
+
 
 EXIT_REFUSED = 2
 EXIT_SIGINT = 128 + signal.SIGINT

@@ -16,6 +16,10 @@ from ..scaling import FroudeScale
 from ..vessel.vessel import Vessel
 from ..waves.spectra import SPECTRA, SeaState, nato_sea_state
 
+__all__ = ["BYTES_PER_SAMPLE", "MAX_JOBS", "MEMORY_FRACTION", "MIN_PEAK_PERIODS", "SEED_MAX", "SeaInput",
+           "check_control_rate", "check_duration", "check_jobs", "check_seed", "check_time_step", "output_file_path",
+           "record_memory_limit", "resolve_sea_input", "sea_options", "servo_nyquist_rate"]
+
 
 def sea_options(func):
     """Decorate a click command with the vessel, sea-state and speed options (read by :func:`resolve_sea_input`).

@@ -32,6 +32,8 @@ from .console import hide_progress_bars
 from .options import (check_control_rate, check_duration, check_seed, check_time_step, output_file_path,
                       resolve_sea_input, sea_options)
 
+__all__ = ["DEFAULT_CACHE", "simulate"]
+
 DEFAULT_CACHE = ".ridecontrol/controllers"
 
 

@@ -26,6 +26,8 @@ from ..vessel.vessel import Vessel
 from ..waves.spectra import SeaState
 from .case import design_case
 
+__all__ = ["DISTURBANCE_FLOOR", "SENSOR_NOISE", "design_mpc", "design_reference_rms"]
+
 DISTURBANCE_FLOOR: float = 0.5
 """ε of the band-pass disturbance model (the μ design's default ``disturbance_floor``)."""
 

@@ -25,6 +25,8 @@ from ..vessel.vessel import Vessel
 from ..waves.spectra import SeaState
 from .mpc_design import design_mpc
 
+__all__ = ["MpcDesign", "load_any_controller", "load_mpc_design"]
+
 _FORMAT = "ridecontrol.MpcDesign/1"
 
 

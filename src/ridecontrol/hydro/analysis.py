@@ -21,6 +21,9 @@ from ..errors import InputError
 from ..model.coefficients import motion_impedance
 from ..model.dofs import DOFS
 
+__all__ = ["SpeedSummary", "hydro_summary", "response_amplitude_operators", "summarise_speed",
+           "uncoupled_natural_frequencies", "wave_slope_normalised_pitch"]
+
 
 def _speed_index(ds: xr.Dataset, forward_speed: float) -> int:
     """Index of a stored speed; an InputError naming the stored ones for any other."""

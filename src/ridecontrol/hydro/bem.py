@@ -28,6 +28,8 @@ from ..errors import InputError
 from ..model.dofs import DOFS
 from .optional import import_capytaine
 
+__all__ = ["HEAD_SEAS", "ZeroSpeedExcitation", "ZeroSpeedRadiation", "solve_zero_speed"]
+
 HEAD_SEAS: float = float(np.pi)
 
 

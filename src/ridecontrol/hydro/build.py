@@ -27,6 +27,8 @@ from .hull_file import check_mesh_displacement, load_hull_mesh, mesh_lid
 from .mesh import catamaran_body, heave_pitch_dofs, inertia_matrix, isolated_demihull_body, mesh_valid_omega
 from .optional import import_capytaine
 
+__all__ = ["BuildSettings", "build_hydro_dataset", "radiation_frequency_grid", "wave_frequency_grid"]
+
 
 def wave_frequency_grid(low: float = 0.15, high: float = 2.2, n: int = 40) -> np.ndarray:
     """Wave frequencies for head seas, denser where sea states 3–7 and the RAO peaks lie.

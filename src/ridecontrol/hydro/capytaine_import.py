@@ -20,6 +20,8 @@ from ..errors import InputError
 from ..model.dofs import DOFS
 from .dataset import make_hydro_dataset, validate_hydro_dataset
 
+__all__ = ["from_capytaine"]
+
 
 def _speed_of(ds: xr.Dataset) -> float:
     """Forward speed of one Capytaine dataset (0 if it has none)."""

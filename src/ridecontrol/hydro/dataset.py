@@ -25,6 +25,10 @@ from ..model.dofs import DOFS
 from ..waves.encounter import encounter_frequency
 from .physics import check_vessel_physics, file_error as _fail
 
+__all__ = ["EXCITATION_DIMS", "MATRIX_DIMS", "RADIATION_DIMS", "REQUIRED_ATTRS", "REQUIRED_VARIABLES", "UNITS",
+           "blend_radiation", "excitation", "load_hydro_dataset", "make_hydro_dataset", "radiation_coefficients",
+           "save_hydro_dataset", "speed_bracket", "validate_hydro_dataset", "wpc86_data_path"]
+
 
 RADIATION_DIMS: tuple[str, ...] = ("forward_speed", "omega", "radiating_dof", "influenced_dof")
 EXCITATION_DIMS: tuple[str, ...] = ("forward_speed", "omega", "influenced_dof")

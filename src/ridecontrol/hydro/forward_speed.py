@@ -40,6 +40,8 @@ import numpy as np
 
 from ..errors import InputError, require_range
 
+__all__ = ["stf_diffraction", "stf_excitation", "stf_radiation"]
+
 
 def _check_frequency(encounter_omega: np.ndarray) -> np.ndarray:
     we = np.asarray(encounter_omega, dtype=float)

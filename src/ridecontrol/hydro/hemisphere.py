@@ -18,6 +18,8 @@ import numpy as np
 from ..errors import require_range
 from .optional import import_capytaine
 
+__all__ = ["HULME_1982_HEAVE", "HemisphereHeave", "hemisphere_body", "hemisphere_heave"]
+
 HULME_1982_HEAVE: dict[float, tuple[float, float]] = {
     0.2: (0.7938, 0.2793),
     0.5: (0.5861, 0.3391),

@@ -17,6 +17,9 @@ from ..errors import DataFileError
 from ..model.vessel_file import VesselDescription
 from .optional import import_capytaine
 
+__all__ = ["DISPLACEMENT_TOLERANCE", "WATERLINE_TOLERANCE", "check_hull_surface", "check_mesh_displacement",
+           "load_hull_mesh", "mesh_lid", "open_edges"]
+
 WATERLINE_TOLERANCE: float = 1e-6
 """|z| [m] below which a vertex counts as on the waterline (and |y| as on the symmetry plane)."""
 DISPLACEMENT_TOLERANCE: float = 0.05

@@ -36,6 +36,10 @@ from ..model.dofs import DOFS
 from ..model.particulars import VesselParticulars
 from .optional import import_capytaine
 
+__all__ = ["CatamaranModel", "DemihullForm", "catamaran_body", "catamaran_lid", "catamaran_mesh", "demihull_panels",
+           "fit_demihull_form", "form_lcb", "form_volume", "form_waterplane_moments", "heave_pitch_dofs",
+           "inertia_matrix", "isolated_demihull_body", "isolated_demihull_mesh", "mesh_valid_omega"]
+
 
 
 @dataclass(frozen=True)

@@ -52,6 +52,12 @@ from ..waves.encounter import encounter_frequency
 from .dataset import make_hydro_dataset, validate_hydro_dataset
 from .forward_speed import stf_radiation
 
+__all__ = ["FSD_HEAVE", "FSD_PITCH", "REQUIRED_FIELDS", "REQUIRED_MAIN", "S175_MATCH_TOLERANCE", "S175_VESSEL_FILE",
+           "MssHeavePitch", "build_s175_dataset", "continue_above", "file_sha256", "find_in_ancestors",
+           "fossen_phasor_to_ours", "head_sea_index", "heave_pitch_from_mss", "radiation_at_encounter", "rao_errors",
+           "read_mss_vessel", "resample_encounter", "s175_attributes", "shift_to_cg", "stf_coupling_errors",
+           "to_hydro_dataset"]
+
 FSD_HEAVE: int = 2
 """Index of heave among the MSS structure's six dofs (0-based)."""
 FSD_PITCH: int = 4

@@ -12,6 +12,8 @@ from types import ModuleType
 
 from ..errors import MissingDependencyError
 
+__all__ = ["import_capytaine"]
+
 
 def import_capytaine(purpose: str) -> ModuleType:
     """The ``capytaine`` module, or one clear error naming the extra that installs it.

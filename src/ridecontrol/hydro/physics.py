@@ -34,6 +34,10 @@ import xarray as xr
 from ..errors import DataFileError
 from ..model.dofs import DOFS
 
+__all__ = ["MAX_NAME_LENGTH", "MIN_DAMPING_RATIO", "MIN_FREQUENCIES", "PSD_TOLERANCE", "VESSEL_ATTRIBUTES",
+           "check_damping", "check_matrices", "check_open_loop_stability", "check_total_inertia",
+           "check_vessel_attributes", "check_vessel_name", "check_vessel_physics", "file_error"]
+
 MAX_NAME_LENGTH = 64
 """Longest vessel name accepted (it becomes part of cache file names)."""
 

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
+__all__ = ["mean_circular_frequency", "peak", "rms", "significant_double_amplitude", "vertical_acceleration_at"]
+
 
 def rms(x: np.ndarray) -> float:
     """Root mean square of a record about zero.

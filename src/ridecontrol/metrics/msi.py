@@ -18,6 +18,8 @@ import numpy as np
 from ..constants import GRAVITY
 from .motions import mean_circular_frequency
 
+__all__ = ["msi_from_mean_acceleration", "msi_from_record"]
+
 
 def msi_from_mean_acceleration(mean_abs_acceleration: float, omega_e: float, g: float = GRAVITY) -> float:
     """MSI [%] from the mean absolute vertical acceleration and its frequency.

@@ -9,6 +9,8 @@ from ..model.dofs import MOTIONS
 from .motions import peak, rms, significant_double_amplitude, vertical_acceleration_at
 from .msi import msi_from_record
 
+__all__ = ["BASE_QUANTITIES", "POINTS", "STATISTICS", "motion_statistics", "record_quantities"]
+
 BASE_QUANTITIES: tuple[str, ...] = (*MOTIONS, *(f"{m}_{rate}" for rate in ("velocity", "acceleration")
                                                 for m in MOTIONS))
 POINTS: tuple[str, ...] = ("bow", "cg", "stern")

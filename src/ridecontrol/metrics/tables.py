@@ -7,6 +7,9 @@ import io
 import math
 from collections.abc import Sequence
 
+__all__ = ["DISPLAY_FACTORS", "DISPLAY_UNITS", "column", "display_unit", "format_cell", "to_csv", "to_markdown",
+           "to_text"]
+
 DISPLAY_FACTORS: dict[str, float] = {"m": 1.0, "m/s": 1.0, "m/s²": 1.0, "m/s^2": 1.0, "%": 1.0,
                                      "deg": math.degrees(1.0), "deg/s": math.degrees(1.0), "deg/s²": math.degrees(1.0),
                                      "deg/s^2": math.degrees(1.0)}

@@ -14,6 +14,9 @@ import numpy as np
 
 from .dofs import MOTIONS
 
+__all__ = ["HeavePitchCoefficients", "coupled_natural_frequencies", "frequency_response", "motion_impedance",
+           "state_space_matrices"]
+
 
 @dataclass(frozen=True)
 class HeavePitchCoefficients:

@@ -7,6 +7,8 @@ those of ``docs/conventions.md``.
 
 from __future__ import annotations
 
+__all__ = ["CONTROL_INPUTS", "DOFS", "MOTIONS", "STATE_NAMES", "WAVE_INPUTS"]
+
 #: Capytaine's labels of the two rigid-body modes the package models.
 DOFS: tuple[str, str] = ("Heave", "Pitch")
 #: Measured motions, the controllers' inputs [m, rad].

@@ -19,6 +19,9 @@ from typing import Any
 from ..errors import DataFileError, InputError, require_range
 from .vessel_types import ActuatorLayout, TFoilDescription, TrimTabDescription, VesselParticulars, lumped_position
 
+__all__ = ["AREA_TOLERANCE", "GROUP_KEYS", "HULL_KINDS", "MESH_SUFFIXES", "SHAPE_KEYS", "TRANSOM_TOLERANCE",
+           "HullDescription", "VesselDescription", "parse_vessel_description", "read_vessel_file"]
+
 HULL_KINDS: tuple[str, ...] = ("parametric", "mesh", "imported")
 """Hull descriptions: ridecontrol's parametric demihull, a mesh file Capytaine reads, or none (the
 coefficients were imported, e.g. from VERES, and there is nothing to build)."""

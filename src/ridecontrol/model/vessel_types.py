@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 from ..constants import RHO_SEAWATER
 
+__all__ = ["ActuatorLayout", "Group", "TFoilDescription", "TrimTabDescription", "VesselParticulars", "lumped_position"]
+
 
 @dataclass(frozen=True)
 class VesselParticulars:

@@ -31,6 +31,8 @@ from ..errors import InputError
 from ..model.dofs import MOTIONS
 from ..simulation.plant import LinearPlant, zero_order_hold
 
+__all__ = ["OUTPUTS", "ActuationModel", "actuation_model", "lift_jacobian", "simulate_model"]
+
 OUTPUTS: tuple[str, ...] = (*MOTIONS, *(f"{m}_acceleration" for m in MOTIONS), "bow_acceleration")
 """Motion outputs the model predicts, in this order."""
 

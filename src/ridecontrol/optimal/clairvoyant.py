@@ -29,6 +29,8 @@ from .objectives import MotionObjective, motion_objective, output_records
 from .qp import QPSolver
 from .replay import ScheduleAllocator, schedule_controller
 
+__all__ = ["TFOIL_LINEAR_RANGE", "LimitRun", "clairvoyant_limit", "force_response"]
+
 
 TFOIL_LINEAR_RANGE: float = math.radians(15.0)
 """Default cap on the T-foil's effective angle ``fin + τ·flap`` in the limit [rad]: the fin's own travel,

@@ -18,6 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import expm, solve_continuous_lyapunov, solve_discrete_are
 
+__all__ = ["DisturbanceModel", "disturbance_model"]
+
 
 @dataclass(frozen=True)
 class DisturbanceModel:

@@ -40,6 +40,9 @@ from .actuation import OUTPUTS, ActuationModel, simulate_model
 from .objectives import MotionObjective
 from .qp import QPSolver, QuadraticProgram
 
+__all__ = ["COMMAND_PENALTY", "LimitProblem", "LimitSolution", "limit_problem", "motion_outputs", "solve_limit",
+           "solve_limit_windowed", "wave_outputs"]
+
 logger = logging.getLogger(__name__)
 
 COMMAND_PENALTY: float = 1e-6

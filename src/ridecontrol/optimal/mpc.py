@@ -38,6 +38,8 @@ from .actuation import OUTPUTS, ActuationModel
 from .estimator import DisturbanceModel
 from .objectives import MotionObjective
 
+__all__ = ["MpcController", "MpcProblem", "MpcSettings", "Prediction", "block_lengths", "mpc_problem", "prediction"]
+
 
 @dataclass(frozen=True)
 class MpcSettings:

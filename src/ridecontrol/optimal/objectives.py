@@ -18,6 +18,8 @@ import numpy as np
 from ..errors import InputError
 from .actuation import OUTPUTS
 
+__all__ = ["OBJECTIVES", "MotionObjective", "motion_objective", "output_records"]
+
 OBJECTIVES: dict[str, dict[str, float]] = {
     "pitch": {"pitch": 1.0},
     "heave": {"heave": 1.0},

@@ -22,6 +22,9 @@ import scipy.sparse as sp
 
 from ..errors import InputError, SolverError
 
+__all__ = ["QP_SOLVERS", "ClarabelSolver", "KKTResiduals", "OsqpSolver", "QPSolution", "QPSolver", "QuadraticProgram",
+           "kkt_residuals", "make_solver"]
+
 _INF = 1e20
 """Bounds at or beyond this magnitude are treated as infinite."""
 

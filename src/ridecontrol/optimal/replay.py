@@ -18,6 +18,8 @@ from ..allocation.base import AllocationResult, make_result
 from ..controller import LinearController
 from ..errors import InputError
 
+__all__ = ["ScheduleAllocator", "schedule_controller"]
+
 
 class ScheduleAllocator:
     """An "allocator" that returns a fixed schedule of commanded angles, one row per call.

@@ -6,6 +6,8 @@ import xarray as xr
 
 from .backend import pyplot
 
+__all__ = ["plot_mu"]
+
 _CURVES: tuple[tuple[str, str, str], ...] = (
     ("rs", "robust stability (8 real)", "tab:blue"),
     ("np", "nominal performance", "tab:green"),

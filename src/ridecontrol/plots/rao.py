@@ -7,6 +7,8 @@ import xarray as xr
 
 from .backend import finish, pyplot
 
+__all__ = ["plot_raos"]
+
 
 def plot_raos(raos: dict[str, xr.Dataset], lwl: float | None = None, title: str = ""):
     """Heave RAO |ξ3/a| and non-dimensional pitch RAO |ξ5/(k a)| against wave frequency.

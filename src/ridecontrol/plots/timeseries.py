@@ -9,6 +9,8 @@ from ..metrics.tables import column
 from ..model.dofs import MOTIONS
 from .backend import finish, pyplot
 
+__all__ = ["ACTUATOR_PANELS", "MOTION_PANELS", "plot_panels"]
+
 _MOTION_UNITS: dict[str, tuple[str, str, str]] = {"heave": ("m", "m/s", "m/s²"), "pitch": ("deg", "deg/s", "deg/s²")}
 """Displayed unit of each motion, its velocity and its acceleration."""
 

@@ -39,6 +39,9 @@ from .quantities import quantities_of
 from .response import wave_response
 from .scenario import Scenario
 
+__all__ = ["LIMIT_ATTRS", "ClosedLoopRun", "DiscreteController", "LoopSettings", "check_closed_loop_stability",
+           "limit_attrs", "limits_of_record", "scalar_servo_stepper", "simulate_closed_loop"]
+
 logger = logging.getLogger(__name__)
 
 

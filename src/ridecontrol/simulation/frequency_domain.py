@@ -13,6 +13,8 @@ from ..model.coefficients import HeavePitchCoefficients
 from ..vessel.vessel import VesselAtSpeed
 from ..waves.encounter import encounter_frequency
 
+__all__ = ["predicted_rms"]
+
 
 def predicted_rms(vessel_at_speed: VesselAtSpeed, spectrum, coefficients: HeavePitchCoefficients | None = None,
                   n_omega: int = 4000) -> dict[str, float]:

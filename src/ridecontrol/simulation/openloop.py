@@ -10,6 +10,8 @@ from .plant import LinearPlant
 from .response import wave_response
 from .scenario import Scenario
 
+__all__ = ["simulate_open_loop"]
+
 
 def simulate_open_loop(vessel_at_speed: VesselAtSpeed, scenario: Scenario,
                        coefficients: HeavePitchCoefficients | None = None,

@@ -22,6 +22,9 @@ from ..model.dofs import MOTIONS, STATE_NAMES
 from ..model.coefficients import HeavePitchCoefficients, state_space_matrices
 from ..vessel.radiation import RadiationModel
 
+__all__ = ["MEASURED_STATES", "PLANT_KINDS", "FirstOrderHold", "LinearPlant", "first_order_hold", "propagate_linear",
+           "zero_order_hold"]
+
 PLANT_KINDS: tuple[str, ...] = ("memory", "constant")
 """Names of the time-domain plants: fluid-memory (default) and paper eq. 5."""
 

@@ -19,6 +19,8 @@ from .plant import LinearPlant, first_order_hold, propagate_linear
 from .results import motion_dataset
 from .scenario import Scenario, WaveForcing, check_scenario_speed, design_coefficients, flown_plant, wave_forcing
 
+__all__ = ["WaveResponse", "wave_response"]
+
 
 @dataclass(frozen=True)
 class WaveResponse:

@@ -13,6 +13,8 @@ from ..vessel.vessel import Vessel
 from .quantities import quantities_of
 from .scenario import Scenario, WaveForcing
 
+__all__ = ["MOTION_VARIABLES", "froude_factor", "motion_dataset", "to_model_scale"]
+
 MOTION_VARIABLES: dict[str, tuple[str, str]] = quantities_of("motion")
 """Name → (units, long name) of the motion variables every simulation writes."""
 

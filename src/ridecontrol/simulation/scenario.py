@@ -19,6 +19,9 @@ from ..waves.encounter import encounter_peak_frequency
 from ..waves.realisation import WaveComponents, random_phase_components, synthesise
 from ..waves.spectra import SeaState, make_spectrum
 
+__all__ = ["Scenario", "WaveForcing", "check_scenario_speed", "design_coefficients", "flown_plant", "memory_plant",
+           "wave_forcing"]
+
 
 @dataclass(frozen=True)
 class Scenario:

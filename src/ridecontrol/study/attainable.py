@@ -29,6 +29,10 @@ from ..vessel.vessel import Vessel
 from .controllers import DesignPoint, cached_controllers, load_all
 from .evaluation import ALLOCATORS, AllocatorChoice, run_controller, summarise
 
+__all__ = ["FIGURES", "STUDY_CONTROLLERS", "AttainableComparison", "attainable_comparison",
+           "compare_study_controllers", "comparison_tables", "limit_actuator_records", "limit_solver_table",
+           "limits_for_runs"]
+
 logger = logging.getLogger(__name__)
 
 FIGURES: dict[str, tuple[str, str]] = {

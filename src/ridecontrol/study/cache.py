@@ -41,6 +41,11 @@ import xarray as xr
 from ..errors import InputError
 from ..io import output_set, remove_stale_staging, write_netcdf
 
+__all__ = ["INPUTS_ATTR", "KEY_ATTR", "RESULT_FORMAT_VERSION", "SECONDS_ATTR", "Entry", "array_digest", "cache_key",
+           "canonical", "changed_inputs", "compute_timed", "dataset_digest", "digest", "entry_path", "find_entries",
+           "options_of", "prepare_folder", "read_entry", "safe_name", "stored_seconds", "strip_cache_attrs", "timed",
+           "unit_inputs", "write_entry"]
+
 RESULT_FORMAT_VERSION = 2
 """Version of the cached results' format and of the code producing them; bump it when either changes."""
 

@@ -23,6 +23,8 @@ from ..vessel.vessel import Vessel
 from .evaluation import summarise, summary_dataset
 from .perturbation import perturbed_plant, plant_object
 
+__all__ = ["LIMIT_OBJECTIVES", "LimitWork"]
+
 LIMIT_OBJECTIVES: tuple[str, ...] = ("heave", "pitch", "bow-acc")
 """The limits a Table-4 case or a Monte Carlo sample solves with ``--limit``: one per figure of the tables
 (bow MSI → ``bow-acc``)."""

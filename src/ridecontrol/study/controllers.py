@@ -39,6 +39,9 @@ from ..vessel.vessel import Vessel
 from ..waves.spectra import SeaState
 from .cache import Entry, cache_key, entry_path, find_entries, prepare_folder, safe_name, write_entry
 
+__all__ = ["BASELINE_TUNERS", "DesignPoint", "cached_controllers", "controller_entry", "controller_inputs",
+           "design_mu", "design_point_case", "load_all", "store_controller"]
+
 logger = logging.getLogger(__name__)
 
 

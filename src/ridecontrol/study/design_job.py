@@ -29,6 +29,8 @@ from ..uncertainty import uncertain_plant
 from ..vessel.vessel import Vessel
 from ..waves.spectra import SeaState
 
+__all__ = ["CONTROLLER_KINDS", "DESIGN_JOBS", "DesignJob", "DesignSettings", "design_controller"]
+
 logger = logging.getLogger(__name__)
 
 @dataclass(frozen=True)

@@ -24,6 +24,9 @@ from ..simulation.results import MOTION_VARIABLES
 from ..simulation.scenario import Scenario, check_scenario_speed
 from ..vessel.vessel import VesselAtSpeed
 
+__all__ = ["ALLOCATORS", "SUMMARY_METRICS", "AllocatorChoice", "attainable_share", "reduction", "run_controller",
+           "summarise", "summary_dataset"]
+
 SUMMARY_METRICS: dict[str, tuple[str, str]] = {
     # the RMS of each motion quantity, in the units of the simulation record
     **{f"rms_{q}": (MOTION_VARIABLES[q][0], f"RMS {q.replace('_', ' ')}") for q in BASE_QUANTITIES},

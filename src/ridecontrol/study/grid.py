@@ -40,6 +40,10 @@ from .evaluation import AllocatorChoice, run_controller, summarise, summary_data
 from .layout import CASES_FOLDER, LIMITS_FOLDER, MPC, MU, PD, PD_RMS
 from .parallel import UnitController, WorkUnit, built_controllers, controller_data, run_units
 
+__all__ = ["DEFAULT_GRID", "DESIGN_SEA_STATE", "RESULT_ATTRS", "STUDY_RUNS", "CaseWork", "ControllerSource",
+           "GridCase", "GridSettings", "as_controller", "case_scenario", "designs_per_speed", "evaluate_case",
+           "gather_cases", "limit_works", "run_case", "run_grid"]
+
 
 @dataclass(frozen=True)
 class GridCase:

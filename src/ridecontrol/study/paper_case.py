@@ -26,6 +26,9 @@ from .controllers import DesignPoint, cached_controllers, load_all
 from .evaluation import ALLOCATORS, AllocatorChoice, run_controller, summarise, summary_dataset
 from .layout import MPC, MU, MU_GA, PD, PD_RMS, TABLE_RUNS
 
+__all__ = ["DESIGNED", "PAPER_SEA_STATE", "ComparisonResult", "PaperCase", "RunSpec", "compare", "paper_case_specs",
+           "paper_design_point", "run_paper_case"]
+
 logger = logging.getLogger(__name__)
 
 PAPER_SEA_STATE: int = 5

@@ -38,6 +38,9 @@ from ..errors import InputError, MissingDependencyError
 from ..progress import log_progress, progress_stride
 from .cache import RESULT_FORMAT_VERSION
 
+__all__ = ["CONNECT_TIMEOUT_S", "ControllerData", "UnitController", "WorkUnit", "built_controllers", "controller_data",
+           "describe_error", "run_units", "worker_environment"]
+
 logger = logging.getLogger(__name__)
 
 CONNECT_TIMEOUT_S = 20.0

@@ -20,6 +20,8 @@ from ..simulation.scenario import Scenario, design_coefficients, memory_plant
 from ..uncertainty.lft import parameter_box
 from ..vessel.vessel import VesselAtSpeed
 
+__all__ = ["perturbed_plant", "plant_object"]
+
 
 def perturbed_plant(vessel_at_speed: VesselAtSpeed, scenario: Scenario, kind: str, uncertainty: float,
                     delta: Sequence[float]) -> tuple[str | LinearPlant, HeavePitchCoefficients | None]:

@@ -48,6 +48,11 @@ from .perturbation import perturbed_plant
 from .tables import TABLE_FIGURES
 from .worst_case import worst_case_delta
 
+__all__ = ["BOUNDED_BY", "BOUND_FIGURES", "ENTRY_METRICS", "METRICS", "REDUCTIONS", "SHARES", "RobustnessSettings",
+           "RobustnessVerdict", "SampleWork", "WorstCase", "add_limit_figures", "bound_check", "evaluate_sample",
+           "monte_carlo", "robustness_study", "robustness_verdict", "sample_dataset", "share_rows", "spread_rows",
+           "spread_statistics"]
+
 logger = logging.getLogger(__name__)
 
 METRICS: dict[str, str] = {"rms_heave": "m", "rms_pitch": "rad", "msi_bow": "%", "driving_energy": "J",

@@ -10,6 +10,9 @@ from ..scaling import FroudeScale
 from ..simulation.results import froude_factor
 from .evaluation import attainable_share, reduction
 
+__all__ = ["SHARE_RUNS", "TABLE_FIGURES", "TABLE_METRICS", "comparison_rows", "grid_rows", "metrics_rows",
+           "share_runs"]
+
 SHARE_RUNS: tuple[tuple[str, str], ...] = (("pd-rms", "PD-rms"), ("mu", "μ"), ("mpc", "MPC"))
 """(run label, column title) of the controllers whose shares of the attainable reduction the grid table shows."""
 

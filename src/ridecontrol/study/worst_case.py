@@ -25,6 +25,8 @@ from ..uncertainty.lft import N_DELTA, parameter_box, uncertain_plant
 from ..vessel.vessel import Vessel
 from .controllers import DesignPoint, design_point_case
 
+__all__ = ["robust_stability_loop", "worst_case_delta"]
+
 
 def robust_stability_loop(vessel: Vessel, point: DesignPoint, controller_file: str | Path):
     """State space of the Δ-channel loop w → z closed with the controller.

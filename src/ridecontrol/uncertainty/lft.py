@@ -40,6 +40,9 @@ from ..errors import InputError
 from ..model.dofs import CONTROL_INPUTS, MOTIONS, STATE_NAMES, WAVE_INPUTS
 from ..model.coefficients import HeavePitchCoefficients
 
+__all__ = ["COEFFICIENT_NAMES", "N_DELTA", "ParameterBox", "UncertainPlant", "parameter_box", "uncertain_plant",
+           "upper_lft_matrices"]
+
 COEFFICIENT_NAMES: tuple[str, ...] = ("A33", "A35", "A53", "A55", "B33", "B35", "B53", "B55")
 """Names of the eight uncertain coefficients, in the order of ``Δ = diag(δ1…δ8)``."""
 

@@ -30,6 +30,10 @@ import numpy as np
 from ..actuators.actuator_set import ActuatorSet
 from ..model.particulars import ActuatorLayout
 
+__all__ = ["actuator_group_dampers", "damper_excitation", "damper_matrices", "default_foil_damper",
+           "foil_damping_matrix", "foil_group_dampers", "foil_heave_damping", "foil_stiffness_matrix",
+           "foil_wave_excitation", "passive_foil_excitation", "passive_foil_matrices"]
+
 
 def foil_heave_damping(speed: float, count: int, area: float, lift_slope: float, rho: float) -> float:
     """Damping constant b = n ½ ρ A C_Lα U of fixed foils [N s/m].

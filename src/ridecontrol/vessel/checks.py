@@ -26,6 +26,9 @@ from ..model.vessel_file import parse_vessel_description
 from ..model.vessel_types import ActuatorLayout
 from .appendages import passive_foil_matrices
 
+__all__ = ["VESSEL_FILE_ATTRIBUTE", "check_vessel_data", "dataset_actuator_layout", "foil_damping_by_speed",
+           "load_vessel_data"]
+
 VESSEL_FILE_ATTRIBUTE: str = "vessel_file_toml"
 """Global attribute of a built dataset holding the text of the vessel file it was built from."""
 

@@ -34,6 +34,11 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import minimize
 
+__all__ = ["ACCEPTANCE", "CACHE_VERSION", "COUPLINGS", "FIT_TOLERANCE", "MAX_ORDER", "MIN_POLE_BAND_RATIO",
+           "MIN_POLE_DAMPING", "CouplingFit", "RadiationModel", "cache_directory", "cached_fit_radiation",
+           "coupling_label", "data_digest", "fit_coupling", "fit_radiation", "passivity_margin", "relative_errors",
+           "select_coupling_fit"]
+
 
 @dataclass(frozen=True)
 class CouplingFit:

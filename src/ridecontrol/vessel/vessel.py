@@ -31,6 +31,8 @@ from .appendages import actuator_group_dampers, damper_excitation, damper_matric
 from .checks import VESSEL_FILE_ATTRIBUTE, check_vessel_data, dataset_actuator_layout, load_vessel_data
 from .radiation import RadiationModel, cached_fit_radiation, fit_radiation
 
+__all__ = ["BUILTIN_VESSELS", "Vessel", "VesselAtSpeed", "builtin_data_path", "load_vessel"]
+
 BUILTIN_VESSELS: dict[str, str] = {"wpc86": "wpc86.nc", "s175": "s175.nc"}
 """Built-in vessel names and their data files in ``ridecontrol/data``."""
 

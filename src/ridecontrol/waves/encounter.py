@@ -10,6 +10,9 @@ import numpy as np
 
 from ..constants import GRAVITY
 
+__all__ = ["encounter_frequency", "encounter_jacobian", "encounter_peak_frequency", "encounter_spectrum",
+           "wave_frequency"]
+
 
 def encounter_frequency(omega: np.ndarray | float, speed: float, g: float = GRAVITY) -> np.ndarray:
     """Encounter frequency ω_e = ω + ω²U/g in head seas.

@@ -20,6 +20,8 @@ from ..constants import GRAVITY
 from ..errors import InputError, require_range
 from .encounter import encounter_spectrum, wave_frequency
 
+__all__ = ["WaveComponents", "random_phase_components", "synthesise"]
+
 
 @dataclass(frozen=True)
 class WaveComponents:

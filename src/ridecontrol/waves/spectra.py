@@ -14,6 +14,10 @@ import numpy as np
 
 from ..errors import InputError, require_range
 
+__all__ = ["NATO_SEA_STATES", "SPECTRA", "ITTCSpectrum", "JONSWAPSpectrum", "SeaState", "make_spectrum",
+           "modal_period_from_mean_period", "modal_period_from_zero_crossing_period", "nato_sea_state",
+           "spectral_moment"]
+
 # Moment ratios of the two-parameter spectrum S = A ω⁻⁵ exp(−B ω⁻⁴): with
 # B = 1949/T0⁴, T1 = 2π B^{-1/4}/Γ(3/4) and Tz = 2π B^{-1/4}/√Γ(1/2).
 _B_COEFF = 1949.0

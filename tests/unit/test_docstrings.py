@@ -167,3 +167,17 @@ def test_namespace_checker_catches_planted_faults(tmp_path, monkeypatch, numpydo
     assert [e.split(":")[0] for e in errors] == ["rc_namespace_probe.f", "rc_namespace_probe.g",
                                                  "rc_namespace_probe.h"], errors
     assert "PR01" in errors[0] and "not defined" in errors[1] and "catalogue" in errors[2]
+
+
+@pytest.mark.parametrize("top", subpackages())
+def test_every_public_module_declares_its_all(top: str) -> None:
+    # Underscored modules (robust.mu's layout) are private; every other module says what it offers.
+    missing, undefined = [], []
+    for name in modules_of(top):
+        if name.rsplit(".", 1)[-1].startswith("_"):
+            continue
+        module = importlib.import_module(name)
+        if not hasattr(module, "__all__"):
+            missing.append(name)
+        undefined += [f"{name}.{n}" for n in getattr(module, "__all__", ()) if not hasattr(module, n)]
+    assert not missing and not undefined, f"no __all__: {missing}; in __all__ but undefined: {undefined}"

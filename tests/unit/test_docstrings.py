@@ -102,15 +102,15 @@ def namespace_errors(package_name: str, numpydoc_validate) -> list[str]:
     return errors
 
 
-def exporters_of_each_object() -> dict[str, list[str]]:
-    """``module.qualname`` of every function and class a subpackage exports -> the subpackages exporting it."""
-    exporters: dict[str, list[str]] = {}
+def exporters_of_each_object() -> dict[int, list[str]]:
+    """``id`` of every object a subpackage exports (not plain numbers or strings) -> ``package.name`` of each export."""
+    exporters: dict[int, list[str]] = {}
     for package_name in namespaces()[1:]:  # the top package re-exports by design
         package = importlib.import_module(package_name)
         for name in getattr(package, "__all__", ()):
             obj = getattr(package, name, None)
-            if inspect.isfunction(obj) or inspect.isclass(obj):
-                exporters.setdefault(f"{obj.__module__}.{obj.__qualname__}", []).append(package_name)
+            if not isinstance(obj, (int, float, str, bytes, type(None))):
+                exporters.setdefault(id(obj), []).append(f"{package_name}.{name}")
     return exporters
 
 
@@ -121,15 +121,15 @@ def test_namespace_is_complete_catalogued_and_documented(package_name: str, nump
 
 
 def test_each_public_object_has_one_import_path() -> None:
-    shared = {qualname: where for qualname, where in exporters_of_each_object().items() if len(where) > 1}
-    assert not shared, f"exported by more than one subpackage: {shared}"
+    shared = [where for where in exporters_of_each_object().values() if len(where) > 1]
+    assert not shared, f"objects exported by more than one subpackage: {shared}"
 
 
 def test_top_level_names_come_from_the_subpackage_namespaces() -> None:
     # ridecontrol.<name> is the same object as ridecontrol.<subpackage>.<name>, the canonical path.
-    exported = {f"{o.__module__}.{o.__qualname__}" for o in map(lambda n: getattr(ridecontrol, n), ridecontrol.__all__)
-                if inspect.isfunction(o) or inspect.isclass(o)}
-    assert exported <= set(exporters_of_each_object())
+    exported = exporters_of_each_object()
+    stray = [name for name in ridecontrol.__all__ if name != "__version__" and id(getattr(ridecontrol, name)) not in exported]
+    assert not stray, f"top-level names no subpackage exports: {stray}"
 
 
 @pytest.mark.parametrize("top", subpackages())

@@ -41,6 +41,10 @@ from .quantities import quantities_of
 from .response import wave_response
 from .scenario import Scenario
 
+__all__ = ["LIMIT_ATTRS", "ClosedLoopRun", "DiscreteController", "LoopSettings", "check_closed_loop_stability",
+           "flown_limits", "limit_attrs", "limit_excess", "limits_of_record", "scalar_servo_stepper",
+           "simulate_closed_loop"]
+
 logger = logging.getLogger(__name__)
 
 

@@ -41,6 +41,11 @@ from ..cache import (INPUTS_ATTR, KEY_ATTR, KEY_DIGITS, SECONDS_ATTR, array_dige
                      digest, entry_path, prepare_folder, read_entry, safe_name)
 from ..cache import write_entry as write_keyed_entry
 
+__all__ = ["INPUTS_ATTR", "KEY_ATTR", "RESULT_FORMAT_VERSION", "SECONDS_ATTR", "Entry", "array_digest", "cache_key",
+           "canonical", "changed_inputs", "compute_timed", "dataset_digest", "digest", "entry_path", "find_entries",
+           "options_of", "prepare_folder", "read_entry", "safe_name", "stored_seconds", "strip_cache_attrs", "timed",
+           "unit_inputs", "write_entry"]
+
 RESULT_FORMAT_VERSION = 2
 """Version of the cached results' format and of the code producing them; bump it when either changes."""
 

@@ -41,6 +41,11 @@ from ..cache import digest, entry_path, prepare_folder, read_entry, write_entry
 from ..errors import InputError
 from ..fitting import partial_fraction_basis, relocate_poles, solve_residues
 
+__all__ = ["ACCEPTANCE", "CACHE_VERSION", "COUPLINGS", "FIT_TOLERANCE", "MAX_ORDER", "MIN_POLE_BAND_RATIO",
+           "MIN_POLE_DAMPING", "CouplingFit", "RadiationModel", "cache_directory", "cached_fit_radiation",
+           "coupling_label", "fit_coupling", "fit_inputs", "fit_radiation", "model_dataset", "model_of_dataset",
+           "passivity_margin", "relative_errors", "select_coupling_fit"]
+
 
 @dataclass(frozen=True)
 class CouplingFit:

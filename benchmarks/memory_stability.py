@@ -30,7 +30,7 @@ from ridecontrol.controller import load_controller  # noqa: E402
 from ridecontrol.design.case import design_case  # noqa: E402
 from ridecontrol.design.mu_design import design_mu_controller  # noqa: E402
 from ridecontrol.robust.interconnect import closed_loop_matrix  # noqa: E402
-from ridecontrol.simulation.plant import LinearPlant  # noqa: E402
+from ridecontrol.vessel.plant import LinearPlant  # noqa: E402
 from ridecontrol.simulation.scenario import Scenario, design_coefficients, memory_plant  # noqa: E402
 from ridecontrol.study.controllers import DesignPoint, cached_controllers  # noqa: E402
 from ridecontrol.uncertainty.lft import parameter_box  # noqa: E402

@@ -17,7 +17,7 @@ from ridecontrol.optimal.limit import limit_problem, solve_limit, solve_limit_wi
 from ridecontrol.optimal.objectives import motion_objective
 from ridecontrol.optimal.qp import ClarabelSolver, OsqpSolver, QuadraticProgram, kkt_residuals
 from ridecontrol.simulation.closedloop import LoopSettings
-from ridecontrol.simulation.plant import LinearPlant
+from ridecontrol.vessel.plant import LinearPlant
 from ridecontrol.simulation.scenario import Scenario, wave_forcing
 from ridecontrol.vessel.vessel import load_vessel
 from ridecontrol.waves.spectra import nato_sea_state

@@ -12,7 +12,7 @@ from ridecontrol.cli.console import NORMAL, QUIET, VERBOSE, MessageLines, Progre
 from ridecontrol.cli.main import _register, cli, verbosity_of
 from ridecontrol.errors import InputError
 from ridecontrol.progress import ROOT_LOGGER, Progress, log_progress, progress_stride
-from ridecontrol.simulation.plant import first_order_hold, propagate_linear
+from ridecontrol.simulation.discretisation import first_order_hold, propagate_linear
 from ridecontrol.study.parallel import WorkUnit, run_units
 
 _register()

@@ -11,7 +11,7 @@ from ..errors import InputError, require_range
 from ..io import check_output_location
 from ..report import write_report
 from ..scaling import FroudeScale
-from ..simulation.plant import PLANT_KINDS
+from ..vessel.plant import PLANT_KINDS
 from ..study.demo import DemoSettings, demo_command, outcome_text, run_demo
 from ..study.layout import ACTUATORS_FIGURE, MOTIONS_FIGURE, PAPER_CASE_CSV, PAPER_CASE_MD, REPORT_FILE, RUNS_FOLDER
 from ..study.paper_case import paper_design_point

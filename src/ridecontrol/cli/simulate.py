@@ -20,7 +20,7 @@ from ..plots.rao import plot_raos
 from ..plots.timeseries import ACTUATOR_PANELS, MOTION_PANELS, plot_panels
 from ..simulation.closedloop import LoopSettings
 from ..simulation.frequency_domain import predicted_rms
-from ..simulation.plant import PLANT_KINDS
+from ..vessel.plant import PLANT_KINDS
 from ..simulation.results import to_model_scale
 from ..simulation.scenario import Scenario, design_coefficients
 from ..study.controllers import DesignPoint, cached_controllers

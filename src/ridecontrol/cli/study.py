@@ -26,7 +26,7 @@ from ..errors import InputError, Terminated, require_range
 from ..io import check_output_location, check_output_target, output_set, raise_stop_signal
 from ..metrics.tables import to_text
 from ..model.particulars import PAPER_SPEEDS_KN, WPC86_DESIGN_SPEED_KN
-from ..simulation.plant import PLANT_KINDS
+from ..vessel.plant import PLANT_KINDS
 from ..simulation.scenario import Scenario
 from ..study.cache import prepare_folder
 from ..study.case_limit import LIMIT_OBJECTIVES

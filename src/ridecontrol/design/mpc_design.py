@@ -21,7 +21,7 @@ from ..optimal.estimator import disturbance_model
 from ..optimal.mpc import MpcController, MpcSettings, block_lengths, mpc_problem, prediction
 from ..optimal.objectives import motion_objective
 from ..simulation.closedloop import LoopSettings
-from ..simulation.plant import LinearPlant
+from ..vessel.plant import LinearPlant
 from ..vessel.vessel import Vessel
 from ..waves.spectra import SeaState
 from .case import design_case

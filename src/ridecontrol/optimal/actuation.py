@@ -15,7 +15,7 @@ control step, where the move is largest), this is linear:
 ``s[K+1] = F s[K] + E c̃[K]`` and gives every integration step's outputs
 (heave, pitch, heave/pitch acceleration, bow acceleration) as
 ``y[K, j] = M_j s[K] + N_j c̃[K]``. It works on any
-:class:`~ridecontrol.simulation.plant.LinearPlant` (any number of states whose
+:class:`~ridecontrol.vessel.plant.LinearPlant` (any number of states whose
 first four are ``[ξ3', ξ5', ξ3, ξ5]``).
 """
 
@@ -29,7 +29,8 @@ import numpy as np
 from ..actuators.actuator_set import ActuatorSet
 from ..errors import InputError
 from ..model.dofs import MOTIONS
-from ..simulation.plant import LinearPlant, zero_order_hold
+from ..simulation.discretisation import zero_order_hold
+from ..vessel.plant import LinearPlant
 
 __all__ = ["OUTPUTS", "ActuationModel", "actuation_model", "lift_jacobian", "simulate_model"]
 

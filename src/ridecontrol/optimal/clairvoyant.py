@@ -20,7 +20,8 @@ import xarray as xr
 from ..actuators.actuator_set import ActuatorSet
 from ..actuators.servo import Servo
 from ..simulation.closedloop import LoopSettings, simulate_closed_loop
-from ..simulation.plant import FirstOrderHold, LinearPlant, propagate_linear, zero_order_hold
+from ..simulation.discretisation import FirstOrderHold, propagate_linear, zero_order_hold
+from ..vessel.plant import LinearPlant
 from ..simulation.scenario import Scenario, check_scenario_speed, flown_plant, wave_forcing
 from ..vessel.vessel import VesselAtSpeed
 from .actuation import actuation_model

@@ -34,7 +34,8 @@ import scipy.sparse as sp
 
 from ..errors import InputError
 from ..progress import log_progress
-from ..simulation.plant import LinearPlant, first_order_hold, propagate_linear
+from ..simulation.discretisation import first_order_hold, propagate_linear
+from ..vessel.plant import LinearPlant
 from ..simulation.scenario import WaveForcing
 from .actuation import OUTPUTS, ActuationModel, simulate_model
 from .objectives import MotionObjective

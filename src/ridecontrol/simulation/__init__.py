@@ -17,10 +17,15 @@ simulate_closed_loop, LoopSettings, ClosedLoopRun
 check_closed_loop_stability
     The spectral radius of the discrete closed loop (below one: stable).
 
-Plant and response (:mod:`.plant`, :mod:`.response`)
-----------------------------------------------------
-LinearPlant, PLANT_KINDS
-    The simulated heave/pitch plant (constant coefficients or fluid memory) and its kinds.
+Discretisation (:mod:`.discretisation`)
+---------------------------------------
+FirstOrderHold, first_order_hold, zero_order_hold
+    The exact discrete-time form of a plant, its input linear between samples or held over each step.
+propagate_linear
+    A whole record of a discretised plant, propagated mode by mode.
+
+Response (:mod:`.response`)
+---------------------------
 WaveResponse, wave_response
     A run's plant, its wave forcing and the plant's response to the waves alone.
 
@@ -40,14 +45,14 @@ to_model_scale
 from __future__ import annotations
 
 from .closedloop import ClosedLoopRun, LoopSettings, check_closed_loop_stability, simulate_closed_loop
+from .discretisation import FirstOrderHold, first_order_hold, propagate_linear, zero_order_hold
 from .frequency_domain import predicted_rms
 from .openloop import simulate_open_loop
-from .plant import PLANT_KINDS, LinearPlant
 from .quantities import QUANTITIES, Quantity, quantities_of
 from .response import WaveResponse, wave_response
 from .results import to_model_scale
 from .scenario import Scenario
 
-__all__ = ["PLANT_KINDS", "QUANTITIES", "ClosedLoopRun", "LinearPlant", "LoopSettings", "Quantity", "Scenario",
-           "WaveResponse", "check_closed_loop_stability", "predicted_rms", "quantities_of", "simulate_closed_loop",
-           "simulate_open_loop", "to_model_scale", "wave_response"]
+__all__ = ["QUANTITIES", "ClosedLoopRun", "FirstOrderHold", "LoopSettings", "Quantity", "Scenario", "WaveResponse",
+           "check_closed_loop_stability", "first_order_hold", "predicted_rms", "propagate_linear", "quantities_of",
+           "simulate_closed_loop", "simulate_open_loop", "to_model_scale", "wave_response", "zero_order_hold"]

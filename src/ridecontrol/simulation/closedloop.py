@@ -36,7 +36,8 @@ from ..model.vessel_types import ActuatorLayout
 from ..progress import log_progress, progress_stride
 from ..robust.interconnect import closed_loop_matrix
 from ..vessel.vessel import VesselAtSpeed
-from .plant import MEASURED_STATES, LinearPlant, first_order_hold, propagate_linear
+from .discretisation import first_order_hold, propagate_linear
+from ..vessel.plant import MEASURED_STATES, LinearPlant
 from .quantities import quantities_of
 from .response import wave_response
 from .scenario import Scenario

@@ -6,7 +6,7 @@ import xarray as xr
 
 from ..model.coefficients import HeavePitchCoefficients
 from ..vessel.vessel import VesselAtSpeed
-from .plant import LinearPlant
+from ..vessel.plant import LinearPlant
 from .response import wave_response
 from .scenario import Scenario
 

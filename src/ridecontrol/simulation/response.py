@@ -15,7 +15,8 @@ import xarray as xr
 from ..errors import InputError
 from ..model.coefficients import HeavePitchCoefficients
 from ..vessel.vessel import VesselAtSpeed
-from .plant import LinearPlant, first_order_hold, propagate_linear
+from .discretisation import first_order_hold, propagate_linear
+from ..vessel.plant import LinearPlant
 from .results import motion_dataset
 from .scenario import Scenario, WaveForcing, check_scenario_speed, design_coefficients, flown_plant, wave_forcing
 
@@ -86,7 +87,7 @@ def wave_response(vessel_at_speed: VesselAtSpeed, scenario: Scenario, plant: str
     scenario : Scenario
         The sea and record whose forcing is synthesised; its speed and step.
     plant : str or LinearPlant
-        A name of :data:`ridecontrol.simulation.plant.PLANT_KINDS`, or the plant itself.
+        A name of :data:`ridecontrol.vessel.plant.PLANT_KINDS`, or the plant itself.
     coefficients : HeavePitchCoefficients, optional
         Recorded in the result (and flown by the ``constant`` plant); default: at the
         peak of the encounter spectrum.

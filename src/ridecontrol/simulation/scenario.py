@@ -12,8 +12,8 @@ import numpy as np
 
 from ..constants import KNOT
 from ..errors import InputError, require_range
-from .plant import PLANT_KINDS, LinearPlant
 from ..model.coefficients import HeavePitchCoefficients
+from ..vessel.plant import PLANT_KINDS, LinearPlant
 from ..vessel.vessel import VesselAtSpeed
 from ..waves.encounter import encounter_peak_frequency
 from ..waves.realisation import WaveComponents, random_phase_components, synthesise
@@ -228,7 +228,7 @@ def flown_plant(vessel_at_speed: VesselAtSpeed, scenario: Scenario, kind: str = 
     scenario : Scenario
         Its design frequency for the constant plant.
     kind : str
-        One of :data:`ridecontrol.simulation.plant.PLANT_KINDS`.
+        One of :data:`ridecontrol.vessel.plant.PLANT_KINDS`.
     coefficients : HeavePitchCoefficients, optional
         Coefficients of the constant plant (default :func:`design_coefficients`).
 

@@ -15,7 +15,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..model.coefficients import HeavePitchCoefficients
-from ..simulation.plant import LinearPlant
+from ..vessel.plant import LinearPlant
 from ..simulation.scenario import Scenario, design_coefficients, memory_plant
 from ..uncertainty.lft import parameter_box
 from ..vessel.vessel import VesselAtSpeed

@@ -7,11 +7,18 @@ Vessel (:mod:`.vessel`)
 Vessel
     A hydrodynamic dataset with its actuator layout and the vessel-level checks.
 VesselAtSpeed
-    The vessel at one speed (``Vessel.at(speed)``): actuators, fixed foils, radiation model, RAOs.
+    The vessel at one speed (``Vessel.at(speed)``): actuators, fixed foils, radiation model, RAOs, plants.
 load_vessel
     A built-in vessel or a vessel file, as a :class:`Vessel`.
 BUILTIN_VESSELS
     The names of the shipped vessels.
+
+Plant (:mod:`.plant`)
+---------------------
+LinearPlant, PLANT_KINDS
+    The heave/pitch plant of time-domain simulation (constant coefficients or fluid memory) and its kinds.
+MEASURED_STATES
+    The indices of the measured motions (heave, pitch) among the plant's states.
 
 Fluid memory (:mod:`.radiation`)
 --------------------------------
@@ -33,8 +40,10 @@ from __future__ import annotations
 
 from .appendages import passive_foil_excitation, passive_foil_matrices
 from .checks import check_vessel_data
+from .plant import MEASURED_STATES, PLANT_KINDS, LinearPlant
 from .radiation import RadiationModel, cached_fit_radiation, fit_radiation
 from .vessel import BUILTIN_VESSELS, Vessel, VesselAtSpeed, load_vessel
 
-__all__ = ["BUILTIN_VESSELS", "RadiationModel", "Vessel", "VesselAtSpeed", "cached_fit_radiation",
-           "check_vessel_data", "fit_radiation", "load_vessel", "passive_foil_excitation", "passive_foil_matrices"]
+__all__ = ["BUILTIN_VESSELS", "MEASURED_STATES", "PLANT_KINDS", "LinearPlant", "RadiationModel", "Vessel",
+           "VesselAtSpeed", "cached_fit_radiation", "check_vessel_data", "fit_radiation", "load_vessel",
+           "passive_foil_excitation", "passive_foil_matrices"]

@@ -17,7 +17,7 @@ from ridecontrol.optimal.estimator import disturbance_model
 from ridecontrol.optimal.mpc import MpcSettings, block_lengths, mpc_problem, prediction
 from ridecontrol.optimal.objectives import motion_objective
 from ridecontrol.simulation.closedloop import LoopSettings
-from ridecontrol.simulation.plant import LinearPlant
+from ridecontrol.vessel.plant import LinearPlant
 from ridecontrol.simulation.scenario import Scenario
 from ridecontrol.study.evaluation import AllocatorChoice, ALLOCATORS, run_controller, summarise
 from ridecontrol.vessel.vessel import load_vessel

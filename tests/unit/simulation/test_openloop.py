@@ -5,7 +5,7 @@ import pytest
 
 from ridecontrol.simulation.frequency_domain import predicted_rms
 from ridecontrol.simulation.openloop import simulate_open_loop
-from ridecontrol.simulation.plant import first_order_hold, propagate_linear
+from ridecontrol.simulation.discretisation import first_order_hold, propagate_linear
 from ridecontrol.simulation.scenario import Scenario, design_coefficients
 from ridecontrol.metrics.summary import motion_statistics
 from ridecontrol.vessel.vessel import Vessel

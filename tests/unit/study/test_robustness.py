@@ -6,7 +6,7 @@ import xarray as xr
 
 from helpers.controllers import damper, unstable
 from ridecontrol.allocation.exact import ExactAllocator
-from ridecontrol.simulation.plant import LinearPlant
+from ridecontrol.vessel.plant import LinearPlant
 from ridecontrol.simulation.scenario import Scenario, design_coefficients, memory_plant
 from ridecontrol.study.cache import cache_key
 from ridecontrol.study.case_limit import LimitWork

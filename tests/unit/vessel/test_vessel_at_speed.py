@@ -90,7 +90,7 @@ def test_coefficient_containers_carry_their_degrees_of_freedom(wpc86):
     # The containers name their dofs (default heave, pitch): a three-dof set is data of the same container, and
     # its paper-eq.-5 matrices are [[-A1⁻¹B, -A1⁻¹C], [I, 0]] at size 2n (exact); a matrix of the wrong size is refused.
     from ridecontrol.model.coefficients import HeavePitchCoefficients, state_space_matrices
-    from ridecontrol.simulation.plant import LinearPlant
+    from ridecontrol.vessel.plant import LinearPlant
 
     nominal = wpc86.at(SPEED).coefficients(1.5)
     assert nominal.dofs == ("heave", "pitch") and LinearPlant.from_coefficients(nominal).dofs == nominal.dofs

@@ -216,7 +216,7 @@ def simulate_closed_loop(vessel_at_speed: VesselAtSpeed, scenario: Scenario, con
         Coefficients of the simulated ``constant`` plant if they differ from
         the nominal ones (robustness studies); the wave force stays nominal.
         For a perturbed fluid-memory vessel pass the plant object instead
-        (:func:`ridecontrol.simulation.scenario.memory_plant`).
+        (:meth:`ridecontrol.vessel.vessel.VesselAtSpeed.perturbed_memory_plant`).
     plant : str or LinearPlant
         ``"memory"`` (Cummins, frequency-dependent; default), ``"constant"``
         (paper eq. 5) or a plant object.

@@ -203,18 +203,16 @@ def memory_plant(vessel_at_speed: VesselAtSpeed, added_mass_scale: np.ndarray | 
     Parameters
     ----------
     vessel_at_speed : VesselAtSpeed
-        The vessel at its speed.
+        The vessel at its speed, which builds the plant (:meth:`VesselAtSpeed.perturbed_memory_plant`).
     added_mass_scale, damping_scale : ndarray, shape (2, 2), optional
         Factors on the data's A_kj(ω), B_kj(ω) (robustness studies); the fit is then redone.
 
     Returns
     -------
     LinearPlant
-        The plant.
+        The plant; without scales the vessel's nominal :attr:`VesselAtSpeed.memory_plant`, built once.
     """
-    radiation = vessel_at_speed.perturbed_radiation_model(added_mass_scale, damping_scale)
-    return LinearPlant.fluid_memory(vessel_at_speed.vessel.mass_matrix, vessel_at_speed.restoring,
-                                    radiation, vessel_at_speed.appendage_damping)
+    return vessel_at_speed.perturbed_memory_plant(added_mass_scale, damping_scale)
 
 
 def flown_plant(vessel_at_speed: VesselAtSpeed, scenario: Scenario, kind: str = "memory",
@@ -224,7 +222,7 @@ def flown_plant(vessel_at_speed: VesselAtSpeed, scenario: Scenario, kind: str = 
     Parameters
     ----------
     vessel_at_speed : VesselAtSpeed
-        The vessel at the scenario's speed, whose data the plant is built from.
+        The vessel at the scenario's speed, which builds the plant.
     scenario : Scenario
         Its design frequency for the constant plant.
     kind : str
@@ -240,6 +238,8 @@ def flown_plant(vessel_at_speed: VesselAtSpeed, scenario: Scenario, kind: str = 
     if kind not in PLANT_KINDS:
         raise InputError("plant", f"must be one of {', '.join(PLANT_KINDS)}, got {kind!r}")
     if kind == "memory":
-        return memory_plant(check_scenario_speed(vessel_at_speed, scenario))
-    return LinearPlant.from_coefficients(coefficients if coefficients is not None
-                                         else design_coefficients(vessel_at_speed, scenario))
+        return check_scenario_speed(vessel_at_speed, scenario).memory_plant
+    if coefficients is not None:
+        return LinearPlant.from_coefficients(coefficients)
+    g = check_scenario_speed(vessel_at_speed, scenario).vessel.g
+    return vessel_at_speed.constant_plant(scenario.encounter_omega_for_design(g))

@@ -9,8 +9,9 @@ state. :class:`LinearPlant` is that interface, with two instances:
   (:meth:`LinearPlant.fluid_memory`, docs/fluid-memory.md): the first four
   states stay ``[ξ3', ξ5', ξ3, ξ5]``, the radiation states follow.
 
-The discretisation that steps a plant in time is the simulator's
-(:mod:`ridecontrol.simulation.discretisation`).
+:class:`ridecontrol.vessel.vessel.VesselAtSpeed` builds both for its speed
+(``memory_plant``, ``constant_plant``); the discretisation that steps a plant in
+time is the simulator's (:mod:`ridecontrol.simulation.discretisation`).
 """
 
 from __future__ import annotations

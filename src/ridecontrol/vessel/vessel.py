@@ -4,7 +4,8 @@ A :class:`Vessel` wraps a validated hydrodynamic dataset (docs/conventions.md)
 with its mass properties and actuator layout; :meth:`Vessel.at` gives the
 :class:`VesselAtSpeed` that answers the questions the rest of ridecontrol asks at
 one speed: actuators, constant coefficients at an encounter frequency, wave
-excitation, RAOs and the fluid-memory fit of the plant used by control design and
+excitation, RAOs, the fluid-memory fit and the two time-domain plants
+(:class:`ridecontrol.vessel.plant.LinearPlant`) used by control design and
 simulation.
 """
 
@@ -29,6 +30,7 @@ from ..model.coefficients import HeavePitchCoefficients, frequency_response, mot
 from ..waves.encounter import encounter_frequency
 from .appendages import actuator_group_dampers, damper_excitation, damper_matrices
 from .checks import VESSEL_FILE_ATTRIBUTE, check_vessel_data, dataset_actuator_layout, load_vessel_data
+from .plant import LinearPlant
 from .radiation import RadiationModel, cached_fit_radiation, fit_radiation
 
 __all__ = ["BUILTIN_VESSELS", "Vessel", "VesselAtSpeed", "builtin_data_path", "load_vessel"]
@@ -179,8 +181,8 @@ class VesselAtSpeed:
     """A vessel at one forward speed: everything of the model that depends on the speed, computed once.
 
     Built by :meth:`Vessel.at`, which checks the speed against the data. The
-    actuators, the fixed foils' matrices and the nominal fluid-memory fit are
-    computed on first use and kept (``functools.cached_property``), so one run
+    actuators, the fixed foils' matrices, the nominal fluid-memory fit and its
+    plant are computed on first use and kept (``functools.cached_property``), so one run
     builds each once; the object pickles with whatever it has computed (studies
     ship it to process-pool and Dask workers).
 
@@ -420,6 +422,53 @@ class VesselAtSpeed:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             return fit_radiation(we, a, b, self.speed, orders=orders)
+
+
+    @cached_property
+    def memory_plant(self) -> LinearPlant:
+        """The nominal fluid-memory plant (Cummins' equation, fixed foils included), built once.
+
+        Built from the vessel's inertia, :attr:`restoring`, :attr:`radiation_model` and
+        :attr:`appendage_damping` (:meth:`ridecontrol.vessel.plant.LinearPlant.fluid_memory`).
+        """
+        return self._fluid_memory_plant(self.radiation_model)
+
+    def perturbed_memory_plant(self, added_mass_scale: np.ndarray | None = None,
+                               damping_scale: np.ndarray | None = None) -> LinearPlant:
+        """The fluid-memory plant on the data scaled element-wise (robustness studies); unscaled it is the nominal one.
+
+        Parameters
+        ----------
+        added_mass_scale, damping_scale : ndarray, shape (2, 2), optional
+            Factors on A_kj(ω) and B_kj(ω) (:meth:`perturbed_radiation_model`, which refits).
+
+        Returns
+        -------
+        LinearPlant
+            The plant; without scales :attr:`memory_plant` itself.
+        """
+        if added_mass_scale is None and damping_scale is None:
+            return self.memory_plant
+        return self._fluid_memory_plant(self.perturbed_radiation_model(added_mass_scale, damping_scale))
+
+    def constant_plant(self, encounter_omega: float) -> LinearPlant:
+        """The constant-coefficient plant of paper eq. 5 at one encounter frequency.
+
+        Parameters
+        ----------
+        encounter_omega : float
+            Encounter frequency of the frozen coefficients [rad/s] (:meth:`coefficients`).
+
+        Returns
+        -------
+        LinearPlant
+            :meth:`ridecontrol.vessel.plant.LinearPlant.from_coefficients` of ``coefficients(encounter_omega)``.
+        """
+        return LinearPlant.from_coefficients(self.coefficients(encounter_omega))
+
+    def _fluid_memory_plant(self, radiation: RadiationModel) -> LinearPlant:
+        """Cummins' equation of this vessel at this speed with the given radiation fit."""
+        return LinearPlant.fluid_memory(self.vessel.mass_matrix, self.restoring, radiation, self.appendage_damping)
 
 
 def load_vessel(name_or_path: str | Path = "wpc86") -> Vessel:

@@ -22,9 +22,10 @@ demo: $(STAMP)
 PYTEST = OPENBLAS_NUM_THREADS=1 $(BIN)/python -m pytest -q --durations=5
 NO_TESTS_IS_OK = rc=$$?; if [ $$rc -eq 5 ]; then exit 0; fi; exit $$rc
 
-# The unit tier (tests/unit) and the integration smoke set (marker smoke), without the slow tests.
+# The unit tier (tests/unit) and the integration smoke set (marker smoke), without the slow tests, on
+# every core (pytest-xdist; each test is independent of the others, which pytest-randomly checks).
 test: $(STAMP)
-	$(PYTEST) -m "(unit or smoke) and not slow"; $(NO_TESTS_IS_OK)
+	$(PYTEST) -n auto -m "(unit or smoke) and not slow"; $(NO_TESTS_IS_OK)
 
 # Every test of both tiers, the slow ones included (what .ci/run runs).
 test-all: $(STAMP)

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
+from helpers.coefficients import LWL, wpc_like_coefficients
 from ridecontrol.actuators.actuator_set import ActuatorSet
 from ridecontrol.actuators.lift import tfoil_lift_slope
 from ridecontrol.design.case import DesignCase
@@ -21,29 +22,10 @@ from ridecontrol.design.weights import (DisturbanceBand, actuator_authority, ban
                                         disturbance_band, inscribed_force_moment_box)
 from ridecontrol.errors import InputError
 from ridecontrol.model.dofs import CONTROL_INPUTS, MOTIONS
-from ridecontrol.model.coefficients import HeavePitchCoefficients
 from ridecontrol.model.statespace import vessel_statespace
 from ridecontrol.robust.freqresp import freqresp
 from ridecontrol.robust.interconnect import closed_loop
 from ridecontrol.uncertainty import parameter_box, uncertain_plant
-
-MASS = 740e3
-LWL = 85.66
-
-
-def wpc_like_coefficients() -> HeavePitchCoefficients:
-    """86 m, 740 t catamaran-like coefficients: A33 = M, A55 = 0.8 I55, 5 s natural periods,
-    damping ratio 0.25, small non-symmetric couplings (forward speed)."""
-    inertia = MASS * (0.26 * LWL) ** 2
-    a = np.array([[MASS, -0.04 * MASS * LWL], [-0.06 * MASS * LWL, 0.8 * inertia]])
-    a1 = np.diag([MASS, inertia]) + a
-    wn = 2 * math.pi / 5.0
-    c = np.array([[a1[0, 0] * wn**2, -0.05 * a1[0, 0] * wn**2 * LWL],
-                  [-0.05 * a1[0, 0] * wn**2 * LWL, a1[1, 1] * wn**2]])
-    b = np.array([[0.5 * wn * a1[0, 0], 0.025 * wn * a1[0, 0] * LWL],
-                  [-0.02 * wn * a1[0, 0] * LWL, 0.5 * wn * a1[1, 1]]])
-    return HeavePitchCoefficients(np.diag([MASS, inertia]), a, b, c, encounter_omega=1.5, speed=21.09)
-
 
 def synthetic_case() -> DesignCase:
     """Design case with the coefficients above and a 41-kn SSN-5-like disturbance band."""

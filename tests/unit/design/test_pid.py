@@ -8,30 +8,16 @@ import control
 import numpy as np
 import pytest
 
+from helpers.coefficients import wpc_like_coefficients
 from ridecontrol.design.baseline_tuning import nominal_objective, tune_baseline
 from ridecontrol.design.pid import pid_controller, pid_statespace
 from ridecontrol.design.plant import generalised_plant
 from ridecontrol.design.weights import DisturbanceBand, actuator_authority, design_weights
 from ridecontrol.errors import InputError
 from ridecontrol.model.dofs import CONTROL_INPUTS, MOTIONS
-from ridecontrol.model.coefficients import HeavePitchCoefficients
 from ridecontrol.model.statespace import vessel_statespace
 from ridecontrol.robust.freqresp import freqresp
 from ridecontrol.uncertainty import parameter_box, uncertain_plant
-
-
-def wpc_like_coefficients() -> HeavePitchCoefficients:
-    """86 m, 740 t catamaran-like coefficients (as in tests/unit/design/test_mu_design.py)."""
-    mass, lwl = 740e3, 85.66
-    inertia = mass * (0.26 * lwl) ** 2
-    a = np.array([[mass, -0.04 * mass * lwl], [-0.06 * mass * lwl, 0.8 * inertia]])
-    a1 = np.diag([mass, inertia]) + a
-    wn = 2 * math.pi / 5.0
-    c = np.array([[a1[0, 0] * wn**2, -0.05 * a1[0, 0] * wn**2 * lwl],
-                  [-0.05 * a1[0, 0] * wn**2 * lwl, a1[1, 1] * wn**2]])
-    b = np.array([[0.5 * wn * a1[0, 0], 0.025 * wn * a1[0, 0] * lwl],
-                  [-0.02 * wn * a1[0, 0] * lwl, 0.5 * wn * a1[1, 1]]])
-    return HeavePitchCoefficients(np.diag([mass, inertia]), a, b, c, encounter_omega=1.5, speed=21.09)
 
 
 @pytest.fixture(scope="module")

@@ -437,7 +437,7 @@ def tfoil_lift_slope(aspect_ratio: float) -> float:
     The slope of :func:`tfoil_lift_curve`'s table segment at ``α_e = 0`` (the
     Whicker–Fehlner slope plus the cross-flow term at the zero-lift offset), the
     value the allocation and the foil damping read from the actuators, so that the
-    μ design's actuator authority (:func:`ridecontrol.robust.weights.actuator_authority`)
+    μ design's actuator authority (:func:`ridecontrol.design.weights.actuator_authority`)
     sees the same lift law as the simulation.
 
     Parameters

@@ -416,13 +416,12 @@ class VesselAtSpeed:
         if added_mass_scale is None and damping_scale is None:
             return self.radiation_model
         we, added, damping = self.radiation_data(within_data=True)
-        a = added * (1.0 if added_mass_scale is None else np.asarray(added_mass_scale))
-        b = damping * (1.0 if damping_scale is None else np.asarray(damping_scale))
+        a = added * _coefficient_scale("added_mass_scale", added_mass_scale, len(DOFS))
+        b = damping * _coefficient_scale("damping_scale", damping_scale, len(DOFS))
         orders = tuple(f.order for f in self.radiation_model.fits)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             return fit_radiation(we, a, b, self.speed, orders=orders)
-
 
     @cached_property
     def memory_plant(self) -> LinearPlant:
@@ -469,6 +468,17 @@ class VesselAtSpeed:
     def _fluid_memory_plant(self, radiation: RadiationModel) -> LinearPlant:
         """Cummins' equation of this vessel at this speed with the given radiation fit."""
         return LinearPlant.fluid_memory(self.vessel.mass_matrix, self.restoring, radiation, self.appendage_damping)
+
+
+def _coefficient_scale(field: str, scale: np.ndarray | None, n: int) -> np.ndarray | float:
+    """``scale`` as an (n, n) array of finite positive factors (1.0 for None), else one InputError."""
+    if scale is None:
+        return 1.0
+    arr = np.asarray(scale, dtype=float)
+    if arr.shape != (n, n) or not np.all(np.isfinite(arr)) or np.any(arr <= 0):
+        shown = np.array2string(arr, precision=3, separator=", ").replace("\n", "")
+        raise InputError(field, f"must be a {n}x{n} array of finite factors > 0, got {shown}")
+    return arr
 
 
 def load_vessel(name_or_path: str | Path = "wpc86") -> Vessel:
